@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.16)
+project(declutter VERSION 0.1.0 LANGUAGES C CXX)
+
+# declutter: a C++17 testbed for table clearing by push and grasp (see README.md).
+# Every module is one library; the rooms and their dependencies are those of DESIGN.md:
+#   common <- perception <- planning <- control <- sim <- tools
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search sample_consensus segmentation surface filters features octree)
+find_package(fcl REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(Catch2 2 REQUIRED)
+
+# The build's revision, stored in every episode record.
+set(DECLUTTER_GIT_REVISION "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/.git")
+  execute_process(COMMAND "${GIT_EXECUTABLE}" describe --always --dirty --abbrev=12
+                  WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}"
+                  OUTPUT_VARIABLE DECLUTTER_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET)
+  if(NOT DECLUTTER_GIT_REVISION)
+    set(DECLUTTER_GIT_REVISION "unknown")
+  endif()
+endif()
+
+# declutter_module(NAME DIR DEPS...): one static library from every .cc file in DIR.
+function(declutter_module name dir)
+  file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/${dir}/*.cc")
+  add_library(${name} STATIC ${_srcs})
+  target_include_directories(${name} PUBLIC "${CMAKE_SOURCE_DIR}")
+  target_link_libraries(${name} PUBLIC ${ARGN})
+endfunction()
+
+add_subdirectory(common)
+add_subdirectory(perception)
+add_subdirectory(planning)
+add_subdirectory(control)
+add_subdirectory(sim)
+add_subdirectory(tools)
+
+enable_testing()
+add_subdirectory(tests)

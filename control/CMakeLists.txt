@@ -1,0 +1,1 @@
+declutter_module(declutter_control control declutter_perception declutter_planning urdfdom::urdfdom_model)

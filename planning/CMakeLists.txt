@@ -1,0 +1,1 @@
+declutter_module(declutter_planning planning declutter_perception fcl)

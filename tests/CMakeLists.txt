@@ -1,0 +1,26 @@
+# One Catch2 executable per module (tests/<module>/*_test.cc), every TEST_CASE registered with CTest.
+include(Catch)
+add_library(declutter_test_main OBJECT main.cc)
+target_link_libraries(declutter_test_main PUBLIC Catch2::Catch2)
+
+function(declutter_tests module)
+  file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cc")
+  if(NOT _srcs)
+    return()
+  endif()
+  add_executable(test_${module} ${_srcs} $<TARGET_OBJECTS:declutter_test_main>)
+  target_link_libraries(test_${module} PRIVATE Catch2::Catch2 ${ARGN})
+  target_compile_definitions(test_${module} PRIVATE DECLUTTER_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES TIMEOUT 900)
+endfunction()
+
+declutter_tests(common declutter_common)
+declutter_tests(perception declutter_perception)
+declutter_tests(planning declutter_planning)
+declutter_tests(control declutter_control)
+declutter_tests(sim declutter_sim)
+# End-to-end tests of the CLI: they run the built binary.
+declutter_tests(tools declutter_sim)
+if(TARGET test_tools)
+  add_dependencies(test_tools declutter)
+endif()

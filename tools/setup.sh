@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# declutter set-up: installs every Debian 12 package the project needs (toolchain included), then
+# configures and builds Release into build/. Idempotent: a second run installs nothing and only
+# rebuilds what changed. Run as root (or with sudo) on Debian 12.
+#
+#   bash tools/setup.sh            # install + build
+#   DECLUTTER_SKIP_APT=1 bash tools/setup.sh   # build only
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake pkg-config git ca-certificates
+  libmujoco-dev libosmesa6-dev
+  libpcl-dev libfcl-dev libccd-dev libeigen3-dev
+  liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev
+  nlohmann-json3-dev libpng-dev catch2
+)
+
+if [ "${DECLUTTER_SKIP_APT:-0}" != "1" ]; then
+  missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ "${#missing[@]}" -gt 0 ]; then
+    echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
+    SUDO=""
+    [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+if [ ! -f build/CMakeCache.txt ]; then
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+fi
+cmake --build build -j "$jobs"
+echo "setup: built build/declutter"
