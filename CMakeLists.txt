@@ -3,7 +3,8 @@ project(declutter VERSION 0.1.0 LANGUAGES C CXX)
 
 # declutter: a C++17 testbed for table clearing by push and grasp (see README.md).
 # Every module is one library; the rooms and their dependencies are those of DESIGN.md:
-#   common <- perception <- planning <- control <- sim <- tools
+#   common <- perception <- planning <- control;  common <- perception <- sim;  tools <- all
+# sim implements the header-only control/backend.h interface without linking the control library.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

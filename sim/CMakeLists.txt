@@ -1,1 +1,1 @@
-declutter_module(declutter_sim sim declutter_control declutter_perception mujoco::mujoco PkgConfig::OSMESA tinyxml2::tinyxml2)
+declutter_module(declutter_sim sim declutter_perception mujoco::mujoco PkgConfig::OSMESA tinyxml2::tinyxml2)

@@ -17,7 +17,7 @@ endfunction()
 declutter_tests(common declutter_common)
 declutter_tests(perception declutter_perception)
 declutter_tests(planning declutter_planning)
-declutter_tests(control declutter_control)
+declutter_tests(control declutter_control declutter_sim)
 declutter_tests(sim declutter_sim)
 # End-to-end tests of the CLI: they run the built binary.
 declutter_tests(tools declutter_sim)
