@@ -14,13 +14,11 @@ function(declutter_tests module)
   catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES TIMEOUT 900)
 endfunction()
 
-declutter_tests(common declutter_common)
-declutter_tests(perception declutter_perception)
-declutter_tests(planning declutter_planning)
-declutter_tests(control declutter_control declutter_sim)
-declutter_tests(sim declutter_sim)
-# End-to-end tests of the CLI: they run the built binary.
-declutter_tests(tools declutter_sim)
+# Every test executable links every module: end-to-end checks (a rendered frame through perception,
+# ground truth from the simulator into the predicates) cross module lines.
+foreach(module common perception planning control sim tools)
+  declutter_tests(${module} declutter_control declutter_sim declutter_planning declutter_perception declutter_common urdfdom::urdfdom_model)
+endforeach()
 if(TARGET test_tools)
   add_dependencies(test_tools declutter)
 endif()
