@@ -221,7 +221,7 @@ TEST_CASE("Fingers hold a 0.5 kg box by friction while the arm moves", "[sim][wo
   world.CloseGripper();
   world.Step(250);  // 0.5 s
   REQUIRE(world.status() == SimStatus::kOk);
-  CHECK(world.GripperOpening() == Approx(0.05).margin(0.002));
+  CHECK(world.GripperOpening() == Approx(0.05).margin(0.003));  // soft contacts: ~1 mm per finger at 20 N
   auto box_in_tcp = [&] { return Eigen::Vector3d(world.X_BTcp().inverse() * world.ObjectPose(0).translation()); };
   const Eigen::Vector3d held = box_in_tcp();
   // Swing J1 by 0.4 rad and J4 by -0.3 rad over 2 s, then hold 0.5 s.
