@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// Segmentation measured against ground truth: the simulator's object-id image (DepthFrame::labels).
+/// Segments are matched to true objects by point overlap over the points the pipeline started from
+/// (SegmentationResult::input_pixels), so an object's points lost by any stage count as misses.
+
+#include <nlohmann/json.hpp>
+
+#include <vector>
+
+#include "common/ids.h"
+#include "perception/depth_frame.h"
+#include "perception/tabletop.h"
+
+namespace declutter::perception {
+
+/// Thresholds of the evaluation.
+struct EvaluationConfig {
+  double match_iou = 0.7;        ///< an object is matched if its best segment's IoU reaches this
+  double majority_fraction = 0.5;  ///< a segment belongs to the object holding more than this share of its points
+  double merge_fraction = 0.2;   ///< a segment merges objects if it holds at least this share of each of two or more
+  int min_true_points = 1;       ///< objects with fewer visible points are listed but not counted
+};
+
+/// How one true object was segmented.
+struct ObjectMatch {
+  ObjectId true_id;           ///< scene id (its label in the object-id image)
+  int true_points = 0;        ///< input points that carry its label
+  bool counted = true;        ///< true_points >= min_true_points
+  int best_segment = -1;      ///< index into scene.objects of the segment with the highest IoU (-1: none)
+  int overlap_points = 0;     ///< points shared with that segment
+  double iou = 0.0;           ///< IoU of the object's points and that segment's points
+  bool matched = false;       ///< iou >= match_iou
+  int segments = 0;           ///< segments that belong to this object (majority): > 1 is over-segmentation
+};
+
+/// How one segment relates to the truth.
+struct SegmentMatch {
+  int num_points = 0;                    ///< points in the segment
+  std::int32_t majority_label = kLabelNothing;  ///< label holding the most of its points
+  double majority_share = 0.0;           ///< that label's share of the segment's points
+  int objects_merged = 0;                ///< objects of which it holds >= merge_fraction: > 1 is under-segmentation
+};
+
+/// The evaluation of one frame's segmentation.
+struct SegmentationEvaluation {
+  int true_objects = 0;               ///< counted true objects (visible with >= min_true_points)
+  int found_objects = 0;              ///< segments returned as objects
+  int matched_objects = 0;            ///< counted objects with IoU >= match_iou
+  int over_segmented_objects = 0;     ///< counted objects that own more than one segment
+  int extra_segments = 0;             ///< sum over objects of (segments - 1) where positive
+  int under_segmented_segments = 0;   ///< segments merging two or more objects
+  int unmatched_segments = 0;         ///< segments whose majority is not an object (table, background, robot)
+  double mean_iou = 0.0;              ///< mean best IoU over counted objects
+  std::vector<ObjectMatch> objects;   ///< by ascending true id
+  std::vector<SegmentMatch> segments; ///< parallel to scene.objects
+};
+
+/// Evaluates `result` (from SegmentTabletop on `frame`) against `frame.labels`. Throws BadInput if the
+/// frame has no labels or they do not match its size.
+SegmentationEvaluation EvaluateSegmentation(const DepthFrame& frame, const SegmentationResult& result,
+                                            const EvaluationConfig& config = {});
+
+/// The evaluation as JSON (for report.json).
+nlohmann::json ToJson(const SegmentationEvaluation& evaluation);
+
+}  // namespace declutter::perception

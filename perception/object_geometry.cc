@@ -1,0 +1,143 @@
+// MakeTabletopObject (declared in perception/tabletop.h): centroid, rich convex hull, box on the table.
+
+#include <pcl/Vertices.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/surface/convex_hull.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/error.h"
+#include "perception/tabletop.h"
+
+namespace declutter::perception {
+namespace {
+
+double Cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+/// 2-D convex hull (Andrew's monotone chain), counter-clockwise, without collinear points.
+std::vector<Eigen::Vector2d> ConvexHull2d(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && Cross2(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && Cross2(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+}  // namespace
+
+TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> points_B, const TablePlane& table) {
+  DECLUTTER_THROW_UNLESS(points_B.size() >= 3, points_B.size(), id);
+  TabletopObject object;
+  object.id = id;
+  const Eigen::Vector3d n = table.normal_B;
+
+  // Centroid.
+  for (const auto& p : points_B) object.centroid_B += p;
+  object.centroid_B /= static_cast<double>(points_B.size());
+
+  // In-plane basis (e1 from B's x axis where possible, so that boxes are reproducible).
+  Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - n.x() * n;
+  if (e1.norm() < 0.1) e1 = Eigen::Vector3d::UnitY() - n.y() * n;
+  e1.normalize();
+  const Eigen::Vector3d e2 = n.cross(e1);
+  const Eigen::Vector3d origin = -table.offset_m * n;
+
+  // Box: minimum-area rectangle of the projected points (rotating calipers over the 2-D hull's edges).
+  std::vector<Eigen::Vector2d> flat;
+  flat.reserve(points_B.size());
+  double top_m = 0.0;
+  for (const auto& p : points_B) {
+    flat.emplace_back(e1.dot(p - origin), e2.dot(p - origin));
+    top_m = std::max(top_m, table.Height(p));
+  }
+  const std::vector<Eigen::Vector2d> hull2 = ConvexHull2d(flat);
+  DECLUTTER_THROW_UNLESS(hull2.size() >= 3, "the object's points project onto a line", id, points_B.size());
+  double best_area = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d best_dir(1, 0), best_lo(0, 0), best_hi(0, 0);
+  for (std::size_t i = 0; i < hull2.size(); ++i) {
+    const Eigen::Vector2d edge = hull2[(i + 1) % hull2.size()] - hull2[i];
+    if (edge.norm() < 1e-12) continue;
+    const Eigen::Vector2d a = edge.normalized(), b(-a.y(), a.x());
+    Eigen::Vector2d lo(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
+    for (const auto& q : hull2) {
+      const Eigen::Vector2d s(a.dot(q), b.dot(q));
+      lo = lo.cwiseMin(s);
+      hi = hi.cwiseMax(s);
+    }
+    const double area = (hi - lo).prod();
+    if (area < best_area - 1e-15) {
+      best_area = area;
+      best_dir = a;
+      best_lo = lo;
+      best_hi = hi;
+    }
+  }
+  Eigen::Vector2d a = best_dir, b(-a.y(), a.x());
+  Eigen::Vector2d size = best_hi - best_lo;
+  const Eigen::Vector2d mid_ab = 0.5 * (best_lo + best_hi);
+  const Eigen::Vector2d mid = mid_ab.x() * a + mid_ab.y() * b;
+  if (size.y() > size.x()) {
+    a = Eigen::Vector2d(b);
+    size = Eigen::Vector2d(size.y(), size.x());
+  }
+  if (a.x() < -1e-12 || (std::abs(a.x()) <= 1e-12 && a.y() < 0)) a = -a;  // canonical sign
+  const Eigen::Vector3d axis0 = (a.x() * e1 + a.y() * e2).normalized();
+  object.box.axes_B.col(0) = axis0;
+  object.box.axes_B.col(1) = n.cross(axis0);
+  object.box.axes_B.col(2) = n;
+  object.box.extents_m = Eigen::Vector3d(size.x(), size.y(), top_m);
+  object.box.center_B = origin + mid.x() * e1 + mid.y() * e2 + 0.5 * top_m * n;
+
+  // Rich convex hull: the points together with their projections onto the table (thesis §4.2.1).
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->reserve(2 * points_B.size());
+  for (const auto& p : points_B) {
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    const Eigen::Vector3d q = table.Project(p);
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())));
+  }
+  pcl::ConvexHull<pcl::PointXYZ> hull;
+  hull.setDimension(3);
+  hull.setInputCloud(cloud);
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  std::vector<pcl::Vertices> polygons;
+  hull.reconstruct(vertices, polygons);
+  DECLUTTER_DEMAND(vertices.size() >= 4 && !polygons.empty(), "degenerate rich hull", id, points_B.size());
+  Eigen::Vector3d inside = Eigen::Vector3d::Zero();
+  for (const auto& v : vertices) {
+    object.hull.vertices.emplace_back(v.x, v.y, v.z);
+    inside += object.hull.vertices.back();
+  }
+  inside /= static_cast<double>(vertices.size());  // strictly inside a non-degenerate convex hull
+  for (const auto& poly : polygons) {
+    DECLUTTER_DEMAND(poly.vertices.size() == 3, poly.vertices.size());
+    Eigen::Vector3i t(static_cast<int>(poly.vertices[0]), static_cast<int>(poly.vertices[1]),
+                      static_cast<int>(poly.vertices[2]));
+    const Eigen::Vector3d& p0 = object.hull.vertices[t[0]];
+    const Eigen::Vector3d normal = (object.hull.vertices[t[1]] - p0).cross(object.hull.vertices[t[2]] - p0);
+    if (normal.dot(p0 - inside) < 0) std::swap(t[1], t[2]);
+    object.hull.triangles.push_back(t);
+  }
+  object.points_B = std::move(points_B);
+  return object;
+}
+
+}  // namespace declutter::perception

@@ -1,0 +1,457 @@
+#include "perception/tabletop.h"
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/extract_polygonal_prism_data.h>
+#include <pcl/segmentation/lccp_segmentation.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/segmentation/supervoxel_clustering.h>
+#include <pcl/surface/convex_hull.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <unordered_map>
+
+#include "common/error.h"
+#include "common/json_reader.h"
+
+namespace declutter::perception {
+
+// ---------------------------------------------------------------------------------------------------
+// Config
+// ---------------------------------------------------------------------------------------------------
+
+void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& source) {
+  const auto fail = [&](const std::string& field, const std::string& what, double value) {
+    throw BadInput(source + ": " + field + ": " + what + " (got " + std::to_string(value) + ")");
+  };
+  const auto positive = [&](const std::string& field, double v) {
+    if (!(v > 0) || !std::isfinite(v)) fail(field, "must be > 0", v);
+  };
+  const auto non_negative = [&](const std::string& field, double v) {
+    if (!(v >= 0) || !std::isfinite(v)) fail(field, "must be >= 0", v);
+  };
+  positive("min_range_m", c.min_range_m);
+  if (!(c.max_range_m > c.min_range_m)) fail("max_range_m", "must exceed min_range_m", c.max_range_m);
+  non_negative("input_voxel_m", c.input_voxel_m);
+  if (c.input_voxel_m > c.voxel_resolution_m)
+    fail("input_voxel_m", "must not exceed voxel_resolution_m (sparser points break VCCS adjacency)", c.input_voxel_m);
+  positive("table_distance_m", c.table_distance_m);
+  if (c.table_ransac_iterations < 1 || c.table_ransac_iterations > 100000)
+    fail("table_ransac_iterations", "must be in [1, 100000]", c.table_ransac_iterations);
+  if (c.table_ransac_max_points < 100) fail("table_ransac_max_points", "must be >= 100", c.table_ransac_max_points);
+  if (!(c.table_up_B.norm() > 1e-9) || !c.table_up_B.allFinite())
+    fail("table_up_B", "must be a non-zero vector", c.table_up_B.norm());
+  if (!(c.table_max_tilt_deg > 0 && c.table_max_tilt_deg <= 90))
+    fail("table_max_tilt_deg", "must be in (0, 90]", c.table_max_tilt_deg);
+  if (!(c.table_min_fraction >= 0 && c.table_min_fraction <= 1))
+    fail("table_min_fraction", "must be in [0, 1]", c.table_min_fraction);
+  non_negative("min_object_height_m", c.min_object_height_m);
+  if (!(c.max_object_height_m > c.min_object_height_m))
+    fail("max_object_height_m", "must exceed min_object_height_m", c.max_object_height_m);
+  positive("voxel_resolution_m", c.voxel_resolution_m);
+  if (!(c.seed_resolution_m > c.voxel_resolution_m))
+    fail("seed_resolution_m", "must exceed voxel_resolution_m", c.seed_resolution_m);
+  non_negative("color_importance", c.color_importance);
+  non_negative("spatial_importance", c.spatial_importance);
+  non_negative("normal_importance", c.normal_importance);
+  if (!(c.concavity_tolerance_deg >= 0 && c.concavity_tolerance_deg < 90))
+    fail("concavity_tolerance_deg", "must be in [0, 90)", c.concavity_tolerance_deg);
+  non_negative("smoothness_threshold", c.smoothness_threshold);
+  if (c.k_factor < 0 || c.k_factor > 10) fail("k_factor", "must be in [0, 10]", c.k_factor);
+  if (c.min_segment_size < 0) fail("min_segment_size", "must be >= 0", c.min_segment_size);
+  if (c.min_points_per_object < 1) fail("min_points_per_object", "must be >= 1", c.min_points_per_object);
+}
+
+SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const std::string& source) {
+  JsonReader r(json, source);
+  SegmentationConfig c;
+  r.Has("_comment");
+  r.Optional("min_range_m", &c.min_range_m);
+  r.Optional("max_range_m", &c.max_range_m);
+  r.Optional("input_voxel_m", &c.input_voxel_m);
+  r.Optional("table_distance_m", &c.table_distance_m);
+  r.Optional("table_ransac_iterations", &c.table_ransac_iterations);
+  r.Optional("table_ransac_max_points", &c.table_ransac_max_points);
+  r.Optional("table_up_B", &c.table_up_B);
+  r.Optional("table_max_tilt_deg", &c.table_max_tilt_deg);
+  r.Optional("table_min_fraction", &c.table_min_fraction);
+  r.Optional("min_object_height_m", &c.min_object_height_m);
+  r.Optional("max_object_height_m", &c.max_object_height_m);
+  r.Optional("voxel_resolution_m", &c.voxel_resolution_m);
+  r.Optional("seed_resolution_m", &c.seed_resolution_m);
+  r.Optional("color_importance", &c.color_importance);
+  r.Optional("spatial_importance", &c.spatial_importance);
+  r.Optional("normal_importance", &c.normal_importance);
+  r.Optional("concavity_tolerance_deg", &c.concavity_tolerance_deg);
+  r.Optional("smoothness_check", &c.smoothness_check);
+  r.Optional("smoothness_threshold", &c.smoothness_threshold);
+  r.Optional("sanity_check", &c.sanity_check);
+  r.Optional("k_factor", &c.k_factor);
+  r.Optional("min_segment_size", &c.min_segment_size);
+  r.Optional("min_points_per_object", &c.min_points_per_object);
+  r.RejectUnknownKeys();
+  ValidateSegmentationConfig(c, source);
+  return c;
+}
+
+SegmentationConfig LoadSegmentationConfig(const std::string& path) {
+  return SegmentationConfigFromJson(LoadJsonFile(path), path);
+}
+
+nlohmann::json ToJson(const SegmentationConfig& c) {
+  return {{"min_range_m", c.min_range_m},
+          {"max_range_m", c.max_range_m},
+          {"input_voxel_m", c.input_voxel_m},
+          {"table_distance_m", c.table_distance_m},
+          {"table_ransac_iterations", c.table_ransac_iterations},
+          {"table_ransac_max_points", c.table_ransac_max_points},
+          {"table_up_B", declutter::ToJson(c.table_up_B)},
+          {"table_max_tilt_deg", c.table_max_tilt_deg},
+          {"table_min_fraction", c.table_min_fraction},
+          {"min_object_height_m", c.min_object_height_m},
+          {"max_object_height_m", c.max_object_height_m},
+          {"voxel_resolution_m", c.voxel_resolution_m},
+          {"seed_resolution_m", c.seed_resolution_m},
+          {"color_importance", c.color_importance},
+          {"spatial_importance", c.spatial_importance},
+          {"normal_importance", c.normal_importance},
+          {"concavity_tolerance_deg", c.concavity_tolerance_deg},
+          {"smoothness_check", c.smoothness_check},
+          {"smoothness_threshold", c.smoothness_threshold},
+          {"sanity_check", c.sanity_check},
+          {"k_factor", c.k_factor},
+          {"min_segment_size", c.min_segment_size},
+          {"min_points_per_object", c.min_points_per_object}};
+}
+
+const char* ToString(PerceptionStatus status) {
+  switch (status) {
+    case PerceptionStatus::kOk: return "ok";
+    case PerceptionStatus::kEmptyFrame: return "empty_frame";
+    case PerceptionStatus::kInvalidFrame: return "invalid_frame";
+    case PerceptionStatus::kNoValidDepth: return "no_valid_depth";
+    case PerceptionStatus::kNoTable: return "no_table";
+  }
+  return "unknown";
+}
+
+TablePlane OrientedTablePlane(const Eigen::Vector4d& coefficients, const Eigen::Vector3d& viewpoint_B) {
+  const Eigen::Vector3d n = coefficients.head<3>();
+  const double norm = n.norm();
+  DECLUTTER_THROW_UNLESS(norm > 1e-12 && std::isfinite(norm), coefficients.transpose());
+  TablePlane plane;
+  plane.normal_B = n / norm;
+  plane.offset_m = coefficients[3] / norm;
+  const double h = plane.Height(viewpoint_B);
+  DECLUTTER_THROW_UNLESS(std::abs(h) > 1e-9, "viewpoint on the plane", viewpoint_B.transpose());
+  if (h < 0) {
+    plane.normal_B = -plane.normal_B;
+    plane.offset_m = -plane.offset_m;
+  }
+  return plane;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Pipeline
+// ---------------------------------------------------------------------------------------------------
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// Points of the frame in B with their pixel indices (NaN and out-of-range depths dropped),
+/// optionally thinned to one point per voxel (the one with the smallest pixel index).
+void FrameToPoints(const DepthFrame& frame, const SegmentationConfig& config, std::vector<Eigen::Vector3f>* points_B,
+                   std::vector<int>* pixels) {
+  const CameraIntrinsics& k = frame.intrinsics;
+  const Eigen::Matrix3f R = frame.X_BC.linear().cast<float>();
+  const Eigen::Vector3f t = frame.X_BC.translation().cast<float>();
+  const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
+  points_B->clear();
+  pixels->clear();
+  points_B->reserve(frame.size());
+  pixels->reserve(frame.size());
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const int index = v * k.width + u;
+      const float z = frame.depth_m[index];
+      if (!std::isfinite(z) || z < config.min_range_m || z > config.max_range_m) continue;
+      const Eigen::Vector3f p_C((u - static_cast<float>(k.cx)) * z * inv_fx, (v - static_cast<float>(k.cy)) * z * inv_fy, z);
+      points_B->push_back(R * p_C + t);
+      pixels->push_back(index);
+    }
+  }
+  if (config.input_voxel_m <= 0) return;
+  const double inv_leaf = 1.0 / config.input_voxel_m;
+  std::unordered_map<std::uint64_t, int> first_in_voxel;
+  first_in_voxel.reserve(points_B->size() / 4 + 1);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < points_B->size(); ++i) {
+    const Eigen::Vector3f& p = (*points_B)[i];
+    const auto cell = [&](float x) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x * inv_leaf)) & 0x1FFFFF); };
+    const std::uint64_t key = cell(p.x()) | (cell(p.y()) << 21) | (cell(p.z()) << 42);
+    if (!first_in_voxel.emplace(key, static_cast<int>(i)).second) continue;
+    (*points_B)[kept] = p;
+    (*pixels)[kept] = (*pixels)[i];
+    ++kept;
+  }
+  points_B->resize(kept);
+  pixels->resize(kept);
+}
+
+/// Fails the result with `status` and `message`.
+SegmentationResult Fail(SegmentationResult r, PerceptionStatus status, std::string message) {
+  r.status = status;
+  r.message = std::move(message);
+  r.scene.objects.clear();
+  r.object_pixels.clear();
+  return r;
+}
+
+}  // namespace
+
+SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationConfig& config) {
+  ValidateSegmentationConfig(config);
+  const Clock::time_point t_start = Clock::now();
+  SegmentationResult r;
+  const CameraIntrinsics& k = frame.intrinsics;
+  if (k.width <= 0 || k.height <= 0 || frame.depth_m.empty())
+    return Fail(std::move(r), PerceptionStatus::kEmptyFrame,
+                "the frame has no pixels (" + std::to_string(k.width) + " x " + std::to_string(k.height) + ", " +
+                    std::to_string(frame.depth_m.size()) + " depth values)");
+  if (frame.depth_m.size() != frame.size() || (!frame.rgb.empty() && frame.rgb.size() != 3 * frame.size()) ||
+      !(k.fx > 0) || !(k.fy > 0))
+    return Fail(std::move(r), PerceptionStatus::kInvalidFrame,
+                "depth has " + std::to_string(frame.depth_m.size()) + " values and rgb " +
+                    std::to_string(frame.rgb.size()) + " bytes for a " + std::to_string(k.width) + " x " +
+                    std::to_string(k.height) + " frame (fx " + std::to_string(k.fx) + ", fy " + std::to_string(k.fy) + ")");
+
+  // 1. Points in B.
+  Clock::time_point t0 = Clock::now();
+  std::vector<Eigen::Vector3f> points;
+  FrameToPoints(frame, config, &points, &r.input_pixels);
+  r.times.points_ms = MsSince(t0);
+  if (points.empty())
+    return Fail(std::move(r), PerceptionStatus::kNoValidDepth,
+                "no pixel has a finite depth in [" + std::to_string(config.min_range_m) + ", " +
+                    std::to_string(config.max_range_m) + "] m");
+  const Eigen::Vector3d p_BC = frame.X_BC.translation();
+
+  // 2. Table plane: RANSAC on an even subsample, for a plane within table_max_tilt_deg of horizontal.
+  t0 = Clock::now();
+  const std::size_t stride = (points.size() + config.table_ransac_max_points - 1) / config.table_ransac_max_points;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr sample(new pcl::PointCloud<pcl::PointXYZ>);
+  sample->reserve(points.size() / stride + 1);
+  for (std::size_t i = 0; i < points.size(); i += stride) sample->push_back(pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z()));
+  pcl::ModelCoefficients coefficients;
+  pcl::PointIndices sample_inliers;
+  if (sample->size() >= 3) {
+    pcl::SACSegmentation<pcl::PointXYZ> sac;  // PCL seeds its RANSAC generator with a constant: deterministic
+    sac.setOptimizeCoefficients(true);
+    sac.setModelType(config.table_max_tilt_deg >= 90 ? pcl::SACMODEL_PLANE : pcl::SACMODEL_PERPENDICULAR_PLANE);
+    sac.setAxis(config.table_up_B.normalized().cast<float>());
+    sac.setEpsAngle(config.table_max_tilt_deg * M_PI / 180.0);
+    sac.setMethodType(pcl::SAC_RANSAC);
+    sac.setDistanceThreshold(config.table_distance_m);
+    sac.setMaxIterations(config.table_ransac_iterations);
+    sac.setInputCloud(sample);
+    sac.segment(sample_inliers, coefficients);
+  }
+  r.times.plane_ms = MsSince(t0);
+  if (coefficients.values.size() != 4 || sample_inliers.indices.empty())
+    return Fail(std::move(r), PerceptionStatus::kNoTable,
+                "RANSAC found no plane within " + std::to_string(config.table_max_tilt_deg) + " deg of horizontal");
+  const Eigen::Vector4d abcd(coefficients.values[0], coefficients.values[1], coefficients.values[2], coefficients.values[3]);
+  if (!abcd.allFinite() || std::abs(TablePlane{abcd.head<3>().normalized(), abcd[3] / abcd.head<3>().norm()}.Height(p_BC)) < 1e-6)
+    return Fail(std::move(r), PerceptionStatus::kNoTable, "the plane RANSAC found passes through the camera");
+  const TablePlane table = OrientedTablePlane(abcd, p_BC);
+  r.scene.table = table;
+
+  // Heights of all points; table inliers and candidates above the table.
+  std::vector<float> height(points.size());
+  const Eigen::Vector3f n = table.normal_B.cast<float>();
+  const float d = static_cast<float>(table.offset_m);
+  int num_inliers = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    height[i] = n.dot(points[i]) + d;
+    if (std::abs(height[i]) <= config.table_distance_m) ++num_inliers;
+  }
+  r.num_table_inliers = num_inliers;
+  if (num_inliers < 3 || num_inliers < config.table_min_fraction * points.size())
+    return Fail(std::move(r), PerceptionStatus::kNoTable,
+                "the best plane holds " + std::to_string(num_inliers) + " of " + std::to_string(points.size()) +
+                    " points, fewer than table_min_fraction " + std::to_string(config.table_min_fraction));
+
+  // 3. Table outline: the plane maps image rows and columns to lines, so the convex hull of the table
+  // inliers is the hull of each row's and each column's extreme inliers (a few hundred points instead of
+  // a few hundred thousand).
+  t0 = Clock::now();
+  std::vector<int> row_min(k.height, -1), row_max(k.height, -1), col_min(k.width, -1), col_max(k.width, -1);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (std::abs(height[i]) > config.table_distance_m) continue;
+    const int px = r.input_pixels[i];
+    const int v = px / k.width, u = px % k.width;
+    const int ii = static_cast<int>(i);
+    if (row_min[v] < 0) row_min[v] = ii;  // points come in pixel order: the first of a row has the smallest u
+    row_max[v] = ii;
+    if (col_min[u] < 0) col_min[u] = ii;
+    col_max[u] = ii;
+  }
+  pcl::PointCloud<pcl::PointXYZ>::Ptr extremes(new pcl::PointCloud<pcl::PointXYZ>);
+  {
+    std::vector<char> taken(points.size(), 0);
+    const auto add = [&](int i) {
+      if (i < 0 || taken[i]) return;
+      taken[i] = 1;
+      const Eigen::Vector3f q = points[i] - height[i] * n;  // onto the plane
+      extremes->push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
+    };
+    for (int v = 0; v < k.height; ++v) add(row_min[v]), add(row_max[v]);
+    for (int u = 0; u < k.width; ++u) add(col_min[u]), add(col_max[u]);
+  }
+  pcl::PointCloud<pcl::PointXYZ>::Ptr hull_cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  {
+    pcl::ConvexHull<pcl::PointXYZ> hull;
+    hull.setDimension(2);
+    hull.setInputCloud(extremes);
+    std::vector<pcl::Vertices> polygons;
+    hull.reconstruct(*hull_cloud, polygons);
+  }
+  r.times.hull_ms = MsSince(t0);
+  if (hull_cloud->size() < 3)
+    return Fail(std::move(r), PerceptionStatus::kNoTable, "the table inliers have a degenerate outline");
+  {
+    // Counter-clockwise seen from above.
+    std::vector<Eigen::Vector3d> outline;
+    for (const auto& p : *hull_cloud) outline.emplace_back(p.x, p.y, p.z);
+    Eigen::Vector3d area = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < outline.size(); ++i) area += outline[i].cross(outline[(i + 1) % outline.size()]);
+    if (area.dot(table.normal_B) < 0) std::reverse(outline.begin(), outline.end());
+    r.scene.table_hull_B = std::move(outline);
+  }
+
+  // 4. Points above the table, inside its outline (polygonal prism; the view point is the camera, so that
+  // "above" is the camera's side of the plane: facts/mujoco-notes.md).
+  t0 = Clock::now();
+  std::vector<int> candidates;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (height[i] >= config.min_object_height_m && height[i] <= config.max_object_height_m) candidates.push_back(static_cast<int>(i));
+  std::vector<int> above;  // indices into points
+  if (!candidates.empty()) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cand_cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    cand_cloud->reserve(candidates.size());
+    for (int i : candidates) cand_cloud->push_back(pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z()));
+    pcl::ExtractPolygonalPrismData<pcl::PointXYZ> prism;
+    prism.setInputCloud(cand_cloud);
+    prism.setInputPlanarHull(hull_cloud);
+    prism.setViewPoint(static_cast<float>(p_BC.x()), static_cast<float>(p_BC.y()), static_cast<float>(p_BC.z()));
+    // The candidates are already within the height limits; the prism's own limits, measured from the
+    // hull's fitted plane, are widened by the inlier distance so they never cut them again.
+    prism.setHeightLimits(config.min_object_height_m - config.table_distance_m,
+                          config.max_object_height_m + config.table_distance_m);
+    pcl::PointIndices inside;
+    prism.segment(inside);
+    above.reserve(inside.indices.size());
+    for (int j : inside.indices) above.push_back(candidates[j]);
+    std::sort(above.begin(), above.end());
+  }
+  r.num_above_table = static_cast<int>(above.size());
+  r.times.prism_ms = MsSince(t0);
+
+  // 5. VCCS supervoxels and LCCP segments.
+  std::map<std::uint32_t, std::vector<int>> segments;  // LCCP label -> indices into `above`
+  if (!above.empty()) {
+    t0 = Clock::now();
+    pcl::PointCloud<pcl::PointXYZRGBA>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZRGBA>);
+    cloud->reserve(above.size());
+    const bool has_rgb = !frame.rgb.empty();
+    for (int i : above) {
+      pcl::PointXYZRGBA p;
+      p.x = points[i].x();
+      p.y = points[i].y();
+      p.z = points[i].z();
+      const int px = r.input_pixels[i];
+      p.r = has_rgb ? frame.rgb[3 * px] : 128;
+      p.g = has_rgb ? frame.rgb[3 * px + 1] : 128;
+      p.b = has_rgb ? frame.rgb[3 * px + 2] : 128;
+      p.a = 255;
+      cloud->push_back(p);
+    }
+    pcl::SupervoxelClustering<pcl::PointXYZRGBA> vccs(static_cast<float>(config.voxel_resolution_m),
+                                                      static_cast<float>(config.seed_resolution_m));
+    vccs.setUseSingleCameraTransform(false);  // the cloud is in B, not in a camera frame
+    vccs.setColorImportance(static_cast<float>(config.color_importance));
+    vccs.setSpatialImportance(static_cast<float>(config.spatial_importance));
+    vccs.setNormalImportance(static_cast<float>(config.normal_importance));
+    vccs.setInputCloud(cloud);
+    std::map<std::uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr> supervoxels;
+    vccs.extract(supervoxels);
+    std::multimap<std::uint32_t, std::uint32_t> adjacency;
+    vccs.getSupervoxelAdjacency(adjacency);
+    pcl::PointCloud<pcl::PointXYZL>::Ptr labeled = vccs.getLabeledCloud();
+    r.num_supervoxels = static_cast<int>(supervoxels.size());
+    r.times.supervoxels_ms = MsSince(t0);
+
+    t0 = Clock::now();
+    if (!supervoxels.empty()) {
+      pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp;
+      lccp.setConcavityToleranceThreshold(static_cast<float>(config.concavity_tolerance_deg));
+      lccp.setSanityCheck(config.sanity_check);
+      lccp.setSmoothnessCheck(config.smoothness_check, static_cast<float>(config.voxel_resolution_m),
+                              static_cast<float>(config.seed_resolution_m), static_cast<float>(config.smoothness_threshold));
+      lccp.setKFactor(static_cast<std::uint32_t>(config.k_factor));
+      lccp.setMinSegmentSize(static_cast<std::uint32_t>(config.min_segment_size));
+      lccp.setInputSupervoxels(supervoxels, adjacency);
+      lccp.segment();
+      lccp.relabelCloud(*labeled);
+    }
+    DECLUTTER_DEMAND(labeled->size() == above.size(), labeled->size(), above.size());
+    for (std::size_t j = 0; j < labeled->size(); ++j) segments[supervoxels.empty() ? 0 : (*labeled)[j].label].push_back(static_cast<int>(j));
+    r.times.lccp_ms = MsSince(t0);
+  }
+  r.num_lccp_segments = static_cast<int>(segments.size()) - (segments.count(0) ? 1 : 0);
+
+  // 6. Objects.
+  t0 = Clock::now();
+  for (const auto& [label, members] : segments) {
+    if (label == 0 || static_cast<int>(members.size()) < config.min_points_per_object) {
+      DroppedSegment s;
+      s.lccp_label = static_cast<int>(label);
+      s.num_points = static_cast<int>(members.size());
+      for (int j : members) {
+        s.centroid_B += points[above[j]].cast<double>();
+        s.pixels.push_back(r.input_pixels[above[j]]);
+      }
+      s.centroid_B /= static_cast<double>(members.size());
+      r.dropped.push_back(std::move(s));
+      continue;
+    }
+    std::vector<Eigen::Vector3d> object_points;
+    std::vector<int> pixels;
+    object_points.reserve(members.size());
+    pixels.reserve(members.size());
+    for (int j : members) {
+      object_points.push_back(points[above[j]].cast<double>());
+      pixels.push_back(r.input_pixels[above[j]]);
+    }
+    r.scene.objects.push_back(
+        MakeTabletopObject(ObjectId(static_cast<std::int32_t>(r.scene.objects.size())), std::move(object_points), table));
+    r.object_pixels.push_back(std::move(pixels));
+  }
+  r.times.objects_ms = MsSince(t0);
+  r.times.total_ms = MsSince(t_start);
+  return r;
+}
+
+}  // namespace declutter::perception

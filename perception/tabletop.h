@@ -1,0 +1,130 @@
+#pragma once
+/// @file
+/// Tabletop perception (thesis §4.1): one depth frame → the table plane, the table outline and one
+/// point cloud per object, by RANSAC + convex hull + polygonal prism (tabletop detection) and VCCS
+/// supervoxels + LCCP (Stein et al., CVPR 2014) segmentation. PCL stays inside tabletop.cc; this
+/// header is plain data.
+///
+///     const SegmentationResult r = SegmentTabletop(frame, SegmentationConfig{});
+///     if (r.status == PerceptionStatus::kOk) UseObjects(r.scene.objects);
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "perception/depth_frame.h"
+#include "perception/tabletop_scene.h"
+
+namespace declutter::perception {
+
+/// Parameters of the tabletop pipeline. Defaults: the thesis' final configuration
+/// (facts/original-implementation.md §2.0) where it had one, with its bugs fixed (B7, B15).
+struct SegmentationConfig {
+  // Input.
+  double min_range_m = 0.3;             ///< depths below this are dropped as invalid
+  double max_range_m = 4.0;             ///< depths beyond this are dropped as invalid
+  double input_voxel_m = 0.0;           ///< optional voxel down-sampling of the input cloud (0 = off; <= voxel_resolution_m)
+  // Table plane (RANSAC).
+  double table_distance_m = 0.01;       ///< RANSAC inlier distance to the plane (thesis: 0.01)
+  int table_ransac_iterations = 200;    ///< RANSAC iterations
+  int table_ransac_max_points = 20000;  ///< RANSAC runs on at most this many points (even pixel subsample)
+  Eigen::Vector3d table_up_B = Eigen::Vector3d::UnitZ();  ///< expected table normal in B (only its line matters)
+  double table_max_tilt_deg = 20.0;     ///< the table normal lies within this angle of table_up_B
+  double table_min_fraction = 0.05;     ///< the table must hold at least this fraction of the valid points
+  // Points above the table (prism).
+  double min_object_height_m = 0.007;   ///< low cut above the plane: lower points are table (thesis: 0.025, B15)
+  double max_object_height_m = 0.5;     ///< high cut above the plane (arm, camera mount)
+  // VCCS supervoxels.
+  double voxel_resolution_m = 0.005;    ///< VCCS voxel size (thesis: 0.005)
+  double seed_resolution_m = 0.02;      ///< VCCS seed spacing (thesis: 0.02)
+  double color_importance = 0.0;        ///< VCCS colour weight (thesis: 0)
+  double spatial_importance = 1.0;      ///< VCCS spatial weight (thesis: 1)
+  double normal_importance = 4.0;       ///< VCCS normal weight (thesis: 4)
+  // LCCP.
+  double concavity_tolerance_deg = 15.0;  ///< LCCP concavity tolerance (thesis: 15)
+  bool smoothness_check = true;           ///< LCCP smoothness check (thesis: on)
+  double smoothness_threshold = 0.1;      ///< LCCP smoothness threshold, in voxel units (thesis: 0.1)
+  bool sanity_check = true;               ///< LCCP sanity criterion (thesis: on)
+  int k_factor = 0;                       ///< LCCP extended convexity k (thesis: 0)
+  int min_segment_size = 5;               ///< LCCP merges segments of fewer supervoxels (thesis: 5)
+  // Objects.
+  int min_points_per_object = 200;        ///< smaller segments are reported, not returned as objects (thesis: 200)
+};
+
+/// Throws BadInput naming the first bad field of `config` (`source` names where it came from).
+void ValidateSegmentationConfig(const SegmentationConfig& config, const std::string& source = "SegmentationConfig");
+/// Reads a config from JSON (missing fields keep their defaults, unknown fields are rejected) and
+/// validates it. `source` names the document in errors.
+SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const std::string& source);
+/// Loads a config file (see SegmentationConfigFromJson); throws BadInput naming the file and field.
+SegmentationConfig LoadSegmentationConfig(const std::string& path);
+/// The config as JSON (every field), for records.
+nlohmann::json ToJson(const SegmentationConfig& config);
+
+/// Outcome of SegmentTabletop. Anything but kOk leaves `scene.objects` empty.
+enum class PerceptionStatus {
+  kOk,            ///< table found; objects (possibly none) segmented
+  kEmptyFrame,    ///< the frame has no pixels
+  kInvalidFrame,  ///< the frame's arrays do not match its size
+  kNoValidDepth,  ///< no pixel has a valid depth (all NaN or out of range)
+  kNoTable,       ///< no plane qualifies as the table
+};
+/// Name of a status, e.g. "no_table".
+const char* ToString(PerceptionStatus status);
+
+/// Wall-clock time of each stage [ms].
+struct StageTimes {
+  double points_ms = 0;       ///< depth → points in B (NaN dropped, optional voxel grid)
+  double plane_ms = 0;        ///< RANSAC table plane
+  double hull_ms = 0;         ///< 2-D convex hull of the table inliers
+  double prism_ms = 0;        ///< points above the table inside the outline
+  double supervoxels_ms = 0;  ///< VCCS
+  double lccp_ms = 0;         ///< LCCP
+  double objects_ms = 0;      ///< per-object rich hulls, centroids, boxes
+  double total_ms = 0;        ///< everything
+};
+
+/// A segment that LCCP returned but that was too small to be an object (or LCCP's label 0).
+struct DroppedSegment {
+  int lccp_label = 0;                     ///< LCCP label (0: points VCCS left unlabelled)
+  int num_points = 0;                     ///< number of points
+  Eigen::Vector3d centroid_B = Eigen::Vector3d::Zero();  ///< their centroid
+  std::vector<int> pixels;                ///< their pixel indices (v * width + u)
+};
+
+/// The result of SegmentTabletop: the scene plus what evaluation and reports need.
+struct SegmentationResult {
+  PerceptionStatus status = PerceptionStatus::kOk;
+  std::string message;                    ///< what went wrong (empty on kOk)
+  TabletopScene scene;                    ///< table, outline and objects (ids 0..n-1 in LCCP label order)
+  /// Per object (parallel to scene.objects): the pixel index of each of its points (parallel to points_B).
+  std::vector<std::vector<int>> object_pixels;
+  std::vector<DroppedSegment> dropped;    ///< LCCP segments below min_points_per_object, and label 0
+  std::vector<int> input_pixels;          ///< pixel index of every point the pipeline started from
+  int num_table_inliers = 0;              ///< input points within table_distance_m of the plane
+  int num_above_table = 0;                ///< points handed to VCCS
+  int num_supervoxels = 0;                ///< supervoxels VCCS made
+  int num_lccp_segments = 0;              ///< LCCP segments before the size filter (label 0 excluded)
+  StageTimes times;
+};
+
+/// Runs the pipeline on `frame` (depth in the camera frame, X_BC its pose in B). Expected failures
+/// (empty frame, all NaN, no table) come back as a status; a bad config throws BadInput.
+/// Deterministic: the same frame and config give the same result.
+SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationConfig& config);
+
+/// The table plane from plane coefficients (a, b, c, d) of a·x + b·y + c·z + d = 0 in B, of either
+/// sign: normalised and oriented so that `viewpoint_B` (the camera) lies on its positive side, i.e.
+/// the normal points up, away from the table. Throws BadInput if (a, b, c) is zero or the viewpoint
+/// lies on the plane.
+TablePlane OrientedTablePlane(const Eigen::Vector4d& coefficients, const Eigen::Vector3d& viewpoint_B);
+
+/// Geometry of one object from its points (thesis §4.2.1): centroid, "rich" convex hull (3-D hull of
+/// the points and their projections onto the table; triangles counter-clockwise seen from outside)
+/// and the minimum-area bounding box on the table plane (axis 0 the longer side, axis 2 the normal).
+/// Needs at least 3 points not all on one vertical line; throws BadInput otherwise.
+TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> points_B, const TablePlane& table);
+
+}  // namespace declutter::perception
