@@ -22,6 +22,7 @@
 
 #include "common/error.h"
 #include "common/json_reader.h"
+#include "perception/polygon_2d.h"
 
 namespace declutter::perception {
 
@@ -68,6 +69,9 @@ void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& 
   non_negative("smoothness_threshold", c.smoothness_threshold);
   if (c.k_factor < 0 || c.k_factor > 10) fail("k_factor", "must be in [0, 10]", c.k_factor);
   if (c.min_segment_size < 0) fail("min_segment_size", "must be >= 0", c.min_segment_size);
+  positive("fragment_band_m", c.fragment_band_m);
+  if (!(c.fragment_min_share > 0 && c.fragment_min_share <= 1)) fail("fragment_min_share", "must be in (0, 1]", c.fragment_min_share);
+  non_negative("fragment_max_rise_m", c.fragment_max_rise_m);
   if (c.min_points_per_object < 1) fail("min_points_per_object", "must be >= 1", c.min_points_per_object);
 }
 
@@ -97,6 +101,10 @@ SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const 
   r.Optional("sanity_check", &c.sanity_check);
   r.Optional("k_factor", &c.k_factor);
   r.Optional("min_segment_size", &c.min_segment_size);
+  r.Optional("merge_side_fragments", &c.merge_side_fragments);
+  r.Optional("fragment_band_m", &c.fragment_band_m);
+  r.Optional("fragment_min_share", &c.fragment_min_share);
+  r.Optional("fragment_max_rise_m", &c.fragment_max_rise_m);
   r.Optional("min_points_per_object", &c.min_points_per_object);
   r.RejectUnknownKeys();
   ValidateSegmentationConfig(c, source);
@@ -130,6 +138,10 @@ nlohmann::json ToJson(const SegmentationConfig& c) {
           {"sanity_check", c.sanity_check},
           {"k_factor", c.k_factor},
           {"min_segment_size", c.min_segment_size},
+          {"merge_side_fragments", c.merge_side_fragments},
+          {"fragment_band_m", c.fragment_band_m},
+          {"fragment_min_share", c.fragment_min_share},
+          {"fragment_max_rise_m", c.fragment_max_rise_m},
           {"min_points_per_object", c.min_points_per_object}};
 }
 
@@ -208,6 +220,64 @@ void FrameToPoints(const DepthFrame& frame, const SegmentationConfig& config, st
   }
   points_B->resize(kept);
   pixels->resize(kept);
+}
+
+/// Merges side fragments (see SegmentationConfig): segments are visited by decreasing footprint area;
+/// one whose points lie mostly within fragment_band_m of an earlier root's footprint outline, and whose
+/// top is not higher than that root's, joins the root. Returns the number of merged segments.
+int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& height,
+                       const std::vector<int>& above, const TablePlane& table, const SegmentationConfig& config,
+                       std::map<std::uint32_t, std::vector<int>>* segments) {
+  Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - table.normal_B.x() * table.normal_B;
+  if (e1.norm() < 0.1) e1 = Eigen::Vector3d::UnitY() - table.normal_B.y() * table.normal_B;
+  e1.normalize();
+  const Eigen::Vector3f u = e1.cast<float>(), w = table.normal_B.cross(e1).cast<float>();
+  struct Footprint {
+    std::uint32_t label;
+    std::vector<Eigen::Vector2d> flat;  // projections of the points
+    std::vector<Eigen::Vector2d> hull;
+    double area;
+    double top_m;
+  };
+  std::vector<Footprint> prints;
+  for (const auto& [label, members] : *segments) {
+    if (label == 0) continue;
+    Footprint f{label, {}, {}, 0.0, -std::numeric_limits<double>::infinity()};
+    f.flat.reserve(members.size());
+    for (int j : members) {
+      const Eigen::Vector3f& p = points[above[j]];
+      f.flat.emplace_back(u.dot(p), w.dot(p));
+      f.top_m = std::max(f.top_m, static_cast<double>(height[above[j]]));
+    }
+    f.hull = ConvexHull2d(f.flat);
+    f.area = f.hull.size() >= 3 ? PolygonArea(f.hull) : 0.0;
+    prints.push_back(std::move(f));
+  }
+  std::stable_sort(prints.begin(), prints.end(), [](const Footprint& a, const Footprint& b) { return a.area > b.area; });
+  std::vector<const Footprint*> roots;
+  int merged = 0;
+  for (const Footprint& f : prints) {
+    const Footprint* parent = nullptr;
+    double best_share = 0;
+    for (const Footprint* root : roots) {
+      if (root->hull.size() < 3 || f.top_m > root->top_m + config.fragment_max_rise_m) continue;
+      std::size_t in_band = 0;
+      for (const auto& q : f.flat) in_band += DistanceToBoundary(root->hull, q) <= config.fragment_band_m;
+      const double share = static_cast<double>(in_band) / f.flat.size();
+      if (share >= config.fragment_min_share && share > best_share) best_share = share, parent = root;
+    }
+    if (parent == nullptr) {
+      roots.push_back(&f);
+      continue;
+    }
+    std::vector<int>& into = (*segments)[parent->label];
+    std::vector<int>& from = (*segments)[f.label];
+    into.insert(into.end(), from.begin(), from.end());
+    std::sort(into.begin(), into.end());
+    segments->erase(f.label);
+    ++merged;
+  }
+  return merged;
 }
 
 /// Fails the result with `status` and `message`.
@@ -421,6 +491,11 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     r.times.lccp_ms = MsSince(t0);
   }
   r.num_lccp_segments = static_cast<int>(segments.size()) - (segments.count(0) ? 1 : 0);
+  if (config.merge_side_fragments) {
+    t0 = Clock::now();
+    r.num_merged_fragments = MergeSideFragments(points, height, above, table, config, &segments);
+    r.times.lccp_ms += MsSince(t0);
+  }
 
   // 6. Objects.
   t0 = Clock::now();

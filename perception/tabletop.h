@@ -49,6 +49,13 @@ struct SegmentationConfig {
   bool sanity_check = true;               ///< LCCP sanity criterion (thesis: on)
   int k_factor = 0;                       ///< LCCP extended convexity k (thesis: 0)
   int min_segment_size = 5;               ///< LCCP merges segments of fewer supervoxels (thesis: 5)
+  // Side fragments. Seen from above, an object's side faces are sampled sparsely and VCCS often leaves
+  // them unconnected to its top; such a segment lies in a thin band around a larger segment's footprint
+  // and no higher than it, and is merged into it (not in the thesis).
+  bool merge_side_fragments = true;       ///< merge side fragments into the segment they flank
+  double fragment_band_m = 0.01;          ///< half-width of the band around a footprint's outline
+  double fragment_min_share = 0.8;        ///< share of a fragment's points that must lie in the band
+  double fragment_max_rise_m = 0.01;      ///< a fragment's top may exceed its parent's top by at most this
   // Objects.
   int min_points_per_object = 200;        ///< smaller segments are reported, not returned as objects (thesis: 200)
 };
@@ -107,6 +114,7 @@ struct SegmentationResult {
   int num_above_table = 0;                ///< points handed to VCCS
   int num_supervoxels = 0;                ///< supervoxels VCCS made
   int num_lccp_segments = 0;              ///< LCCP segments before the size filter (label 0 excluded)
+  int num_merged_fragments = 0;           ///< LCCP segments merged into a neighbour as side fragments
   StageTimes times;
 };
 

@@ -230,3 +230,21 @@ TEST_CASE("Optional voxel down-sampling keeps the objects", "[perception]") {
   CHECK(e.found_objects == 2);
   CHECK(e.matched_objects == 2);
 }
+
+TEST_CASE("Tall objects far off the optical axis stay whole (side fragments merged)", "[perception]") {
+  const sim::Scene scene = MakeScene({Box(0, 0.36, 0.36, {0.05, 0.05, 0.12}, 0.3), Cylinder(1, 0.93, -0.38, 0.03, 0.13),
+                                      Box(2, 0.40, -0.38, {0.04, 0.07, 0.11}, 1.0)});
+  const DepthFrame f = RayCastFrame(scene, 51);
+  const SegmentationResult merged = SegmentTabletop(f, SegmentationConfig{});
+  REQUIRE(merged.status == PerceptionStatus::kOk);
+  const SegmentationEvaluation e = EvaluateSegmentation(f, merged);
+  CHECK(e.found_objects == 3);
+  CHECK(e.matched_objects == 3);
+  CHECK(e.over_segmented_objects == 0);
+  SegmentationConfig plain;
+  plain.merge_side_fragments = false;
+  const SegmentationResult split = SegmentTabletop(f, plain);
+  INFO("without merging: " << split.scene.objects.size() << " objects, " << merged.num_merged_fragments << " fragments merged");
+  CHECK(merged.num_merged_fragments > 0);
+  CHECK(split.num_merged_fragments == 0);
+}
