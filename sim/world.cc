@@ -217,6 +217,9 @@ std::string BuildWorldXml(const Scene& scene, const WorldSources& sources) {
   option->SetAttribute("timestep", "0.002");
   option->SetAttribute("cone", "elliptic");
   option->SetAttribute("impratio", "10");
+  // Multi-point convex collisions: without them a cylinder standing on a box touches it at one
+  // point per step and never comes to rest.
+  ChildOrNew(option, "flag")->SetAttribute("multiccd", "enable");
   tinyxml2::XMLElement* size = ChildOrNew(root, "size");
   size->SetAttribute("njmax", "6000");
   size->SetAttribute("nconmax", "1500");
