@@ -1,0 +1,91 @@
+#pragma once
+/// @file
+/// The Kinect v1 depth noise model (facts/kinect.md §3.2-3.4), applied to a clean rendered depth image.
+///
+/// Per pixel, in this order (each part switchable):
+/// 1. Projector shadows: the pixel's surface point is moved into the frame of the IR projector
+///    (`projector_x_m` along the camera's x axis) and compared with the projector's own rendered depth;
+///    a point the projector cannot see gets no pattern and no measurement.
+/// 2. Lateral noise (Nguyen, Izadi, Lovell 2012): the measurement is taken from a pixel displaced by
+///    N(0, sigma_L^2) in u and in v (rounded to the nearest pixel), sigma_L = 0.8 + 0.035 theta /
+///    (pi/2 - theta) px, so depth edges fray as on the sensor.
+/// 3. Disparity (Khoshelham & Elberink 2012): d = f b / z px with baseline b and focal length f; axial
+///    noise (Nguyen: sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 m, plus 0.0001 theta^2 / (sqrt(z)
+///    (pi/2 - theta)^2) m for theta > 60 deg) is converted to disparity, sigma_d = f b sigma_z / z^2,
+///    added to d, and d is rounded to 1/8 px as on the sensor; z' = f b / d'. So every output depth is
+///    one of the sensor's quantised steps f b / (k / 8).
+/// 4. Range: z' outside 0.8-4.0 m (near mode: 0.4-3.0 m) is invalid.
+/// Invalid pixels are NaN. theta, the angle between the surface normal and the viewing ray, comes from
+/// the clean depth's gradients (one-sided differences on the side with the smaller depth jump, so
+/// surfaces keep their own normal at occluding edges); beyond `max_incidence_deg` the pattern is lost
+/// and the pixel is invalid. With `enabled = false` the output is the clean depth, unchanged.
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "common/json_reader.h"
+#include "common/rng.h"
+#include "perception/depth_frame.h"
+
+namespace declutter::sim {
+
+/// Settings of the Kinect v1 noise model. Loadable from JSON (same keys), see `LoadKinectNoiseConfig`.
+struct KinectNoiseConfig {
+  bool enabled = true;               ///< false: "noise: off", the clean rendered depth, every part below off
+  double baseline_m = 0.075;         ///< IR camera to projector distance: the disparity baseline
+  double projector_x_m = 0.075;      ///< projector position on the camera's optical x axis (+: right in the image)
+  bool quantise_disparity = true;    ///< round disparity to 1/`subpixel_steps` px
+  int subpixel_steps = 8;            ///< disparity resolution: 1/8 px
+  bool axial_noise = true;           ///< Nguyen axial noise sigma_z(z), applied to disparity
+  bool steep_angle_noise = true;     ///< Nguyen's extra axial term for incidence angles above 60 deg
+  bool lateral_noise = true;         ///< Nguyen lateral noise sigma_L(theta) [px]
+  bool projector_shadows = true;     ///< pixels the projector cannot light are invalid
+  double shadow_tolerance_m = 0.005; ///< a point this much behind the projector's surface is in shadow
+  bool range_limits = true;          ///< pixels outside the sensor's range are invalid
+  bool near_mode = false;            ///< Kinect for Windows near mode: 0.4-3.0 m instead of 0.8-4.0 m
+  double max_incidence_deg = 85.0;   ///< surfaces seen more obliquely than this are invalid
+
+  /// Nearest valid depth [m] (0.8 m, near mode 0.4 m).
+  double min_range_m() const { return near_mode ? 0.4 : 0.8; }
+  /// Farthest valid depth [m] (4.0 m, near mode 3.0 m).
+  double max_range_m() const { return near_mode ? 3.0 : 4.0; }
+};
+
+/// Throws BadInput naming the first bad field (`where` prefixes the message).
+void Validate(const KinectNoiseConfig& config, const std::string& where = "kinect noise config");
+/// Reads a noise config from JSON (every key optional, unknown keys rejected) and validates it.
+KinectNoiseConfig LoadKinectNoiseConfig(const JsonReader& reader);
+/// All fields as JSON (for frame metadata and records).
+nlohmann::json ToJson(const KinectNoiseConfig& config);
+
+/// Nguyen axial standard deviation sigma_z [m] at depth `z_m` and incidence `theta_rad` (the steep-angle
+/// term only if `steep_angle` and theta > 60 deg).
+double AxialSigma(double z_m, double theta_rad, bool steep_angle);
+/// Nguyen lateral standard deviation sigma_L [px] at incidence `theta_rad`.
+double LateralSigmaPx(double theta_rad);
+
+/// The projector's view used for shadows: its pose is the camera's shifted by `projector_x_m` along the
+/// camera's x axis (same orientation); its image is rendered wider (focal length 0.75 f, centred
+/// principal point) so that it covers the camera's field over the whole range: a camera point outside
+/// the projector image counts as lit (the real projector's field is wider than the camera's).
+struct ProjectorView {
+  perception::CameraIntrinsics intrinsics;  ///< the projector image's intrinsics
+  std::vector<float> depth_m;               ///< its clean planar depth, NaN where nothing
+};
+/// Intrinsics of the projector's shadow render for camera intrinsics `K`.
+perception::CameraIntrinsics ProjectorIntrinsics(const perception::CameraIntrinsics& K);
+/// Pose X_BP of the projector (optical frame, same orientation as C) for camera pose `X_BC`.
+Eigen::Isometry3d ProjectorPose(const Eigen::Isometry3d& X_BC, const KinectNoiseConfig& config);
+
+/// Applies the noise model to the clean planar depth `clean_depth_m` (NaN where no surface) of a camera
+/// with intrinsics `K`, writing the measured depth into `*depth_m` (resized; NaN = invalid).
+/// `projector` is needed only if shadows are on (null: shadows skipped). Draws from `rng` only.
+/// Throws BadInput if the image size does not match `K` or the projector view is malformed.
+void ApplyKinectNoise(const std::vector<float>& clean_depth_m, const perception::CameraIntrinsics& K,
+                      const KinectNoiseConfig& config, const ProjectorView* projector, Rng* rng,
+                      std::vector<float>* depth_m);
+
+}  // namespace declutter::sim
