@@ -58,8 +58,14 @@ add_subdirectory(common)
 add_subdirectory(perception)
 add_subdirectory(planning)
 add_subdirectory(control)
+# RosBackend over ROS 1 (optional): control/ros/CMakeLists.txt defines the option DECLUTTER_WITH_ROS
+# (ON by default when roscpp and the message packages are found) and, when ON, the library declutter_ros.
+add_subdirectory(control/ros)
 add_subdirectory(sim)
 add_subdirectory(tools)
+if(DECLUTTER_WITH_ROS)
+  target_link_libraries(declutter PRIVATE declutter_ros)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

@@ -22,3 +22,11 @@ endforeach()
 if(TARGET test_tools)
   add_dependencies(test_tools declutter)
 endif()
+
+# RosBackend tests (tests/ros/): only when declutter_ros is built and a rosmaster exists (each test case
+# starts its own master on a free loopback port).
+if(DECLUTTER_WITH_ROS AND DECLUTTER_ROSMASTER)
+  declutter_tests(ros declutter_ros declutter_control declutter_sim declutter_planning declutter_perception declutter_common urdfdom::urdfdom_model)
+  target_compile_definitions(test_ros PRIVATE DECLUTTER_ROSMASTER="${DECLUTTER_ROSMASTER}")
+  add_dependencies(test_ros declutter)
+endif()

@@ -1,0 +1,28 @@
+# declutter_ros: RosBackend (control/ros/) over ROS 1 (roscpp, sensor_msgs, trajectory_msgs, std_msgs from
+# Debian 12: tools/setup.sh installs them). Optional: DECLUTTER_WITH_ROS is ON by default when the ROS
+# packages are found; everything else builds and runs without them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ROSCPP QUIET IMPORTED_TARGET roscpp)
+find_path(DECLUTTER_ROS_MSGS_INCLUDE NAMES sensor_msgs/PointCloud2.h trajectory_msgs/JointTrajectory.h std_msgs/Header.h)
+find_file(DECLUTTER_ROS_TRAJECTORY_MSGS NAMES trajectory_msgs/JointTrajectory.h)
+find_program(DECLUTTER_ROSMASTER rosmaster)
+set(_ros_found OFF)
+if(ROSCPP_FOUND AND DECLUTTER_ROS_MSGS_INCLUDE AND DECLUTTER_ROS_TRAJECTORY_MSGS)
+  set(_ros_found ON)
+endif()
+option(DECLUTTER_WITH_ROS "Build RosBackend (declutter_ros) and declutter sim-bridge over ROS 1" ${_ros_found})
+
+if(DECLUTTER_WITH_ROS)
+  if(NOT _ros_found)
+    message(FATAL_ERROR "DECLUTTER_WITH_ROS is ON but roscpp / sensor_msgs / trajectory_msgs were not found: "
+                        "run tools/setup.sh or configure with -DDECLUTTER_WITH_ROS=OFF")
+  endif()
+  message(STATUS "declutter: building RosBackend over ROS 1 (roscpp ${ROSCPP_VERSION})")
+  file(GLOB _ros_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cc")
+  add_library(declutter_ros STATIC ${_ros_srcs})
+  target_include_directories(declutter_ros PUBLIC "${CMAKE_SOURCE_DIR}" "${DECLUTTER_ROS_MSGS_INCLUDE}")
+  target_link_libraries(declutter_ros PUBLIC declutter_control PkgConfig::ROSCPP)
+  target_compile_definitions(declutter_ros PUBLIC DECLUTTER_WITH_ROS=1)
+else()
+  message(STATUS "declutter: RosBackend not built (ROS 1 packages not found or DECLUTTER_WITH_ROS=OFF)")
+endif()

@@ -1,0 +1,75 @@
+#pragma once
+/// @file
+/// `RosBackend`: the real robot (a WAM with a two-finger gripper and a Kinect) through its ROS 1
+/// drivers, behind the same `Backend` interface as the simulator (DESIGN.md). Built only when
+/// DECLUTTER_WITH_ROS is on (the declutter_ros library); this header includes no ROS header.
+///
+/// What it expects of the robot (README "Running on the real robot"):
+/// - arm: a ros_control joint_trajectory_controller (or anything with its semantics) listening on
+///   `arm_command_topic` for trajectory_msgs/JointTrajectory; a new command replaces the running one;
+/// - joint states (sensor_msgs/JointState) for the 7 arm joints and the gripper joints on
+///   `joint_states_topic`, continuously (the WAM's driver publishes at 500 Hz);
+/// - gripper: a JointTrajectory controller on `gripper_command_topic`;
+/// - depth: the Kinect driver's registered cloud (`points_topic`) or depth image + camera info.
+///
+/// Safety, before and while anything moves:
+/// - `execute` refuses (nothing is sent) trajectories outside the joint limits, faster than the
+///   velocity limits, badly timed, or not starting at the measured joints (`CheckTrajectory`);
+/// - while a trajectory runs it stops the arm (a one-point hold at the last measured position) when
+///   joint states stop arriving (`joint_state_timeout_s`), the tracking error exceeds
+///   `path_tolerance_rad`, the goal is not reached `goal_time_tolerance_s` after the end, or the
+///   master goes away (then it also throws, and the backend refuses every later call);
+/// - a failed trajectory is reported, never resent: the backend never retries anything.
+/// All waits are bounded by the configured time-outs (wall-clock).
+
+#include <memory>
+#include <string>
+
+#include "control/backend.h"
+#include "control/ros/ros_config.h"
+
+namespace declutter::control {
+
+/// Backend over ROS 1 topics. Not copyable. Calls must come from one thread at a time.
+class RosBackend final : public Backend {
+ public:
+  /// Validates `config`, starts this process's ROS node (EnsureRosNode), subscribes to the joint
+  /// states and waits (at most connect_timeout_s) for the first arm joint state. Throws BadInput
+  /// for a bad config, Error if the master or the joint states do not come.
+  explicit RosBackend(RosBackendConfig config);
+  ~RosBackend() override;
+  RosBackend(const RosBackend&) = delete;
+  RosBackend& operator=(const RosBackend&) = delete;
+
+  /// The first frame stamped after the end of the last motion (or after construction), from the
+  /// configured depth source, with X_BC from the configuration. Throws Error if the arm is not at
+  /// home (goal_tolerance_rad), or no such frame comes within sense_timeout_s.
+  perception::DepthFrame sense() override;
+  /// The latest measured arm joints; throws Error if none arrived within joint_state_timeout_s
+  /// (waiting at most connect_timeout_s for a fresh one).
+  JointVector joints() override;
+  /// Checks, sends and monitors `trajectory` (see the file comment). Refusals carry a message
+  /// starting with "refused:" and send nothing; other failures have sent a hold. Throws Error when
+  /// the master went away (after sending the hold) or the backend is already broken.
+  ExecutionReport execute(const JointTrajectory& trajectory) override;
+  /// Sends the configured open/close command and waits until the finger gap has settled (at most
+  /// gripper_timeout_s). `holding`: closed on something (gap wider than the closed gap + margin).
+  GripperReport gripper(GripperCommand command) override;
+  /// A rest-to-rest move to home_q_rad at home_speed_rad_per_s (nothing sent if already there).
+  ExecutionReport home() override;
+
+  /// The configuration in use.
+  const RosBackendConfig& config() const;
+  /// Latest measured finger gap [m]; throws Error if no gripper joint state has arrived.
+  double gripper_opening_m();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Loads the configuration file `config_path` (LoadRosBackendConfig) and connects a RosBackend.
+/// For `declutter run --backend ros --config FILE`. Throws like LoadRosBackendConfig and RosBackend.
+std::unique_ptr<Backend> MakeRosBackend(const std::string& config_path);
+
+}  // namespace declutter::control

@@ -1,0 +1,110 @@
+#include "control/ros/trajectory_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+
+namespace declutter::control {
+
+std::string CheckTrajectory(const JointTrajectory& t, const RosBackendConfig& c, const JointVector& q_now) {
+  std::ostringstream os;
+  const std::size_t n = t.size();
+  if (n == 0) return "empty trajectory";
+  if (t.position.size() != n) {
+    os << "trajectory has " << n << " times but " << t.position.size() << " positions";
+    return os.str();
+  }
+  if (!t.velocity.empty() && t.velocity.size() != n) {
+    os << "trajectory has " << n << " times but " << t.velocity.size() << " velocities";
+    return os.str();
+  }
+  if (t.time_s[0] != 0.0) {
+    os << "first sample at t = " << t.time_s[0] << " s, must be 0";
+    return os.str();
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(t.time_s[k]) || !t.position[k].allFinite() || (!t.velocity.empty() && !t.velocity[k].allFinite())) {
+      os << "sample " << k << ": non-finite time, position or velocity";
+      return os.str();
+    }
+    if (k > 0 && !(t.time_s[k] > t.time_s[k - 1])) {
+      os << "sample " << k << ": time " << t.time_s[k] << " s does not increase (previous " << t.time_s[k - 1] << " s)";
+      return os.str();
+    }
+  }
+  const double m = c.joint_limit_margin_rad;
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double q = t.position[k](j);
+      if (q < c.joint_lower_rad[j] + m || q > c.joint_upper_rad[j] - m) {
+        os << "sample " << k << ", joint " << j + 1 << " (" << c.joint_names[j] << "): " << q
+           << " rad outside the joint limits [" << c.joint_lower_rad[j] + m << ", " << c.joint_upper_rad[j] - m << "]";
+        return os.str();
+      }
+      const double v_max = c.velocity_limit_rad_per_s[j];
+      if (!t.velocity.empty() && std::abs(t.velocity[k](j)) > v_max) {
+        os << "sample " << k << ", joint " << j + 1 << " (" << c.joint_names[j] << "): velocity " << t.velocity[k](j)
+           << " rad/s above the velocity limit " << v_max << " rad/s";
+        return os.str();
+      }
+      if (k > 0) {
+        const double mean = std::abs(q - t.position[k - 1](j)) / (t.time_s[k] - t.time_s[k - 1]);
+        if (mean > v_max * (1.0 + 1e-9)) {
+          os << "samples " << k - 1 << ".." << k << ", joint " << j + 1 << " (" << c.joint_names[j]
+             << "): mean speed " << mean << " rad/s above the velocity limit " << v_max << " rad/s";
+          return os.str();
+        }
+      }
+    }
+  }
+  const JointVector d = (t.position[0] - q_now).cwiseAbs();
+  Eigen::Index j_worst = 0;
+  if (d.maxCoeff(&j_worst) > c.start_tolerance_rad) {
+    os << "first sample is " << d(j_worst) << " rad from the measured position of joint " << j_worst + 1 << " ("
+       << c.joint_names[j_worst] << "), more than start_tolerance_rad " << c.start_tolerance_rad;
+    return os.str();
+  }
+  return "";
+}
+
+void SampleTrajectory(const JointTrajectory& t, double t_s, JointVector* q, JointVector* qd) {
+  DECLUTTER_DEMAND(!t.empty() && t.position.size() == t.size());
+  const std::size_t n = t.size();
+  const bool has_v = t.velocity.size() == n;
+  if (n == 1 || t_s <= 0.0 || t_s >= t.duration_s()) {
+    const std::size_t k = (n == 1 || t_s <= 0.0) ? 0 : n - 1;
+    if (q) *q = t.position[k];
+    if (qd) *qd = (has_v && n > 1) ? t.velocity[k] : JointVector::Zero();
+    return;
+  }
+  const std::size_t k = static_cast<std::size_t>(std::upper_bound(t.time_s.begin(), t.time_s.end(), t_s) - t.time_s.begin()) - 1;
+  const double h = t.time_s[k + 1] - t.time_s[k];
+  const double s = (t_s - t.time_s[k]) / h;
+  const JointVector& p0 = t.position[k];
+  const JointVector& p1 = t.position[k + 1];
+  const JointVector v0 = has_v ? t.velocity[k] : JointVector::Zero();
+  const JointVector v1 = has_v ? t.velocity[k + 1] : JointVector::Zero();
+  const double s2 = s * s, s3 = s2 * s;
+  if (q) {
+    *q = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * h * v0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * h * v1;
+  }
+  if (qd) {
+    *qd = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * h * v0 + (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * h * v1) / h;
+  }
+}
+
+JointTrajectory RestToRestMove(const JointVector& q0, const JointVector& q1, double peak_speed_rad_per_s,
+                               double min_duration_s) {
+  DECLUTTER_THROW_UNLESS(peak_speed_rad_per_s > 0.0, peak_speed_rad_per_s);
+  const double distance = (q1 - q0).cwiseAbs().maxCoeff();
+  const double duration = std::max(min_duration_s, 1.5 * distance / peak_speed_rad_per_s);
+  JointTrajectory t;
+  t.time_s = {0.0, duration};
+  t.position = {q0, q1};
+  t.velocity = {JointVector::Zero(), JointVector::Zero()};
+  return t;
+}
+
+}  // namespace declutter::control

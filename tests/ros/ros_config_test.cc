@@ -1,0 +1,83 @@
+// RosBackendConfig: defaults agree with the project's model files; malformed files are rejected with
+// the field named. No ROS master needed.
+
+#include <catch2/catch.hpp>
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "common/error.h"
+#include "common/json_reader.h"
+#include "common/paths.h"
+#include "common/world_spec.h"
+#include "control/ros/ros_config.h"
+
+using namespace declutter;
+using declutter::control::RosBackendConfig;
+
+namespace {
+
+std::string RejectionOf(const std::string& json_text) {
+  try {
+    control::RosBackendConfigFromJson(ParseJson(json_text, "test.json"), "test.json");
+  } catch (const BadInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("RosBackendConfig defaults match the URDF limits and the world file's home pose and camera") {
+  const RosBackendConfig c;
+  REQUIRE_NOTHROW(c.Validate());
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(DataPath("models/wam.urdf"));
+  REQUIRE(urdf);
+  for (int j = 0; j < control::kNumJoints; ++j) {
+    const auto joint = urdf->getJoint("wam_j" + std::to_string(j + 1));
+    REQUIRE(joint);
+    CHECK(c.joint_lower_rad[j] == Approx(joint->limits->lower));
+    CHECK(c.joint_upper_rad[j] == Approx(joint->limits->upper));
+    CHECK(c.velocity_limit_rad_per_s[j] == Approx(joint->limits->velocity));
+  }
+  const WorldSpec w = DefaultWorldSpec();
+  for (int j = 0; j < control::kNumJoints; ++j) CHECK(c.home_q_rad[j] == Approx(w.home_q_rad[j]));
+  // The camera: optical centre at the mount, z along the viewing direction, image up (-y_C) = image_up.
+  const Eigen::Isometry3d X_BC = c.X_BC();
+  CHECK((X_BC.translation() - w.camera.position_m).norm() < 1e-9);
+  const Eigen::Vector3d forward = (w.camera.look_at_m - w.camera.position_m).normalized();
+  CHECK((X_BC.linear().col(2) - forward).norm() < 1e-6);
+  CHECK((-X_BC.linear().col(1) - w.camera.image_up_m.normalized()).norm() < 1e-6);
+}
+
+TEST_CASE("RosBackendConfig round-trips through JSON") {
+  RosBackendConfig c;
+  c.arm_command_topic = "/wam/arm_controller/command";
+  c.goal_tolerance_rad = 0.01;
+  c.depth_source = control::RosDepthSource::kImage;
+  c.intrinsics.fx = 525.0;
+  const RosBackendConfig d = control::RosBackendConfigFromJson(control::RosBackendConfigToJson(c), "roundtrip");
+  CHECK(control::RosBackendConfigToJson(d) == control::RosBackendConfigToJson(c));
+  CHECK(d.arm_command_topic == "/wam/arm_controller/command");
+  CHECK(d.depth_source == control::RosDepthSource::kImage);
+}
+
+TEST_CASE("Malformed RosBackend configurations are rejected with the field named") {
+  CHECK_THAT(RejectionOf(R"({"goal_tolerance_rad": -0.1})"), Catch::Contains("test.json: $.goal_tolerance_rad"));
+  CHECK_THAT(RejectionOf(R"({"goal_tolerance_rad": "small"})"), Catch::Contains("$.goal_tolerance_rad"));
+  CHECK_THAT(RejectionOf(R"({"joint_names": ["a", "b"]})"), Catch::Contains("$.joint_names: must have 7 entries"));
+  CHECK_THAT(RejectionOf(R"({"joint_names": ["a", "b", "c", "d", "e", "f", 7]})"), Catch::Contains("$.joint_names[6]"));
+  CHECK_THAT(RejectionOf(R"({"joint_names": ["a", "b", "c", "d", "e", "f", "a"]})"),
+             Catch::Contains("$.joint_names[6]: duplicate"));
+  CHECK_THAT(RejectionOf(R"({"home_q_rad": [0, 0, 0, 3.5, 0, 0, 0]})"), Catch::Contains("$.home_q_rad[3]: outside"));
+  CHECK_THAT(RejectionOf(R"({"velocity_limit_rad_per_s": [2, 2, 2, 0, 2, 2, 2]})"),
+             Catch::Contains("$.velocity_limit_rad_per_s[3]"));
+  CHECK_THAT(RejectionOf(R"({"arm_command_topic": "/arm controller"})"), Catch::Contains("$.arm_command_topic"));
+  CHECK_THAT(RejectionOf(R"({"depth_source": "sonar"})"), Catch::Contains("$.depth_source"));
+  CHECK_THAT(RejectionOf(R"({"camera_quaternion_wxyz": [1, 1, 0, 0]})"), Catch::Contains("$.camera_quaternion_wxyz"));
+  CHECK_THAT(RejectionOf(R"({"intrinsics": {"fx": 525, "fz": 1}})"), Catch::Contains("intrinsics.fz"));
+  CHECK_THAT(RejectionOf(R"({"gripper_close_positions": [0]})"), Catch::Contains("$.gripper_close_positions"));
+  CHECK_THAT(RejectionOf(R"({"joint_state_timout_s": 1})"), Catch::Contains("joint_state_timout_s"));
+  CHECK_THAT(RejectionOf(R"({"master_uri": "127.0.0.1:11311"})"), Catch::Contains("$.master_uri"));
+  CHECK_THAT(RejectionOf(R"([1, 2])"), Catch::Contains("test.json"));
+  CHECK(RejectionOf(R"({"goal_tolerance_rad": 0.01, "_comment": "fine"})").empty());
+}
