@@ -11,17 +11,11 @@
 namespace declutter::sim {
 namespace {
 
-/// Signed distance of two boxes by the separating-axis theorem over the 15 candidate axes: the
-/// exact penetration depth when they overlap (negative), a lower bound of the gap otherwise (exact
-/// for face-to-face gaps). MuJoCo 2.2.2's box-box collider reports only half the penetration depth
-/// of face contacts, so box pairs use this instead.
-double BoxBoxDistance(const mjData* d, const mjModel* m, int g1, int g2) {
-  const Eigen::Vector3d c1 = Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * g1);
-  const Eigen::Vector3d c2 = Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * g2);
-  const Eigen::Matrix3d R1 = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g1);
-  const Eigen::Matrix3d R2 = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g2);
-  const Eigen::Vector3d h1 = Eigen::Map<const Eigen::Vector3d>(m->geom_size + 3 * g1);
-  const Eigen::Vector3d h2 = Eigen::Map<const Eigen::Vector3d>(m->geom_size + 3 * g2);
+/// Signed distance of two oriented boxes (centre, rotation, half extents) by the separating-axis
+/// theorem over the 15 candidate axes: the exact penetration depth when they overlap (negative), a
+/// lower bound of the gap otherwise (exact for face-to-face gaps).
+double ObbDistance(const Eigen::Vector3d& c1, const Eigen::Matrix3d& R1, const Eigen::Vector3d& h1,
+                   const Eigen::Vector3d& c2, const Eigen::Matrix3d& R2, const Eigen::Vector3d& h2) {
   double best = -std::numeric_limits<double>::infinity();
   auto test = [&](Eigen::Vector3d axis) {
     const double n = axis.norm();
@@ -37,6 +31,22 @@ double BoxBoxDistance(const mjData* d, const mjModel* m, int g1, int g2) {
     for (int j = 0; j < 3; ++j) test(R1.col(i).cross(R2.col(j)));
   }
   return best;
+}
+
+/// MuJoCo 2.2.2's box-box collider reports only half the penetration depth of face contacts, so box
+/// pairs use the exact SAT distance instead.
+double BoxBoxDistance(const mjData* d, const mjModel* m, int g1, int g2) {
+  return ObbDistance(Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * g1),
+                     Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g1),
+                     Eigen::Map<const Eigen::Vector3d>(m->geom_size + 3 * g1),
+                     Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * g2),
+                     Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g2),
+                     Eigen::Map<const Eigen::Vector3d>(m->geom_size + 3 * g2));
+}
+
+Eigen::Vector3d ObbHalfExtents(const SceneObject& o) {
+  if (o.shape == ShapeType::kBox) return 0.5 * o.size_m;
+  return Eigen::Vector3d(o.radius_m, o.radius_m, 0.5 * o.height_m);
 }
 
 }  // namespace
@@ -146,6 +156,11 @@ Eigen::Vector3d AabbHalfExtents(const SceneObject& o) {
     h[i] = std::abs(a[i]) * 0.5 * o.height_m + o.radius_m * std::sqrt(std::max(0.0, 1.0 - a[i] * a[i]));
   }
   return h;
+}
+
+double BoundingBoxGap(const SceneObject& a, const SceneObject& b) {
+  return ObbDistance(a.position_m, a.orientation.normalized().toRotationMatrix(), ObbHalfExtents(a), b.position_m,
+                     b.orientation.normalized().toRotationMatrix(), ObbHalfExtents(b));
 }
 
 double LowestPointZ(const SceneObject& o) { return o.position_m.z() - AabbHalfExtents(o).z(); }

@@ -54,6 +54,11 @@ struct Neighbour {
 /// of range_m; exact for boxes, MuJoCo's convex-collider estimate for cylinders).
 std::vector<Neighbour> NearestNeighbours(const SimWorld& world, double range_m = 0.10);
 
+/// Signed distance between the objects' oriented bounding boxes (a cylinder's is r x r x h/2 half
+/// extents in its body frame): exact penetration depth when negative; a lower bound of the gap
+/// (exact face to face) when positive. Boxes: their true distance in those cases.
+double BoundingBoxGap(const SceneObject& a, const SceneObject& b);
+
 /// Height of the lowest point of the object in B (exact for boxes and cylinders).
 double LowestPointZ(const SceneObject& object);
 /// Half extents of the object's axis-aligned bounding box in B.

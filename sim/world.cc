@@ -221,8 +221,10 @@ std::string BuildWorldXml(const Scene& scene, const WorldSources& sources) {
   // point per step and never comes to rest.
   ChildOrNew(option, "flag")->SetAttribute("multiccd", "enable");
   tinyxml2::XMLElement* size = ChildOrNew(root, "size");
-  size->SetAttribute("njmax", "6000");
-  size->SetAttribute("nconmax", "1500");
+  // Room for 20 objects in clutter (about 300 contacts, 3 rows each with elliptic cones). MuJoCo
+  // 2.2.2 sizes its solver stack from njmax quadratically (njmax 1000: about 40 MB per mjData).
+  size->SetAttribute("njmax", "1000");
+  size->SetAttribute("nconmax", "300");
   tinyxml2::XMLElement* visual = ChildOrNew(root, "visual");
   tinyxml2::XMLElement* global = ChildOrNew(visual, "global");
   global->SetAttribute("offwidth", "640");
@@ -415,6 +417,9 @@ void SimWorld::CheckState() {
   if (d->warning[mjWARN_BADQACC].number != bad_qacc_count_ || d->warning[mjWARN_BADQPOS].number > 0 ||
       d->warning[mjWARN_BADQVEL].number > 0) {
     why << "MuJoCo reported a bad state (qacc/qpos/qvel not finite) at t = " << d->time << " s and reset it";
+  } else if (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0) {
+    why << "MuJoCo ran out of contact/constraint space (nconmax " << m->nconmax << ", njmax " << m->njmax
+        << ") at t = " << d->time << " s: contacts were dropped";
   } else {
     for (int i = 0; i < m->nq; ++i) {
       if (!std::isfinite(d->qpos[i])) {

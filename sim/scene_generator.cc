@@ -1,0 +1,426 @@
+#include "sim/scene_generator.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+#include <vector>
+
+#include "common/error.h"
+#include "common/json_reader.h"
+#include "common/rng.h"
+#include "sim/scene_geometry.h"
+#include "sim/scene_io.h"
+#include "sim/world.h"
+
+namespace declutter::sim {
+namespace {
+
+/// How an object is meant to be placed.
+enum class Role { kFree, kAdjacent, kStacked };
+
+struct Slot {
+  Role role = Role::kFree;
+  bool too_wide = false;
+  bool unreachable = false;
+};
+
+constexpr double kGripperMaxOpeningM = 0.07;  // objects wider than this both ways cannot be grasped
+
+const Eigen::Vector4d kPalette[] = {
+    {0.85, 0.20, 0.20, 1}, {0.20, 0.60, 0.90, 1}, {0.30, 0.70, 0.30, 1}, {0.90, 0.80, 0.20, 1},
+    {0.60, 0.30, 0.80, 1}, {0.95, 0.55, 0.15, 1}, {0.15, 0.75, 0.70, 1}, {0.90, 0.45, 0.65, 1},
+    {0.55, 0.40, 0.25, 1}, {0.95, 0.95, 0.90, 1},
+};
+
+double Yaw(const SceneObject& o) {
+  const Eigen::Matrix3d R = o.orientation.toRotationMatrix();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+Eigen::Quaterniond YawQuat(double yaw) { return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())); }
+
+/// Half extents of the object in its own frame (cylinder: its bounding square).
+Eigen::Vector3d LocalHalf(const SceneObject& o) {
+  return o.shape == ShapeType::kBox ? Eigen::Vector3d(0.5 * o.size_m) : Eigen::Vector3d(o.radius_m, o.radius_m, 0.5 * o.height_m);
+}
+
+class Generator {
+ public:
+  Generator(const GeneratorConfig& c, std::uint64_t seed, const WorldSpec& w) : c_(c), rng_(seed), world_(w) {}
+
+  GeneratorResult Run(std::uint64_t seed) {
+    AssignSlots();
+    std::vector<SceneObject> objects;  // kept sorted by id; object id k uses slots_[k]
+    GeneratorResult result;
+    std::vector<int> pending(c_.num_objects);
+    std::iota(pending.begin(), pending.end(), 0);
+    for (result.rounds = 1; result.rounds <= c_.max_rounds; ++result.rounds) {
+      // Place what is pending (in slot order, so supports come before what they carry).
+      std::sort(pending.begin(), pending.end());
+      for (int s : pending) {
+        SceneObject o;
+        if (!Place(s, objects, &o)) {
+          result.message = "could not place object " + std::to_string(s) + " in " + std::to_string(c_.max_placement_tries) +
+                           " tries (the table is too full)";
+          return Finish(std::move(result), objects, seed);
+        }
+        objects.push_back(o);
+      }
+      std::sort(objects.begin(), objects.end(), [](const SceneObject& a, const SceneObject& b) { return a.id < b.id; });
+      pending.clear();
+      // Settle everything and look for bad objects.
+      Scene scene = MakeScene(objects, seed);
+      SimWorld sim(scene);
+      const SettleResult settle = sim.Settle(c_.settle_time_s, c_.settle_speed_mps);
+      const Scene settled = sim.CurrentScene();
+      std::vector<std::string> problem(objects.size());
+      if (settle.status != SimStatus::kOk) {
+        std::fill(problem.begin(), problem.end(), "unstable simulation: " + sim.status_message());
+      } else {
+        const std::vector<Support> supports = FindSupports(sim);
+        for (std::size_t k = 0; k < objects.size(); ++k) {
+          problem[k] = Problem(settled.objects[k], slots_[objects[k].id.value()], supports[k], sim.ObjectSpeed(k));
+        }
+        for (const ObjectContact& p : FindInterpenetrations(sim, 0.0008)) {
+          if (problem[p.index_a].empty()) problem[p.index_a] = "interpenetrates " + p.other;
+        }
+      }
+      std::string problems;
+      for (std::size_t k = 0; k < objects.size(); ++k) {
+        if (!problem[k].empty()) problems += (problems.empty() ? "" : "; ") + ("object " + std::to_string(objects[k].id.value()) + " " + problem[k]);
+      }
+      const std::vector<bool> bad = [&] {
+        std::vector<bool> b(objects.size());
+        for (std::size_t k = 0; k < objects.size(); ++k) b[k] = !problem[k].empty();
+        return b;
+      }();
+      last_problems_ = problems;
+      // Keep the good ones at their settled poses; re-place the bad ones next round.
+      std::vector<SceneObject> kept;
+      for (std::size_t k = 0; k < objects.size(); ++k) {
+        if (bad[k]) {
+          pending.push_back(objects[k].id.value());
+        } else {
+          kept.push_back(settled.objects[k]);
+        }
+      }
+      if (pending.empty()) {
+        objects = settled.objects;
+        result.complete = true;
+        return Finish(std::move(result), objects, seed);
+      }
+      result.replaced += static_cast<int>(pending.size());
+      objects = kept;
+    }
+    result.rounds = c_.max_rounds;
+    result.message = std::to_string(pending.size()) + " object(s) still bad after " + std::to_string(c_.max_rounds) +
+                     " settling rounds: " + last_problems_;
+    return Finish(std::move(result), objects, seed);
+  }
+
+ private:
+  void AssignSlots() {
+    const int n = c_.num_objects;
+    slots_.assign(n, Slot{});
+    placed_role_.assign(n, Role::kFree);
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    Shuffle(&order);
+    int next = 0;
+    for (int k = 0; k < c_.num_unreachable; ++k) slots_[order[next++]].unreachable = true;
+    const int stacked = n >= 3 ? std::max(1, static_cast<int>(std::lround(c_.stacked_fraction * n))) : 0;
+    const int wide = n >= 3 ? std::max(1, static_cast<int>(std::lround(c_.too_wide_fraction * n))) : 0;
+    // Stacked objects need an earlier object to stand on: never slot 0; reachable ones only.
+    std::vector<int> candidates;
+    for (int i = 1; i < n; ++i) {
+      if (!slots_[i].unreachable) candidates.push_back(i);
+    }
+    Shuffle(&candidates);
+    for (int k = 0; k < stacked && k < static_cast<int>(candidates.size()); ++k) slots_[candidates[k]].role = Role::kStacked;
+    std::vector<int> ground;
+    for (int i = 0; i < n; ++i) {
+      if (slots_[i].role != Role::kStacked) ground.push_back(i);
+    }
+    Shuffle(&ground);
+    for (int k = 0; k < wide && k < static_cast<int>(ground.size()); ++k) slots_[ground[k]].too_wide = true;
+    for (int i = 1; i < n; ++i) {
+      if (slots_[i].role == Role::kFree && rng_.Bernoulli(c_.adjacent_probability)) slots_[i].role = Role::kAdjacent;
+    }
+  }
+
+  void Shuffle(std::vector<int>* v) {  // Fisher-Yates on our own Rng (std::shuffle is implementation-defined)
+    for (int i = static_cast<int>(v->size()) - 1; i > 0; --i) std::swap((*v)[i], (*v)[rng_.UniformInt(0, i)]);
+  }
+
+  /// Draws shape, size, mass, friction and colour for a slot; `max_side_m` bounds the horizontal size.
+  SceneObject Draw(int slot, double max_side_m) {
+    const Slot& s = slots_[slot];
+    SceneObject o;
+    o.id = ObjectId(slot);
+    const bool cylinder = rng_.Bernoulli(c_.cylinder_fraction);
+    const double wide_min = kGripperMaxOpeningM + 0.005;
+    if (cylinder) {
+      o.shape = ShapeType::kCylinder;
+      double rmin = c_.cylinder_radius_min_m, rmax = c_.cylinder_radius_max_m;
+      if (s.too_wide) rmin = std::max(rmin, 0.5 * wide_min);
+      else rmax = std::min(rmax, 0.5 * (kGripperMaxOpeningM - 0.006));
+      rmax = std::min(rmax, 0.5 * max_side_m);
+      o.radius_m = rng_.Uniform(rmin, std::max(rmin, rmax));
+      o.height_m = rng_.Uniform(c_.cylinder_height_min_m, c_.cylinder_height_max_m);
+    } else {
+      o.shape = ShapeType::kBox;
+      const double hi = std::min(c_.box_side_max_m, max_side_m);
+      double a = rng_.Uniform(c_.box_side_min_m, hi), b = rng_.Uniform(c_.box_side_min_m, hi);
+      if (s.too_wide) {
+        a = rng_.Uniform(std::max(wide_min, c_.box_side_min_m), std::max(wide_min, hi));
+        b = rng_.Uniform(std::max(wide_min, c_.box_side_min_m), std::max(wide_min, hi));
+      } else if (std::min(a, b) > kGripperMaxOpeningM - 0.005) {
+        a = rng_.Uniform(c_.box_side_min_m, std::max(c_.box_side_min_m, kGripperMaxOpeningM - 0.005));
+      }
+      o.size_m = Eigen::Vector3d(a, b, rng_.Uniform(c_.box_side_min_m, c_.box_side_max_m));
+    }
+    // Millimetres, grams and hundredths: readable scene files.
+    auto mm = [](double x) { return std::round(x * 1000.0) / 1000.0; };
+    o.size_m = o.size_m.unaryExpr(mm);
+    o.radius_m = mm(o.radius_m);
+    o.height_m = mm(o.height_m);
+    const double volume = o.shape == ShapeType::kBox ? o.size_m.prod() : M_PI * o.radius_m * o.radius_m * o.height_m;
+    o.mass_kg = std::clamp(rng_.Uniform(c_.density_min_kg_m3, c_.density_max_kg_m3) * volume, c_.mass_min_kg, c_.mass_max_kg);
+    o.mass_kg = mm(o.mass_kg);
+    o.friction = std::round(100.0 * rng_.Uniform(c_.friction_min, c_.friction_max)) / 100.0;
+    o.rgba = kPalette[rng_.UniformInt(0, static_cast<int>(std::size(kPalette)) - 1)];
+    return o;
+  }
+
+  double Height(const SceneObject& o) const { return o.shape == ShapeType::kBox ? o.size_m.z() : o.height_m; }
+
+  /// Footprint on the table and centre in the slot's band.
+  bool Admissible(const SceneObject& o, const Slot& s) const {
+    const TableSpec& t = world_.table;
+    const Eigen::Vector3d h = AabbHalfExtents(o);
+    if (std::abs(o.position_m.x() - t.center_m.x()) + h.x() > 0.5 * t.size_m.x() - c_.table_margin_m) return false;
+    if (std::abs(o.position_m.y() - t.center_m.y()) + h.y() > 0.5 * t.size_m.y() - c_.table_margin_m) return false;
+    const double r = o.position_m.head<2>().norm();
+    return s.unreachable ? r >= c_.unreachable_min_m : (r >= c_.reach_min_m && r <= c_.reach_max_m);
+  }
+
+  bool Clear(const SceneObject& o, const std::vector<SceneObject>& others, int support) const {
+    for (std::size_t k = 0; k < others.size(); ++k) {
+      const double gap = BoundingBoxGap(o, others[k]);
+      if (gap < (static_cast<int>(k) == support ? -1e-9 : 0.0)) return false;
+    }
+    return true;
+  }
+
+  /// Ground objects (standing on the table, upright) of the same reachability as slot s.
+  std::vector<int> GroundObjects(const std::vector<SceneObject>& objects, bool unreachable) const {
+    std::vector<int> out;
+    for (std::size_t k = 0; k < objects.size(); ++k) {
+      const SceneObject& o = objects[k];
+      const bool on_table = LowestPointZ(o) < world_.table.top_z_m + 0.003;
+      const bool far = o.position_m.head<2>().norm() >= c_.unreachable_min_m;
+      if (on_table && far == unreachable) out.push_back(static_cast<int>(k));
+    }
+    return out;
+  }
+
+  bool Place(int slot, const std::vector<SceneObject>& objects, SceneObject* out) {
+    const Slot& s = slots_[slot];
+    const double top = world_.table.top_z_m;
+    for (int attempt = 0; attempt < c_.max_placement_tries; ++attempt) {
+      // The role's own placement for the first half of the tries, then free placement.
+      const Role role = attempt < c_.max_placement_tries / 2 ? s.role : Role::kFree;
+      const std::vector<int> ground = GroundObjects(objects, s.unreachable);
+      if (role == Role::kStacked) {
+        std::vector<int> supports;
+        for (int k : ground) {
+          const SceneObject& g = objects[k];
+          if (g.shape == ShapeType::kBox && std::min(g.size_m.x(), g.size_m.y()) >= c_.box_side_min_m + 0.01) supports.push_back(k);
+        }
+        if (supports.empty()) continue;
+        const int k = supports[rng_.UniformInt(0, static_cast<int>(supports.size()) - 1)];
+        const SceneObject& g = objects[k];
+        SceneObject o = Draw(slot, std::min(g.size_m.x(), g.size_m.y()));
+        const double yaw = Yaw(g) + rng_.Uniform(-0.3, 0.3);
+        o.orientation = YawQuat(yaw);
+        const Eigen::Vector3d hg = LocalHalf(g), ho = LocalHalf(o);
+        const Eigen::Vector3d offset_G(rng_.Uniform(-0.5, 0.5) * std::max(0.0, hg.x() - ho.x()),
+                                       rng_.Uniform(-0.5, 0.5) * std::max(0.0, hg.y() - ho.y()), 0.0);
+        o.position_m = g.position_m + g.orientation * offset_G;
+        // 1 mm above the support's top: a settled support is tilted by a hair.
+        o.position_m.z() = g.position_m.z() + 0.5 * Height(g) + 0.5 * Height(o) + 0.001;
+        if (Admissible(o, s) && Clear(o, objects, k)) {
+          *out = o;
+          placed_role_[slot] = Role::kStacked;
+          return true;
+        }
+      } else if (role == Role::kAdjacent && !ground.empty()) {
+        const int k = ground[rng_.UniformInt(0, static_cast<int>(ground.size()) - 1)];
+        const SceneObject& g = objects[k];
+        SceneObject o = Draw(slot, c_.box_side_max_m);
+        o.orientation = g.orientation.normalized();  // same yaw (ground objects are upright)
+        const int axis = static_cast<int>(rng_.UniformInt(0, 3));  // +x, -x, +y, -y of the neighbour
+        const int i = axis / 2, j = 1 - i;
+        const double sign = axis % 2 == 0 ? 1.0 : -1.0;
+        const Eigen::Vector3d hg = LocalHalf(g), ho = LocalHalf(o);
+        const double gap = rng_.Uniform(0.0, c_.adjacent_gap_max_m);
+        Eigen::Vector3d offset_G = Eigen::Vector3d::Zero();
+        offset_G[i] = sign * (hg[i] + gap + ho[i]);
+        offset_G[j] = rng_.Uniform(-0.7, 0.7) * hg[j];
+        o.position_m = g.position_m + g.orientation * offset_G;
+        o.position_m.z() = top + 0.5 * Height(o);
+        if (Admissible(o, s) && Clear(o, objects, -1)) {
+          *out = o;
+          placed_role_[slot] = Role::kAdjacent;
+          return true;
+        }
+      } else {
+        SceneObject o = Draw(slot, c_.box_side_max_m);
+        const double r = s.unreachable ? rng_.Uniform(c_.unreachable_min_m, c_.unreachable_min_m + 0.35)
+                                       : rng_.Uniform(c_.reach_min_m + 0.03, c_.reach_max_m - 0.03);
+        const double phi = rng_.Uniform(-0.5 * M_PI, 0.5 * M_PI);
+        o.position_m = Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), top + 0.5 * Height(o));
+        o.orientation = YawQuat(rng_.Uniform(-M_PI, M_PI));
+        if (Admissible(o, s) && Clear(o, objects, -1)) {
+          *out = o;
+          placed_role_[slot] = Role::kFree;
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  /// Why a settled object must be re-placed ("" if it is fine).
+  std::string Problem(const SceneObject& o, const Slot& s, const Support& support, double speed) const {
+    const TableSpec& t = world_.table;
+    if (!t.Contains(o.position_m.x(), o.position_m.y()) || o.position_m.z() < t.top_z_m) return "fell off the table";
+    const double up = std::abs(o.orientation.toRotationMatrix()(2, 2));
+    if (up < std::cos(c_.max_tilt_rad)) return "toppled or leans (tilt " + std::to_string(std::acos(std::min(1.0, up))) + " rad)";
+    if (speed >= c_.settle_speed_mps) return "still moves (" + std::to_string(speed) + " m/s)";
+    if (!support.on_table && support.on_objects.empty()) return "rests on nothing";
+    if (placed_role_[o.id.value()] == Role::kStacked && support.on_objects.empty()) return "slid off the object it was stacked on";
+    const double r = o.position_m.head<2>().norm();
+    if (s.unreachable ? r < c_.unreachable_min_m : (r < c_.reach_min_m || r > c_.reach_max_m)) {
+      return "left its band (" + std::to_string(r) + " m from the J1 axis)";
+    }
+    return "";
+  }
+
+  Scene MakeScene(const std::vector<SceneObject>& objects, std::uint64_t seed) const {
+    Scene scene;
+    scene.name = "clutter_seed" + std::to_string(seed) + "_n" + std::to_string(c_.num_objects);
+    scene.world = world_;
+    scene.objects = objects;
+    std::sort(scene.objects.begin(), scene.objects.end(),
+              [](const SceneObject& a, const SceneObject& b) { return a.id < b.id; });
+    return scene;
+  }
+
+  GeneratorResult Finish(GeneratorResult result, const std::vector<SceneObject>& objects, std::uint64_t seed) const {
+    result.scene = MakeScene(objects, seed);
+    result.scene.generator = {{"seed", seed},
+                              {"objects", c_.num_objects},
+                              {"unreachable", c_.num_unreachable},
+                              {"rounds", result.rounds},
+                              {"replaced", result.replaced}};
+    if (result.complete) {
+      try {
+        ValidateSceneGeometry(result.scene, "generated scene");
+      } catch (const BadInput& e) {
+        result.complete = false;
+        result.message = e.what();
+      }
+    }
+    return result;
+  }
+
+  GeneratorConfig c_;
+  Rng rng_;
+  WorldSpec world_;
+  std::vector<Slot> slots_;
+  std::vector<Role> placed_role_;  // how each object was actually placed (a role may fall back to free)
+  std::string last_problems_;
+};
+
+}  // namespace
+
+GeneratorConfig GeneratorConfig::FromJson(const nlohmann::json& json, const std::string& source) {
+  JsonReader r(json, source);
+  GeneratorConfig c;
+  r.Optional("num_objects", &c.num_objects);
+  r.Optional("num_unreachable", &c.num_unreachable);
+  r.Optional("box_side_min_m", &c.box_side_min_m);
+  r.Optional("box_side_max_m", &c.box_side_max_m);
+  r.Optional("cylinder_radius_min_m", &c.cylinder_radius_min_m);
+  r.Optional("cylinder_radius_max_m", &c.cylinder_radius_max_m);
+  r.Optional("cylinder_height_min_m", &c.cylinder_height_min_m);
+  r.Optional("cylinder_height_max_m", &c.cylinder_height_max_m);
+  r.Optional("cylinder_fraction", &c.cylinder_fraction);
+  r.Optional("too_wide_fraction", &c.too_wide_fraction);
+  r.Optional("stacked_fraction", &c.stacked_fraction);
+  r.Optional("adjacent_probability", &c.adjacent_probability);
+  r.Optional("adjacent_gap_max_m", &c.adjacent_gap_max_m);
+  r.Optional("reach_min_m", &c.reach_min_m);
+  r.Optional("reach_max_m", &c.reach_max_m);
+  r.Optional("unreachable_min_m", &c.unreachable_min_m);
+  r.Optional("table_margin_m", &c.table_margin_m);
+  r.Optional("density_min_kg_m3", &c.density_min_kg_m3);
+  r.Optional("density_max_kg_m3", &c.density_max_kg_m3);
+  r.Optional("mass_min_kg", &c.mass_min_kg);
+  r.Optional("mass_max_kg", &c.mass_max_kg);
+  r.Optional("friction_min", &c.friction_min);
+  r.Optional("friction_max", &c.friction_max);
+  r.Optional("settle_time_s", &c.settle_time_s);
+  r.Optional("settle_speed_mps", &c.settle_speed_mps);
+  r.Optional("max_tilt_rad", &c.max_tilt_rad);
+  r.Optional("max_rounds", &c.max_rounds);
+  r.Optional("max_placement_tries", &c.max_placement_tries);
+  r.RejectUnknownKeys();
+  try {
+    c.Validate();
+  } catch (const BadInput& e) {
+    throw BadInput(source + ": " + e.what());
+  }
+  return c;
+}
+
+void GeneratorConfig::Validate() const {
+  auto fail = [](const std::string& field, const std::string& why) { throw BadInput("generator." + field + ": " + why); };
+  if (num_objects < 1 || num_objects > 20) fail("num_objects", "must be in [1, 20] (got " + std::to_string(num_objects) + ")");
+  if (num_unreachable < 0 || num_unreachable > num_objects) fail("num_unreachable", "must be in [0, num_objects]");
+  auto range = [&](const char* lo_name, double lo, const char* hi_name, double hi) {
+    if (!(lo > 0)) fail(lo_name, "must be > 0");
+    if (!(hi >= lo)) fail(hi_name, std::string("must be >= ") + lo_name);
+  };
+  range("box_side_min_m", box_side_min_m, "box_side_max_m", box_side_max_m);
+  range("cylinder_radius_min_m", cylinder_radius_min_m, "cylinder_radius_max_m", cylinder_radius_max_m);
+  range("cylinder_height_min_m", cylinder_height_min_m, "cylinder_height_max_m", cylinder_height_max_m);
+  range("reach_min_m", reach_min_m, "reach_max_m", reach_max_m);
+  range("density_min_kg_m3", density_min_kg_m3, "density_max_kg_m3", density_max_kg_m3);
+  range("mass_min_kg", mass_min_kg, "mass_max_kg", mass_max_kg);
+  range("friction_min", friction_min, "friction_max", friction_max);
+  for (const auto& [name, p] : {std::make_pair("cylinder_fraction", cylinder_fraction), std::make_pair("too_wide_fraction", too_wide_fraction),
+                                std::make_pair("stacked_fraction", stacked_fraction), std::make_pair("adjacent_probability", adjacent_probability)}) {
+    if (!(p >= 0 && p <= 1)) fail(name, "must be in [0, 1]");
+  }
+  if (!(adjacent_gap_max_m >= 0)) fail("adjacent_gap_max_m", "must be >= 0");
+  if (!(unreachable_min_m > reach_max_m)) fail("unreachable_min_m", "must be > reach_max_m");
+  if (!(table_margin_m >= 0)) fail("table_margin_m", "must be >= 0");
+  if (!(settle_time_s > 0)) fail("settle_time_s", "must be > 0");
+  if (!(settle_speed_mps > 0)) fail("settle_speed_mps", "must be > 0");
+  if (!(max_tilt_rad > 0)) fail("max_tilt_rad", "must be > 0");
+  if (max_rounds < 1) fail("max_rounds", "must be >= 1");
+  if (max_placement_tries < 1) fail("max_placement_tries", "must be >= 1");
+}
+
+GeneratorResult GenerateScene(const GeneratorConfig& config, std::uint64_t seed, const WorldSpec& world) {
+  config.Validate();
+  Generator g(config, seed, world);
+  return g.Run(seed);
+}
+
+}  // namespace declutter::sim

@@ -1,0 +1,110 @@
+// The seeded clutter generator: determinism, settled scenes at rest, the clutter it promises.
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <string>
+
+#include "common/error.h"
+#include "common/json_reader.h"
+#include "sim/scene_generator.h"
+#include "sim/scene_geometry.h"
+#include "sim/scene_io.h"
+#include "sim/world.h"
+
+using namespace declutter;
+using namespace declutter::sim;
+
+namespace {
+
+GeneratorResult Generate(int n, std::uint64_t seed, int unreachable = 0) {
+  GeneratorConfig c;
+  c.num_objects = n;
+  c.num_unreachable = unreachable;
+  return GenerateScene(c, seed, DefaultWorldSpec());
+}
+
+bool TooWide(const SceneObject& o) {
+  return o.shape == ShapeType::kCylinder ? 2 * o.radius_m > 0.07 : std::min(o.size_m.x(), o.size_m.y()) > 0.07;
+}
+
+}  // namespace
+
+TEST_CASE("Generator: same seed gives identical text, different seeds differ", "[sim][generator]") {
+  const GeneratorResult a = Generate(8, 1), b = Generate(8, 1), c = Generate(8, 2);
+  REQUIRE(a.complete);
+  REQUIRE(c.complete);
+  CHECK(SceneToText(a.scene) == SceneToText(b.scene));
+  CHECK(SceneToText(a.scene) != SceneToText(c.scene));
+  CHECK(a.scene.generator["seed"] == 1);
+  CHECK(a.scene.objects.size() == 8);
+}
+
+TEST_CASE("Generator: settled scenes are valid, at rest, and cluttered", "[sim][generator]") {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    INFO("seed " << seed);
+    const GeneratorResult r = Generate(8, seed);
+    REQUIRE(r.complete);
+    // The written file loads (no interpenetration beyond 1 mm, all over the table).
+    const std::string text = SceneToText(r.scene);
+    const Scene s = SceneFromJson(ParseJson(text, "gen.json"), "gen.json", DefaultWorldSpec());
+    REQUIRE(s.objects.size() == 8);
+    SimWorld world(s);
+    const std::vector<Support> supports = FindSupports(world);
+    const std::vector<Neighbour> nn = NearestNeighbours(world, 0.10);
+    int stacked = 0, wide = 0, close = 0;
+    for (std::size_t i = 0; i < s.objects.size(); ++i) {
+      const SceneObject& o = s.objects[i];
+      INFO("object " << o.id);
+      CHECK((supports[i].on_table || !supports[i].on_objects.empty()));
+      const double r_J1 = o.position_m.head<2>().norm();
+      CHECK(r_J1 >= 0.3);
+      CHECK(r_J1 <= 0.8);
+      stacked += supports[i].on_objects.empty() ? 0 : 1;
+      wide += TooWide(o) ? 1 : 0;
+      close += nn[i].index >= 0 && nn[i].gap_m <= 0.03 ? 1 : 0;
+      if (o.shape == ShapeType::kBox) {
+        for (int k = 0; k < 3; ++k) CHECK((o.size_m[k] >= 0.04 - 1e-9 && o.size_m[k] <= 0.15 + 1e-9));
+      } else {
+        CHECK((o.radius_m >= 0.02 - 1e-9 && o.radius_m <= 0.04 + 1e-9));
+        CHECK((o.height_m >= 0.04 - 1e-9 && o.height_m <= 0.12 + 1e-9));
+      }
+    }
+    CHECK(stacked >= 1);
+    CHECK(wide >= 1);
+    CHECK(close >= 4);
+    // At rest: simulating on moves nothing.
+    const SettleResult settle = world.Settle(1.0, 0.01);
+    CHECK(settle.settled);
+    const Scene after = world.CurrentScene();
+    for (std::size_t i = 0; i < s.objects.size(); ++i) {
+      CHECK((after.objects[i].position_m - s.objects[i].position_m).norm() < 0.003);
+    }
+  }
+}
+
+TEST_CASE("Generator: unreachable objects lie on the table beyond reach", "[sim][generator]") {
+  const GeneratorResult r = Generate(5, 11, 2);
+  REQUIRE(r.complete);
+  int far = 0;
+  for (const SceneObject& o : r.scene.objects) {
+    CHECK(r.scene.world.table.Contains(o.position_m.x(), o.position_m.y()));
+    far += o.position_m.head<2>().norm() >= 0.9 ? 1 : 0;
+  }
+  CHECK(far == 2);
+  CHECK(r.scene.generator["unreachable"] == 2);
+}
+
+TEST_CASE("Generator config is validated naming the field", "[sim][generator]") {
+  GeneratorConfig c;
+  c.num_objects = 21;
+  CHECK_THROWS_WITH(c.Validate(), Catch::Contains("generator.num_objects"));
+  c = GeneratorConfig{};
+  c.num_unreachable = 7;
+  CHECK_THROWS_WITH(c.Validate(), Catch::Contains("generator.num_unreachable"));
+  CHECK_THROWS_WITH(GeneratorConfig::FromJson(ParseJson(R"({"num_object": 3})", "g.json"), "g.json"),
+                    Catch::Contains("g.json: $.num_object: unknown field"));
+  CHECK_THROWS_WITH(GeneratorConfig::FromJson(ParseJson(R"({"box_side_min_m": -1})", "g.json"), "g.json"),
+                    Catch::Contains("generator.box_side_min_m"));
+  CHECK(GeneratorConfig::FromJson(ParseJson(R"({"num_objects": 3, "cylinder_fraction": 0})", "g.json"), "g.json").num_objects == 3);
+}
