@@ -35,11 +35,16 @@ TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> poin
   // Box: minimum-area rectangle of the projected points (rotating calipers over the 2-D hull's edges).
   std::vector<Eigen::Vector2d> flat;
   flat.reserve(points_B.size());
-  double top_m = 0.0;
+  std::vector<double> heights;
+  heights.reserve(points_B.size());
   for (const auto& p : points_B) {
     flat.emplace_back(e1.dot(p - origin), e2.dot(p - origin));
-    top_m = std::max(top_m, table.Height(p));
+    heights.push_back(table.Height(p));
   }
+  // The box top: the 98th percentile of the heights, robust to the sensor's outliers (the hull keeps all).
+  const std::size_t top_index = std::min(heights.size() - 1, static_cast<std::size_t>(0.98 * heights.size()));
+  std::nth_element(heights.begin(), heights.begin() + top_index, heights.end());
+  const double top_m = std::max(0.0, heights[top_index]);
   const std::vector<Eigen::Vector2d> hull2 = ConvexHull2d(flat);
   DECLUTTER_THROW_UNLESS(hull2.size() >= 3, "the object's points project onto a line", id, points_B.size());
   double best_area = std::numeric_limits<double>::infinity();

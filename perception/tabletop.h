@@ -131,7 +131,8 @@ TablePlane OrientedTablePlane(const Eigen::Vector4d& coefficients, const Eigen::
 
 /// Geometry of one object from its points (thesis §4.2.1): centroid, "rich" convex hull (3-D hull of
 /// the points and their projections onto the table; triangles counter-clockwise seen from outside)
-/// and the minimum-area bounding box on the table plane (axis 0 the longer side, axis 2 the normal).
+/// and the minimum-area bounding box on the table plane (axis 0 the longer side, axis 2 the normal;
+/// from the table up to the 98th percentile of the points' heights, robust to outliers).
 /// Needs at least 3 points not all on one vertical line; throws BadInput otherwise.
 TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> points_B, const TablePlane& table);
 

@@ -1,11 +1,12 @@
 #pragma once
 // Test helper: an analytic ray caster that renders a sim::Scene (boxes, cylinders, the table top, the
-// floor) into a DepthFrame with ground-truth labels, plus Kinect-like noise (Nguyen et al. 2012 axial
-// noise and 1/8-pixel disparity quantisation, facts/kinect.md). It stands in for the simulator's
+// floor) into a DepthFrame with ground-truth labels, plus Kinect-like noise (Nguyen et al. 2012 lateral
+// and axial noise, 1/8-pixel disparity quantisation, facts/kinect.md). It stands in for the simulator's
 // renderer only in the pipeline's unit tests; the acceptance tests use the real renderer.
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -103,14 +104,28 @@ inline perception::DepthFrame RayCastFrame(const sim::Scene& scene, std::optiona
       }
       const std::size_t i = static_cast<std::size_t>(v) * f.intrinsics.width + u;
       if (!std::isfinite(best)) continue;
-      double z = best;
-      if (noise_seed) {
-        z += rng.Normal(0.0, 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4));
-        const double fb = f.intrinsics.fx * 0.075;  // 7.5 cm baseline
-        z = fb / (std::round(fb / z * 8.0) / 8.0);
-      }
-      f.depth_m[i] = static_cast<float>(z);
+      f.depth_m[i] = static_cast<float>(best);
       f.labels[i] = label;
+    }
+  }
+  if (!noise_seed) return f;
+  // Lateral noise: each pixel measures the clean depth of a pixel displaced by N(0, 0.8^2) px in u
+  // and v (labels stay); then axial noise and 1/8-px disparity quantisation.
+  const std::vector<float> clean = f.depth_m;
+  const double fb = f.intrinsics.fx * 0.075;  // 7.5 cm baseline
+  for (int v = 0; v < f.intrinsics.height; ++v) {
+    for (int u = 0; u < f.intrinsics.width; ++u) {
+      const int su = std::clamp(u + static_cast<int>(std::lround(rng.Normal(0.0, 0.8))), 0, f.intrinsics.width - 1);
+      const int sv = std::clamp(v + static_cast<int>(std::lround(rng.Normal(0.0, 0.8))), 0, f.intrinsics.height - 1);
+      double z = clean[static_cast<std::size_t>(sv) * f.intrinsics.width + su];
+      const std::size_t i = static_cast<std::size_t>(v) * f.intrinsics.width + u;
+      if (!std::isfinite(z)) {
+        f.depth_m[i] = std::numeric_limits<float>::quiet_NaN();
+        continue;
+      }
+      z += rng.Normal(0.0, 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4));
+      z = fb / (std::round(fb / z * 8.0) / 8.0);
+      f.depth_m[i] = static_cast<float>(z);
     }
   }
   f.metadata = {{"renderer", "tests/perception/synthetic_frame.h ray caster"}, {"noise", noise_seed.has_value()}};
