@@ -440,7 +440,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
   r.times.prism_ms = MsSince(t0);
 
   // 5. VCCS supervoxels and LCCP segments.
-  std::map<std::uint32_t, std::vector<int>> segments;  // LCCP label -> indices into `above`
+  std::map<std::uint32_t, std::vector<int>> segments;  // segment key -> indices into `above` (ascending)
   if (!above.empty()) {
     t0 = Clock::now();
     pcl::PointCloud<pcl::PointXYZRGBA>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZRGBA>);
@@ -487,7 +487,12 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
       lccp.relabelCloud(*labeled);
     }
     DECLUTTER_DEMAND(labeled->size() == above.size(), labeled->size(), above.size());
-    for (std::size_t j = 0; j < labeled->size(); ++j) segments[supervoxels.empty() ? 0 : (*labeled)[j].label].push_back(static_cast<int>(j));
+    std::map<std::uint32_t, std::vector<int>> by_label;
+    for (std::size_t j = 0; j < labeled->size(); ++j) by_label[supervoxels.empty() ? 0 : (*labeled)[j].label].push_back(static_cast<int>(j));
+    // LCCP numbers its segments in an order that depends on memory addresses (its boost graph keeps
+    // vertices in pointer-ordered sets): re-key every segment by its first point, so that the same
+    // frame always gives the same objects in the same order.
+    for (auto& [label, members] : by_label) segments[label == 0 ? 0 : static_cast<std::uint32_t>(members.front()) + 1] = std::move(members);
     r.times.lccp_ms = MsSince(t0);
   }
   r.num_lccp_segments = static_cast<int>(segments.size()) - (segments.count(0) ? 1 : 0);
@@ -502,7 +507,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
   for (const auto& [label, members] : segments) {
     if (label == 0 || static_cast<int>(members.size()) < config.min_points_per_object) {
       DroppedSegment s;
-      s.lccp_label = static_cast<int>(label);
+      s.segment_key = static_cast<int>(label);
       s.num_points = static_cast<int>(members.size());
       for (int j : members) {
         s.centroid_B += points[above[j]].cast<double>();

@@ -93,9 +93,9 @@ struct StageTimes {
   double total_ms = 0;        ///< everything
 };
 
-/// A segment that LCCP returned but that was too small to be an object (or LCCP's label 0).
+/// A segment that LCCP returned but that was too small to be an object (or VCCS' unlabelled points).
 struct DroppedSegment {
-  int lccp_label = 0;                     ///< LCCP label (0: points VCCS left unlabelled)
+  int segment_key = 0;                    ///< 0: points VCCS left unlabelled (LCCP label 0); else 1 + its first point's index
   int num_points = 0;                     ///< number of points
   Eigen::Vector3d centroid_B = Eigen::Vector3d::Zero();  ///< their centroid
   std::vector<int> pixels;                ///< their pixel indices (v * width + u)
@@ -105,7 +105,7 @@ struct DroppedSegment {
 struct SegmentationResult {
   PerceptionStatus status = PerceptionStatus::kOk;
   std::string message;                    ///< what went wrong (empty on kOk)
-  TabletopScene scene;                    ///< table, outline and objects (ids 0..n-1 in LCCP label order)
+  TabletopScene scene;                    ///< table, outline and objects (ids 0..n-1 in the order of their first pixel)
   /// Per object (parallel to scene.objects): the pixel index of each of its points (parallel to points_B).
   std::vector<std::vector<int>> object_pixels;
   std::vector<DroppedSegment> dropped;    ///< LCCP segments below min_points_per_object, and label 0

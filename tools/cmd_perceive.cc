@@ -1,0 +1,118 @@
+// `declutter perceive SCENE --out DIR`: render a scene's Kinect frame, segment it, compare with the truth.
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "common/error.h"
+#include "common/json_reader.h"
+#include "common/paths.h"
+#include "perception/cloud.h"
+#include "perception/evaluation.h"
+#include "perception/frame_io.h"
+#include "perception/segmentation_report.h"
+#include "perception/tabletop.h"
+#include "sim/kinect.h"
+#include "sim/scene_io.h"
+#include "tools/cli.h"
+#include "tools/perception_run.h"
+
+namespace declutter::tools {
+namespace {
+
+constexpr const char* kHelp =
+    "usage: declutter perceive SCENE --out DIR [--seed S] [--config FILE] [--no-noise]\n"
+    "\n"
+    "Renders the synthetic Kinect frame of a scene (arm at home), segments it with the tabletop\n"
+    "pipeline (RANSAC table plane, table outline, prism, VCCS supervoxels + LCCP, thesis §4.1) and\n"
+    "compares the segments with the simulator's object-id image.\n"
+    "\n"
+    "arguments:\n"
+    "  SCENE            a scene file (scenes/*.json)\n"
+    "options:\n"
+    "  --out DIR        output folder (created if missing; required)\n"
+    "  --seed S         seed of the sensor noise (default 0)\n"
+    "  --config FILE    segmentation config JSON (fields of perception::SegmentationConfig;\n"
+    "                   default: the built-in defaults, the thesis' final parameters)\n"
+    "  --no-noise       render clean depth\n"
+    "\n"
+    "writes into DIR:\n"
+    "  report.json               status, table plane, per-stage times [ms], objects (points, centroid,\n"
+    "                            box, hull size), dropped segments, and the evaluation: objects found vs\n"
+    "                            true, per-object IoU, over-/under-segmentation, unmatched segments\n"
+    "  segmentation_camera.png   camera view, one colour per segment (white: dropped small segments)\n"
+    "  segmentation_top.png      top view over the table outline, 2 mm per pixel, with object boxes\n"
+    "  labels_truth.png          the ground-truth object-id image\n"
+    "  object_K.pcd              the points of object K in the robot base frame (binary PCD)\n"
+    "\n"
+    "exit codes: 0 done (also when the pipeline reports a status other than ok: see report.json),\n"
+    "            2 bad scene, config or arguments, 1 internal error\n"
+    "\n"
+    "examples:\n"
+    "  declutter perceive scenes/adjacent_pair.json --out /tmp/perceive\n"
+    "  declutter perceive scenes/adjacent_pair.json --seed 3 --config my_seg.json --out /tmp/p3\n";
+
+int RunPerceive(const std::vector<std::string>& tokens) {
+  Args args(tokens, {{"out"}, {"seed"}, {"config"}, {"no-noise", false}}, "perceive");
+  args.RequirePositional(1, "a scene file");
+  const std::string scene_path = args.positional()[0];
+  const std::string out = args.RequiredStr("out");
+  const std::uint64_t seed = args.Seed("seed", 0);
+  const perception::SegmentationConfig config =
+      args.Has("config") ? perception::LoadSegmentationConfig(args.Str("config", "")) : perception::SegmentationConfig{};
+  sim::KinectConfig kinect;
+  if (args.Has("no-noise")) kinect.noise.enabled = false;
+  const sim::Scene scene = sim::LoadScene(scene_path);
+
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw BadInput("perceive: --out " + out + ": cannot create the folder (" + ec.message() + ")");
+
+  const PerceptionRun run = RunPerception(scene, seed, kinect, config);
+  const perception::SegmentationResult& r = run.result;
+
+  WritePngRgb(out + "/segmentation_camera.png", perception::DrawCameraView(run.frame, r));
+  WritePngRgb(out + "/segmentation_top.png", perception::DrawTopView(r));
+  perception::WriteLabelPng(out + "/labels_truth.png", run.frame);
+  for (std::size_t i = 0; i < r.scene.objects.size(); ++i) {
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    for (const auto& p : r.scene.objects[i].points_B)
+      cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    perception::WritePcd(out + "/object_" + std::to_string(i) + ".pcd", cloud);
+  }
+  nlohmann::json report = {{"scene", scene_path},
+                           {"scene_name", scene.name},
+                           {"seed", seed},
+                           {"noise", kinect.noise.enabled},
+                           {"build", BuildRevision()},
+                           {"config", perception::ToJson(config)},
+                           {"render_ms", run.render_ms},
+                           {"segmentation", perception::ToJson(r)},
+                           {"evaluation", perception::ToJson(run.evaluation)}};
+  WriteTextFile(out + "/report.json", report.dump(2) + "\n");
+
+  const perception::SegmentationEvaluation& e = run.evaluation;
+  std::printf("%s: status %s%s%s\n", scene_path.c_str(), perception::ToString(r.status), r.message.empty() ? "" : ": ",
+              r.message.c_str());
+  std::printf("objects: %d found, %d true, %d matched (IoU >= 0.7), mean IoU %.3f; over-segmented %d, "
+              "under-segmented %d, unmatched segments %d, dropped small segments %zu\n",
+              e.found_objects, e.true_objects, e.matched_objects, e.mean_iou, e.over_segmented_objects,
+              e.under_segmented_segments, e.unmatched_segments, r.dropped.size());
+  const perception::StageTimes& t = r.times;
+  std::printf("times [ms]: points %.1f, plane %.1f, hull %.1f, prism %.1f, supervoxels %.1f, lccp %.1f, "
+              "objects %.1f, total %.1f (render %.1f)\n",
+              t.points_ms, t.plane_ms, t.hull_ms, t.prism_ms, t.supervoxels_ms, t.lccp_ms, t.objects_ms, t.total_ms,
+              run.render_ms);
+  std::printf("wrote %s/report.json, segmentation_camera.png, segmentation_top.png, labels_truth.png, %zu PCD files\n",
+              out.c_str(), r.scene.objects.size());
+  return static_cast<int>(ExitCode::kOk);
+}
+
+const bool kRegistered =
+    RegisterCommand({"perceive", "render a scene's Kinect frame, segment it, compare with ground truth", kHelp, &RunPerceive});
+
+}  // namespace
+}  // namespace declutter::tools
