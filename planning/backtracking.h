@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// Plan with lazy geometric backtracking (thesis Algorithm 1): plan, check the first action with a
+/// feasibility oracle (the motion layer answers it with IK), and while it is infeasible add the matching
+/// `ik_unfeasible_grasp` / `ik_unfeasible_dir` fact and plan again. An object whose five actions (grasp
+/// and four pushes) have all been found infeasible is dropped from the goal and reported (thesis rule,
+/// facts/original-implementation.md §1.4). At most 5 x objects iterations (house rule: bounded).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "planning/search_planner.h"
+#include "planning/table_problem.h"
+
+namespace declutter::planning {
+
+/// The oracle's answer for one ground action.
+struct Feasibility {
+  bool feasible = true;
+  std::string reason;  ///< why not (e.g. "no IK solution for the pre-grasp pose")
+};
+
+/// Decides whether a ground action (grasp o / push o d) can be executed now.
+using FeasibilityOracle = std::function<Feasibility(const PlanStep& action)>;
+
+/// How the backtracking loop ended.
+enum class BacktrackingOutcome {
+  kFeasible,      ///< `plan` starts with a feasible action (or is empty: the goal already holds)
+  kNoPlan,        ///< the planner found no plan (see `planner_status`)
+  kBoundReached,  ///< 5 x objects iterations without a feasible first action
+};
+
+/// "feasible", "no plan", "bound reached".
+const char* ToString(BacktrackingOutcome outcome);
+
+/// One rejected first action.
+struct RejectedAction {
+  PlanStep action;
+  std::string reason;
+};
+
+/// Result of PlanWithBacktracking.
+struct BacktrackingResult {
+  BacktrackingOutcome outcome = BacktrackingOutcome::kNoPlan;
+  PlanStatus planner_status = PlanStatus::kFailed;  ///< of the last planning call
+  std::string planner_message;                      ///< of the last planning call
+  std::vector<PlanStep> plan;                       ///< the last plan (kFeasible: its first step is feasible)
+  long long cost = 0;                               ///< its cost
+  TableClearingProblem problem;                     ///< the last problem: with ik_unfeasible facts, reduced goal
+  std::vector<std::string> dropped_objects;         ///< objects dropped from the goal, in order
+  std::vector<RejectedAction> rejected;             ///< every rejected first action, in order
+  int iterations = 0;                               ///< planning calls made
+};
+
+/// Runs thesis Algorithm 1 on `problem` with `planner` (domain text `domain_pddl`) and `oracle`.
+/// Each planning call gets `limits`. Throws BadInput if an object named in the plan is unknown.
+BacktrackingResult PlanWithBacktracking(const TableClearingProblem& problem, const std::string& domain_pddl, Planner* planner,
+                                        const FeasibilityOracle& oracle, const SearchLimits& limits);
+
+/// The table-clearing domain text (planning/domains/table_clearing.pddl under the data root).
+std::string TableClearingDomainPddl();
+
+}  // namespace declutter::planning

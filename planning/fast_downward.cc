@@ -1,0 +1,265 @@
+#include "planning/fast_downward.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "common/error.h"
+#include "planning/pddl.h"
+
+namespace declutter::planning {
+
+namespace fs = std::filesystem;
+
+std::string FindFastDownward(const std::string& explicit_path) {
+  auto usable = [](const std::string& p) { return !p.empty() && ::access(p.c_str(), X_OK) == 0 && fs::is_regular_file(p); };
+  if (!explicit_path.empty()) return usable(explicit_path) ? explicit_path : "";
+  if (const char* env = std::getenv("DECLUTTER_FAST_DOWNWARD"); env && *env) return usable(env) ? env : "";
+  const char* path = std::getenv("PATH");
+  if (!path) return "";
+  for (const char* name : {"fast-downward.py", "fast-downward"}) {
+    std::istringstream dirs(path);
+    std::string dir;
+    while (std::getline(dirs, dir, ':')) {
+      if (dir.empty()) continue;
+      const std::string candidate = dir + "/" + name;
+      if (usable(candidate)) return candidate;
+    }
+  }
+  return "";
+}
+
+PlanStatus MapFastDownwardExitCode(int code) {
+  switch (code) {
+    case 0:
+    case 1:
+    case 2:
+    case 3: return PlanStatus::kSolved;
+    case 10:
+    case 11:
+    case 12: return PlanStatus::kUnsolvable;
+    case 20:
+    case 22: return PlanStatus::kOutOfMemory;
+    case 21:
+    case 23:
+    case 24: return PlanStatus::kTimeout;
+    case 31:
+    case 33:
+    case 36: return PlanStatus::kInvalidInput;
+    case 34:
+    case 37: return PlanStatus::kUnsupported;
+    default: return PlanStatus::kFailed;
+  }
+}
+
+std::string FastDownwardExitCodeName(int code) {
+  switch (code) {
+    case 0: return "SUCCESS";
+    case 1: return "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY";
+    case 2: return "SEARCH_PLAN_FOUND_AND_OUT_OF_TIME";
+    case 3: return "SEARCH_PLAN_FOUND_AND_OUT_OF_MEMORY_AND_TIME";
+    case 10: return "TRANSLATE_UNSOLVABLE";
+    case 11: return "SEARCH_UNSOLVABLE";
+    case 12: return "SEARCH_UNSOLVED_INCOMPLETE";
+    case 20: return "TRANSLATE_OUT_OF_MEMORY";
+    case 21: return "TRANSLATE_OUT_OF_TIME";
+    case 22: return "SEARCH_OUT_OF_MEMORY";
+    case 23: return "SEARCH_OUT_OF_TIME";
+    case 24: return "SEARCH_OUT_OF_MEMORY_AND_TIME";
+    case 30: return "TRANSLATE_CRITICAL_ERROR";
+    case 31: return "TRANSLATE_INPUT_ERROR";
+    case 32: return "SEARCH_CRITICAL_ERROR";
+    case 33: return "SEARCH_INPUT_ERROR";
+    case 34: return "SEARCH_UNSUPPORTED";
+    case 35: return "DRIVER_CRITICAL_ERROR";
+    case 36: return "DRIVER_INPUT_ERROR";
+    case 37: return "DRIVER_UNSUPPORTED";
+    default: return "unknown exit code " + std::to_string(code);
+  }
+}
+
+ParsedPlan BestFastDownwardPlan(const std::vector<std::pair<std::string, std::string>>& files) {
+  ParsedPlan best;
+  bool have = false;
+  for (const auto& [name, text] : files) {
+    ParsedPlan p = ParseSasPlan(text, name);
+    const long long c = p.cost.value_or(static_cast<long long>(p.steps.size()));
+    if (!have || c < best.cost.value_or(static_cast<long long>(best.steps.size()))) {
+      best = std::move(p);
+      if (!best.cost) best.cost = c;
+      have = true;
+    }
+  }
+  return best;
+}
+
+std::string FastDownwardPlanner::Name() const {
+  switch (config_.mode) {
+    case FastDownwardMode::kOptimal: return "fast-downward-astar";
+    case FastDownwardMode::kSatisficing: return "fast-downward-gbfs";
+    case FastDownwardMode::kAnytime: return "fast-downward-anytime";
+  }
+  return "fast-downward";
+}
+
+namespace {
+
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Keeps a temporary directory for the lifetime of the object.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "declutter-fd-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) throw Error("cannot create a temporary directory for Fast Downward: " + std::string(std::strerror(errno)));
+    path = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+}  // namespace
+
+PlanResult FastDownwardPlanner::Solve(const PlanningInput& input, const SearchLimits& limits) {
+  const auto start = std::chrono::steady_clock::now();
+  PlanResult result;
+  const std::string program = FindFastDownward(config_.program);
+  if (program.empty()) {
+    result.status = PlanStatus::kUnavailable;
+    result.message = config_.program.empty()
+                         ? "Fast Downward is not installed: no fast-downward.py on PATH and DECLUTTER_FAST_DOWNWARD is not "
+                           "set (install it from https://www.fast-downward.org and pass --fd PATH)"
+                         : "Fast Downward not found at '" + config_.program + "' (not an executable file)";
+    return result;
+  }
+  ValidateSearchLimits(limits);
+  std::string domain = input.domain_text, problem = input.problem_text;
+  try {
+    const PddlDomain d = ParseDomain(input.domain_text, input.domain_file);
+    const PddlProblem p = ParseProblem(input.problem_text, input.problem_file, d);
+    if (config_.mode == FastDownwardMode::kOptimal) {
+      ExpandedPddl e = WriteExpandedPddl(d, p);
+      domain = std::move(e.domain);
+      problem = std::move(e.problem);
+    }
+  } catch (const BadInput& e) {
+    result.status = PlanStatus::kInvalidInput;
+    result.message = e.what();
+    return result;
+  }
+  TempDir dir;
+  {
+    std::ofstream(dir.path / "domain.pddl") << domain;
+    std::ofstream(dir.path / "problem.pddl") << problem;
+  }
+  const int limit_s = std::max(1, static_cast<int>(std::ceil(limits.time_limit_s)));
+  std::vector<std::string> args = {program, "--overall-time-limit", std::to_string(limit_s) + "s", "--plan-file", "sas_plan"};
+  switch (config_.mode) {
+    case FastDownwardMode::kOptimal: break;
+    case FastDownwardMode::kSatisficing: args.insert(args.end(), {"--alias", "lama-first"}); break;
+    case FastDownwardMode::kAnytime: args.insert(args.end(), {"--alias", "seq-sat-lama-2011"}); break;
+  }
+  args.insert(args.end(), {"domain.pddl", "problem.pddl"});
+  if (config_.mode == FastDownwardMode::kOptimal) args.insert(args.end(), {"--search", "astar(lmcut())"});
+
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error("fork failed: " + std::string(std::strerror(errno)));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    if (::chdir(dir.path.c_str()) != 0) ::_exit(127);
+    const int out = ::open("fd.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out >= 0) {
+      ::dup2(out, 1);
+      ::dup2(out, 2);
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(program.c_str(), argv.data());
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);
+  int status = 0;
+  bool killed = false;
+  const double deadline_s = limit_s + config_.kill_grace_s;
+  // Poll every 10 ms until the process exits or the deadline passes (bounded by the deadline).
+  for (;;) {
+    const pid_t w = ::waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) throw Error("waitpid failed: " + std::string(std::strerror(errno)));
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > deadline_s) {
+      ::kill(-pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      killed = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  result.total_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string log = ReadAll(dir.path / "fd.log");
+  const std::string log_tail = log.size() > 2000 ? log.substr(log.size() - 2000) : log;
+  if (killed) {
+    result.status = PlanStatus::kTimeout;
+    result.message = "Fast Downward did not stop within the time limit and was killed";
+    return result;
+  }
+  if (!WIFEXITED(status)) {
+    result.status = PlanStatus::kFailed;
+    result.message = "Fast Downward died from signal " + std::to_string(WTERMSIG(status)) + "\n" + log_tail;
+    return result;
+  }
+  const int code = WEXITSTATUS(status);
+  if (code == 127) {
+    result.status = PlanStatus::kFailed;
+    result.message = "could not execute '" + program + "'";
+    return result;
+  }
+  result.status = MapFastDownwardExitCode(code);
+  result.message = "Fast Downward exit code " + std::to_string(code) + " (" + FastDownwardExitCodeName(code) + ")";
+  if (result.status != PlanStatus::kSolved) {
+    result.message += "\n" + log_tail;
+    return result;
+  }
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const auto& entry : fs::directory_iterator(dir.path)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "sas_plan" || name.rfind("sas_plan.", 0) == 0) files.emplace_back(name, ReadAll(entry.path()));
+  }
+  if (files.empty()) {
+    result.status = PlanStatus::kFailed;
+    result.message += ": but no sas_plan file was written";
+    return result;
+  }
+  try {
+    ParsedPlan plan = BestFastDownwardPlan(files);
+    result.steps = std::move(plan.steps);
+    result.cost = plan.cost.value_or(static_cast<long long>(result.steps.size()));
+  } catch (const BadInput& e) {
+    result.status = PlanStatus::kFailed;
+    result.message += std::string(": unreadable plan: ") + e.what();
+    return result;
+  }
+  result.proven_optimal = config_.mode == FastDownwardMode::kOptimal && code == 0;
+  return result;
+}
+
+}  // namespace declutter::planning

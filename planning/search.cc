@@ -1,0 +1,424 @@
+#include "planning/search.h"
+
+#include <algorithm>
+#include <chrono>
+#include <climits>
+#include <map>
+#include <memory>
+#include <queue>
+
+#include "common/error.h"
+#include "common/json_reader.h"
+
+namespace declutter::planning {
+
+const char* ToString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSolved: return "solved";
+    case PlanStatus::kUnsolvable: return "unsolvable";
+    case PlanStatus::kTimeout: return "timeout";
+    case PlanStatus::kOutOfMemory: return "out of memory";
+    case PlanStatus::kInvalidInput: return "invalid input";
+    case PlanStatus::kUnsupported: return "unsupported";
+    case PlanStatus::kUnavailable: return "unavailable";
+    case PlanStatus::kFailed: return "failed";
+  }
+  return "?";
+}
+
+const char* ToString(SearchAlgorithm a) {
+  switch (a) {
+    case SearchAlgorithm::kAstar: return "astar";
+    case SearchAlgorithm::kAstarHmax: return "astar-hmax";
+    case SearchAlgorithm::kGbfs: return "gbfs";
+    case SearchAlgorithm::kAnytime: return "anytime";
+    case SearchAlgorithm::kUniformCost: return "ucs";
+  }
+  return "?";
+}
+
+SearchLimits LoadSearchLimits(const JsonReader& json) {
+  SearchLimits l;
+  json.Optional("time_limit_s", &l.time_limit_s);
+  std::int64_t mb = static_cast<std::int64_t>(l.memory_limit_mb);
+  json.Optional("memory_limit_mb", &mb);
+  json.RejectUnknownKeys();
+  if (mb <= 0) json.Fail("memory_limit_mb", "must be > 0");
+  l.memory_limit_mb = static_cast<std::size_t>(mb);
+  if (!(l.time_limit_s > 0)) json.Fail("time_limit_s", "must be > 0");
+  return l;
+}
+
+void ValidateSearchLimits(const SearchLimits& l) {
+  if (!(l.time_limit_s > 0)) throw BadInput("SearchLimits.time_limit_s must be > 0, got " + std::to_string(l.time_limit_s));
+  if (l.memory_limit_mb == 0) throw BadInput("SearchLimits.memory_limit_mb must be > 0");
+}
+
+namespace {
+
+int Words(const GroundTask& task) { return std::max(1, (task.num_atoms() + 63) / 64); }
+
+bool ConditionHolds(const GroundCondition& c, const StateWord* s) {
+  for (int a : c.pos)
+    if (!Holds(s, a)) return false;
+  for (int a : c.neg)
+    if (Holds(s, a)) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<StateWord> InitialState(const GroundTask& task) {
+  std::vector<StateWord> s(Words(task), 0);
+  for (int a : task.init) s[a >> 6] |= StateWord{1} << (a & 63);
+  return s;
+}
+
+bool Applicable(const GroundOperator& op, const StateWord* s) { return ConditionHolds(op.pre, s); }
+
+void Apply(const GroundOperator& op, std::vector<StateWord>* s) {
+  // Evaluate every condition on the old state, then deletes, then adds.
+  thread_local std::vector<char> fire;
+  fire.resize(op.effects.size());
+  for (std::size_t i = 0; i < op.effects.size(); ++i) fire[i] = ConditionHolds(op.effects[i].condition, s->data());
+  for (std::size_t i = 0; i < op.effects.size(); ++i)
+    if (fire[i] && !op.effects[i].add) (*s)[op.effects[i].atom >> 6] &= ~(StateWord{1} << (op.effects[i].atom & 63));
+  for (std::size_t i = 0; i < op.effects.size(); ++i)
+    if (fire[i] && op.effects[i].add) (*s)[op.effects[i].atom >> 6] |= StateWord{1} << (op.effects[i].atom & 63);
+}
+
+bool IsGoal(const GroundTask& task, const StateWord* s) {
+  for (const auto& g : task.goal)
+    if (ConditionHolds(g, s)) return true;
+  return false;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+/// Packed states, each stored once, with an open-addressing hash index.
+class StateRegistry {
+ public:
+  explicit StateRegistry(int words) : words_(words), table_(1024, -1) {}
+
+  /// Returns (id, true) for a new state, (id, false) for a known one.
+  std::pair<int, bool> Insert(const StateWord* s) {
+    if (static_cast<std::size_t>(size() + 1) * 2 > table_.size()) Grow();
+    const std::uint64_t h = Hash(s);
+    std::size_t mask = table_.size() - 1;
+    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+      const int id = table_[i];
+      if (id < 0) {
+        const int nid = size();
+        pool_.insert(pool_.end(), s, s + words_);
+        hashes_.push_back(h);
+        table_[i] = nid;
+        return {nid, true};
+      }
+      if (hashes_[id] == h && std::equal(s, s + words_, Get(id))) return {id, false};
+    }
+  }
+  const StateWord* Get(int id) const { return &pool_[static_cast<std::size_t>(id) * words_]; }
+  int size() const { return static_cast<int>(hashes_.size()); }
+  std::size_t bytes() const {
+    return pool_.capacity() * sizeof(StateWord) + hashes_.capacity() * 8 + table_.capacity() * sizeof(int);
+  }
+
+ private:
+  std::uint64_t Hash(const StateWord* s) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (int i = 0; i < words_; ++i) {
+      h ^= s[i] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h *= 0xff51afd7ed558ccdull;
+    }
+    return h ^ (h >> 33);
+  }
+  void Grow() {
+    std::vector<int> t(table_.size() * 2, -1);
+    const std::size_t mask = t.size() - 1;
+    for (int id = 0; id < size(); ++id) {
+      std::size_t i = hashes_[id] & mask;
+      while (t[i] >= 0) i = (i + 1) & mask;
+      t[i] = id;
+    }
+    table_.swap(t);
+  }
+
+  int words_;
+  std::vector<StateWord> pool_;
+  std::vector<std::uint64_t> hashes_;
+  std::vector<int> table_;
+};
+
+struct BestFirstParams {
+  HeuristicKind heuristic = HeuristicKind::kLmCut;
+  long long g_weight = 1;   // f = g_weight * g + h_weight * h
+  long long h_weight = 1;
+  bool goal_at_generation = false;  // GBFS: test successors when generated
+  bool reopen = true;               // re-expand states reached again more cheaply
+  long long bound = LLONG_MAX;      // prune nodes with g + h >= bound (h admissible)
+};
+
+struct OpenEntry {
+  long long f;
+  int h;
+  std::uint32_t seq;
+  int id;
+  long long g;
+};
+struct OpenOrder {
+  bool operator()(const OpenEntry& a, const OpenEntry& b) const {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.h != b.h) return a.h > b.h;
+    return a.seq < b.seq;  // LIFO among equals
+  }
+};
+
+class BestFirstSearch {
+ public:
+  BestFirstSearch(const GroundTask& task, const BestFirstParams& params, Heuristic* heuristic, Clock::time_point start,
+                  const SearchLimits& limits)
+      : task_(task), p_(params), h_(heuristic), start_(start), limits_(limits), reg_(Words(task)) {}
+
+  SearchResult Run() {
+    SearchResult r;
+    const std::size_t memory_limit = limits_.memory_limit_mb * 1024ull * 1024ull;
+    std::vector<StateWord> s = InitialState(task_);
+    reg_.Insert(s.data());
+    Push(0, -1, -1, 0);
+    const int h0 = Evaluate(0, &r);
+    r.stats.initial_h = h0;
+    if (h0 == Heuristic::kInfinity) return Finish(&r, PlanStatus::kUnsolvable, -1);
+    if (p_.goal_at_generation && IsGoal(task_, reg_.Get(0))) return Finish(&r, PlanStatus::kSolved, 0);
+    if (0 + static_cast<long long>(h0) >= p_.bound && admissible()) return Finish(&r, PlanStatus::kUnsolvable, -1);
+    open_.push({p_.h_weight * h0, h0, seq_++, 0, 0});
+    std::vector<StateWord> succ;
+    while (!open_.empty()) {
+      const OpenEntry e = open_.top();
+      open_.pop();
+      if (e.g != g_[e.id]) continue;  // stale
+      if (!p_.reopen && closed_[e.id]) continue;
+      closed_[e.id] = 1;
+      const StateWord* cur = reg_.Get(e.id);
+      if (!p_.goal_at_generation && IsGoal(task_, cur)) return Finish(&r, PlanStatus::kSolved, e.id);
+      ++r.stats.expansions;
+      if ((r.stats.expansions & 63) == 0) {
+        r.stats.peak_memory_bytes = std::max(r.stats.peak_memory_bytes, Bytes());
+        if (Seconds(start_) > limits_.time_limit_s) return Finish(&r, PlanStatus::kTimeout, -1);
+        if (Bytes() > memory_limit) return Finish(&r, PlanStatus::kOutOfMemory, -1);
+      }
+      for (int k = 0; k < static_cast<int>(task_.operators.size()); ++k) {
+        const GroundOperator& op = task_.operators[k];
+        if (!Applicable(op, reg_.Get(e.id))) continue;
+        succ.assign(reg_.Get(e.id), reg_.Get(e.id) + Words(task_));
+        Apply(op, &succ);
+        ++r.stats.generated;
+        const long long g2 = e.g + op.cost;
+        const auto [id, is_new] = reg_.Insert(succ.data());
+        if (is_new) {
+          Push(g2, e.id, k, Heuristic::kInfinity);
+          if (p_.goal_at_generation && IsGoal(task_, reg_.Get(id))) return Finish(&r, PlanStatus::kSolved, id);
+          if (Evaluate(id, &r) == Heuristic::kInfinity) continue;
+        } else {
+          if (h_value_[id] == Heuristic::kInfinity || g2 >= g_[id]) continue;
+          if (!p_.reopen && closed_[id]) {
+            g_[id] = g2;  // keep the cheaper parent for the plan, without re-expanding
+            parent_[id] = e.id;
+            parent_op_[id] = k;
+            continue;
+          }
+          g_[id] = g2;
+          parent_[id] = e.id;
+          parent_op_[id] = k;
+        }
+        const int h2 = h_value_[id];
+        if (admissible() && g2 + h2 >= p_.bound) continue;
+        open_.push({p_.g_weight * g2 + p_.h_weight * h2, h2, seq_++, id, g2});
+      }
+    }
+    return Finish(&r, PlanStatus::kUnsolvable, -1);
+  }
+
+ private:
+  bool admissible() const { return h_->admissible(); }
+
+  void Push(long long g, int parent, int op, int h) {
+    g_.push_back(g);
+    parent_.push_back(parent);
+    parent_op_.push_back(op);
+    h_value_.push_back(h);
+    closed_.push_back(0);
+  }
+  int Evaluate(int id, SearchResult* r) {
+    ++r->stats.evaluations;
+    h_value_[id] = h_->Evaluate(reg_.Get(id));
+    return h_value_[id];
+  }
+  std::size_t Bytes() const {
+    return reg_.bytes() + g_.capacity() * 8 + (parent_.capacity() + parent_op_.capacity() + h_value_.capacity()) * 4 +
+           closed_.capacity() + open_.size() * sizeof(OpenEntry);
+  }
+  SearchResult Finish(SearchResult* r, PlanStatus status, int goal_id) {
+    r->status = status;
+    r->stats.peak_memory_bytes = std::max(r->stats.peak_memory_bytes, Bytes());
+    r->stats.search_time_s = Seconds(start_);
+    if (goal_id >= 0) {
+      for (int id = goal_id, guard = 0; parent_[id] >= 0 && guard <= reg_.size(); id = parent_[id], ++guard)
+        r->plan.operators.push_back(OperatorId(parent_op_[id]));
+      std::reverse(r->plan.operators.begin(), r->plan.operators.end());
+      r->plan.cost = 0;
+      for (OperatorId op : r->plan.operators) r->plan.cost += task_.operators[op.value()].cost;
+    }
+    return std::move(*r);
+  }
+
+  const GroundTask& task_;
+  BestFirstParams p_;
+  Heuristic* h_;
+  Clock::time_point start_;
+  SearchLimits limits_;
+  StateRegistry reg_;
+  std::vector<long long> g_;
+  std::vector<int> parent_, parent_op_, h_value_;
+  std::vector<char> closed_;
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenOrder> open_;
+  std::uint32_t seq_ = 0;
+};
+
+SearchResult RunBestFirst(const GroundTask& task, const BestFirstParams& params, Clock::time_point start,
+                          const SearchLimits& limits) {
+  auto h = MakeHeuristic(params.heuristic, task);
+  BestFirstSearch search(task, params, h.get(), start, limits);
+  return search.Run();
+}
+
+/// Dijkstra over explicit state vectors in a std::map: no heuristic, no shared machinery with
+/// BestFirstSearch, so that the tests' A*-against-UCS comparison checks two implementations.
+SearchResult RunUniformCost(const GroundTask& task, Clock::time_point start, const SearchLimits& limits) {
+  SearchResult r;
+  struct Node {
+    std::vector<StateWord> state;
+    int parent;
+    int op;
+    long long g;
+  };
+  std::vector<Node> nodes;
+  std::map<std::vector<StateWord>, long long> best_g;
+  using Item = std::pair<long long, int>;  // (g, node)
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  nodes.push_back({InitialState(task), -1, -1, 0});
+  best_g[nodes[0].state] = 0;
+  open.push({0, 0});
+  const std::size_t memory_limit = limits.memory_limit_mb * 1024ull * 1024ull;
+  auto finish = [&](PlanStatus status, int goal) {
+    r.status = status;
+    r.stats.search_time_s = Seconds(start);
+    if (goal >= 0) {
+      for (int n = goal; nodes[n].parent >= 0; n = nodes[n].parent) r.plan.operators.push_back(OperatorId(nodes[n].op));
+      std::reverse(r.plan.operators.begin(), r.plan.operators.end());
+      r.plan.cost = nodes[goal].g;
+      r.proven_optimal = true;
+    }
+    return r;
+  };
+  while (!open.empty()) {
+    const auto [g, n] = open.top();
+    open.pop();
+    if (g > best_g[nodes[n].state]) continue;
+    if (IsGoal(task, nodes[n].state.data())) return finish(PlanStatus::kSolved, n);
+    ++r.stats.expansions;
+    if ((r.stats.expansions & 63) == 0) {
+      const std::size_t bytes = nodes.size() * (sizeof(Node) + 2 * nodes[0].state.size() * 8 + 64);
+      r.stats.peak_memory_bytes = std::max(r.stats.peak_memory_bytes, bytes);
+      if (Seconds(start) > limits.time_limit_s) return finish(PlanStatus::kTimeout, -1);
+      if (bytes > memory_limit) return finish(PlanStatus::kOutOfMemory, -1);
+    }
+    for (int k = 0; k < static_cast<int>(task.operators.size()); ++k) {
+      const GroundOperator& op = task.operators[k];
+      if (!Applicable(op, nodes[n].state.data())) continue;
+      std::vector<StateWord> s = nodes[n].state;
+      Apply(op, &s);
+      ++r.stats.generated;
+      const long long g2 = g + op.cost;
+      auto it = best_g.find(s);
+      if (it != best_g.end() && it->second <= g2) continue;
+      best_g[s] = g2;
+      nodes.push_back({std::move(s), n, k, g2});
+      open.push({g2, static_cast<int>(nodes.size()) - 1});
+    }
+  }
+  return finish(PlanStatus::kUnsolvable, -1);
+}
+
+}  // namespace
+
+SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const SearchLimits& limits) {
+  ValidateSearchLimits(limits);
+  const Clock::time_point start = Clock::now();
+  if (task.goal.empty()) {  // the goal simplified to false
+    SearchResult r;
+    r.status = PlanStatus::kUnsolvable;
+    return r;
+  }
+  switch (algorithm) {
+    case SearchAlgorithm::kUniformCost: return RunUniformCost(task, start, limits);
+    case SearchAlgorithm::kAstar:
+    case SearchAlgorithm::kAstarHmax: {
+      BestFirstParams p;
+      p.heuristic = algorithm == SearchAlgorithm::kAstar ? HeuristicKind::kLmCut : HeuristicKind::kMax;
+      SearchResult r = RunBestFirst(task, p, start, limits);
+      r.proven_optimal = r.status == PlanStatus::kSolved;
+      return r;
+    }
+    case SearchAlgorithm::kGbfs: {
+      BestFirstParams p;
+      p.heuristic = HeuristicKind::kFF;
+      p.g_weight = 0;
+      p.goal_at_generation = true;
+      p.reopen = false;
+      return RunBestFirst(task, p, start, limits);
+    }
+    case SearchAlgorithm::kAnytime: {
+      BestFirstParams p;
+      p.heuristic = HeuristicKind::kFF;
+      p.g_weight = 0;
+      p.goal_at_generation = true;
+      p.reopen = false;
+      SearchResult best = RunBestFirst(task, p, start, limits);
+      if (best.status != PlanStatus::kSolved) return best;
+      best.improvements.push_back({Seconds(start), best.plan.cost});
+      // Weighted A* with LM-cut, w = g_weight/h_weight... as (h_weight, g_weight) pairs.
+      const std::pair<long long, long long> weights[] = {{3, 1}, {2, 1}, {3, 2}, {1, 1}};
+      SearchStatistics total = best.stats;
+      for (const auto& [hw, gw] : weights) {
+        BestFirstParams q;
+        q.heuristic = HeuristicKind::kLmCut;
+        q.h_weight = hw;
+        q.g_weight = gw;
+        q.bound = best.plan.cost;
+        SearchResult r = RunBestFirst(task, q, start, limits);
+        total.expansions += r.stats.expansions;
+        total.evaluations += r.stats.evaluations;
+        total.generated += r.stats.generated;
+        total.peak_memory_bytes = std::max(total.peak_memory_bytes, r.stats.peak_memory_bytes);
+        if (r.status == PlanStatus::kSolved && r.plan.cost < best.plan.cost) {
+          best.plan = r.plan;
+          best.improvements.push_back({Seconds(start), best.plan.cost});
+        }
+        if (r.status == PlanStatus::kTimeout || r.status == PlanStatus::kOutOfMemory) break;
+        // The last round (w = 1) proves optimality: it found the optimum below the bound or none.
+        if (hw == gw) best.proven_optimal = true;
+      }
+      total.search_time_s = Seconds(start);
+      best.stats = total;
+      best.status = PlanStatus::kSolved;
+      return best;
+    }
+  }
+  return {};
+}
+
+}  // namespace declutter::planning

@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// Heuristic search on the ground task: A* (optimal with an admissible heuristic), greedy best-first
+/// search, an anytime mode, and an exhaustive uniform-cost search kept deliberately simple as the
+/// reference the tests compare A* with. States are packed bit vectors with duplicate detection in an
+/// open-addressing hash table; search never touches strings (house rule 5).
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "planning/heuristic.h"
+#include "planning/pddl_grounder.h"
+
+namespace declutter {
+class JsonReader;
+}
+
+namespace declutter::planning {
+
+/// Outcome of a planning call (house rule 3: expected outcomes are values, not exceptions).
+enum class PlanStatus {
+  kSolved,        ///< a plan was found (see PlanResult::proven_optimal)
+  kUnsolvable,    ///< proven: no plan exists (or, for an external incomplete search, none was found)
+  kTimeout,       ///< the time limit ran out before a plan was found
+  kOutOfMemory,   ///< the memory limit ran out before a plan was found
+  kInvalidInput,  ///< the PDDL was malformed or unsupported by the planner
+  kUnsupported,   ///< the planner refused the task or the configuration (Fast Downward exit 34)
+  kUnavailable,   ///< the planner program is not installed (Fast Downward)
+  kFailed,        ///< the planner failed otherwise (crash, unexpected exit code)
+};
+
+/// "solved", "unsolvable", "timeout", "out of memory", "invalid input", "unsupported", "unavailable",
+/// "failed".
+const char* ToString(PlanStatus status);
+
+/// Limits of one planning call (house rule 7).
+struct SearchLimits {
+  double time_limit_s = 60.0;       ///< wall-clock limit of the whole call (s), > 0
+  std::size_t memory_limit_mb = 2048;  ///< limit on the search's own data structures (MiB), > 0
+};
+/// Reads SearchLimits fields "time_limit_s", "memory_limit_mb" (unknown keys rejected).
+SearchLimits LoadSearchLimits(const JsonReader& json);
+/// Throws BadInput naming the first bad field.
+void ValidateSearchLimits(const SearchLimits& limits);
+
+/// The search algorithms of the built-in planner.
+enum class SearchAlgorithm {
+  kAstar,        ///< A* with LM-cut: optimal
+  kAstarHmax,    ///< A* with h^max: optimal, weaker heuristic
+  kGbfs,         ///< greedy best-first search with h^FF: fast, satisficing
+  kAnytime,      ///< GBFS, then weighted A* (w = 3, 2, 1.5, 1) bounded by the best cost: ends optimal
+  kUniformCost,  ///< exhaustive uniform-cost (Dijkstra) search without heuristic: optimal, slow
+};
+
+/// Name of an algorithm ("astar", "astar-hmax", "gbfs", "anytime", "ucs").
+const char* ToString(SearchAlgorithm algorithm);
+
+/// A plan: the ground operators in order and their total cost (minimal data).
+struct Plan {
+  std::vector<OperatorId> operators;
+  long long cost = 0;
+};
+
+/// Counters of one search.
+struct SearchStatistics {
+  long long expansions = 0;   ///< states expanded
+  long long evaluations = 0;  ///< heuristic evaluations
+  long long generated = 0;    ///< successor states generated
+  std::size_t peak_memory_bytes = 0;  ///< peak size of the search's data structures
+  int initial_h = 0;          ///< heuristic value of the initial state
+  double search_time_s = 0;   ///< wall-clock time of the search
+};
+
+/// Result of a search.
+struct SearchResult {
+  PlanStatus status = PlanStatus::kFailed;
+  Plan plan;
+  bool proven_optimal = false;  ///< the plan's cost is proven optimal
+  SearchStatistics stats;
+  /// Anytime: the cost of every improving plan and when it was found (s since the start).
+  std::vector<std::pair<double, long long>> improvements;
+};
+
+/// Runs `algorithm` on `task` within `limits`. Never throws for expected outcomes.
+SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const SearchLimits& limits);
+
+/// The packed initial state of `task`.
+std::vector<StateWord> InitialState(const GroundTask& task);
+/// True if `op` is applicable in packed state `s`.
+bool Applicable(const GroundOperator& op, const StateWord* s);
+/// Applies `op` to packed state `s` in place (effect conditions read the old state).
+void Apply(const GroundOperator& op, std::vector<StateWord>* s);
+/// True if packed state `s` satisfies the goal of `task`.
+bool IsGoal(const GroundTask& task, const StateWord* s);
+
+}  // namespace declutter::planning
