@@ -25,9 +25,11 @@ BacktrackingResult PlanWithBacktracking(const TableClearingProblem& problem, con
   DECLUTTER_THROW_UNLESS(planner != nullptr);
   BacktrackingResult r;
   r.problem = problem;
-  const int bound = 5 * std::max<int>(1, static_cast<int>(problem.objects.size()));
+  // Each rejection forbids one of the 5 x objects ground actions for good, so there are at most
+  // 5 x objects rejections and one more planning call.
+  const int max_calls = 5 * std::max<int>(1, static_cast<int>(problem.objects.size())) + 1;
   std::set<GroundAtom> facts(problem.init.begin(), problem.init.end());
-  for (; r.iterations < bound;) {
+  for (; r.iterations < max_calls;) {
     PlanningInput in;
     in.domain_text = domain_pddl;
     in.domain_file = "table_clearing.pddl";

@@ -4,7 +4,8 @@
 /// feasibility oracle (the motion layer answers it with IK), and while it is infeasible add the matching
 /// `ik_unfeasible_grasp` / `ik_unfeasible_dir` fact and plan again. An object whose five actions (grasp
 /// and four pushes) have all been found infeasible is dropped from the goal and reported (thesis rule,
-/// facts/original-implementation.md §1.4). At most 5 x objects iterations (house rule: bounded).
+/// facts/original-implementation.md §1.4). Bounded: at most 5 x objects rejections (each of the
+/// 5 x objects ground actions at most once), hence at most 5 x objects + 1 planning calls.
 
 #include <functional>
 #include <string>
@@ -28,7 +29,8 @@ using FeasibilityOracle = std::function<Feasibility(const PlanStep& action)>;
 enum class BacktrackingOutcome {
   kFeasible,      ///< `plan` starts with a feasible action (or is empty: the goal already holds)
   kNoPlan,        ///< the planner found no plan (see `planner_status`)
-  kBoundReached,  ///< 5 x objects iterations without a feasible first action
+  kBoundReached,  ///< 5 x objects + 1 planning calls without a feasible first action (a planner that
+                  ///< ignores the ik_unfeasible facts)
 };
 
 /// "feasible", "no plan", "bound reached".

@@ -292,6 +292,22 @@ class RelaxationHeuristic : public Heuristic {
   int EvaluateLmCut() {
     std::copy(r_.cost.begin(), r_.cost.end(), costs_.begin());
     long long h = 0;
+    // First cuts: a goal fact that is false and has a single achiever makes that operator a landmark
+    // ({o} is a cut of every relaxed plan). Taking these cuts first is a valid LM-cut cut order and keeps
+    // LM-cut from spending a grasp's cost on a disjunctive landmark it shares with pushes.
+    if (r_.ach_begin[r_.goal_fact + 1] - r_.ach_begin[r_.goal_fact] == 1) {
+      const int goal_op = r_.ach[r_.ach_begin[r_.goal_fact]];
+      for (int i = r_.pre_begin[goal_op]; i < r_.pre_begin[goal_op + 1]; ++i) {
+        const int f = r_.pre[i];
+        if (ex_.initial(f)) continue;
+        const int n = r_.ach_begin[f + 1] - r_.ach_begin[f];
+        if (n == 0) return kInf;
+        if (n != 1) continue;
+        const int k = r_.ach[r_.ach_begin[f]];
+        h += costs_[k];
+        costs_[k] = 0;
+      }
+    }
     // Every round lowers at least one positive cost to zero, so rounds <= ops + 1.
     for (int round = 0; round <= r_.num_ops() + 1; ++round) {
       ex_.Run(costs_, false, false);

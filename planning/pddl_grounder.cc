@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <set>
 #include <unordered_map>
 
 #include "common/error.h"
@@ -404,6 +405,9 @@ class Grounder {
     // Effects under forall count as conditional for the cost check only if they contain costs.
     CollectEffects(a.effect, &b, Dnf{GroundCondition{}}, false, &raw, &cost, op_text);
     if (task->unit_cost) cost = 1;
+    std::set<int> deleted;
+    for (const auto& r : raw)
+      if (!r.add) deleted.insert(r.atom);
     for (const auto& term : pre) {
       GroundOperator op;
       op.action = ai;
@@ -422,9 +426,12 @@ class Grounder {
           c.pos.erase(std::remove_if(c.pos.begin(), c.pos.end(), implied_pos), c.pos.end());
           c.neg.erase(std::remove_if(c.neg.begin(), c.neg.end(), implied_neg), c.neg.end());
           if (r.add) {
-            // (when (and c (not p)) p) == (when c p); an add of a true atom does nothing.
-            if (std::binary_search(c.pos.begin(), c.pos.end(), r.atom) || implied_pos(r.atom)) continue;
-            c.neg.erase(std::remove(c.neg.begin(), c.neg.end(), r.atom), c.neg.end());
+            // (when (and c (not p)) p) == (when c p), and an add of a true atom does nothing -- unless a
+            // delete of p may fire too (the add would then win where, without it, p ends false).
+            if (!deleted.count(r.atom)) {
+              if (std::binary_search(c.pos.begin(), c.pos.end(), r.atom) || implied_pos(r.atom)) continue;
+              c.neg.erase(std::remove(c.neg.begin(), c.neg.end(), r.atom), c.neg.end());
+            }
           } else {
             // (when (and c p) (not p)) == (when c (not p)); a delete of a false atom does nothing.
             if (std::binary_search(c.neg.begin(), c.neg.end(), r.atom) || implied_neg(r.atom)) continue;

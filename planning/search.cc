@@ -153,6 +153,113 @@ class StateRegistry {
   std::vector<int> table_;
 };
 
+/// Strong stubborn sets (Alkhazraji, Wehrle, Mattmüller, Helmert, "A stubborn set algorithm for
+/// optimal planning", ECAI 2012; Wehrle & Helmert, ICAPS 2014): a partial-order reduction that keeps
+/// optimality. In state s it starts from the achievers of one unsatisfied goal literal; an applicable
+/// operator in the set pulls in every operator it interferes with, an inapplicable one the achievers of
+/// one of its unsatisfied precondition literals; only the applicable operators of the set are expanded.
+/// Literals: p (achieved by adders of p) and not-p (achieved by deleters of p). Two operators interfere
+/// if one makes a precondition literal of the other false or their effects conflict. Used only for
+/// tasks without conditional effects and with a single goal conjunction (otherwise: no pruning).
+class StubbornSets {
+ public:
+  explicit StubbornSets(const GroundTask& task) : task_(task) {
+    enabled_ = !task.has_conditional_effects && task.goal.size() == 1;
+    if (!enabled_) return;
+    const int na = task.num_atoms(), no = static_cast<int>(task.operators.size());
+    adders_.resize(na);
+    deleters_.resize(na);
+    pre_pos_of_.resize(na);
+    pre_neg_of_.resize(na);
+    for (int k = 0; k < no; ++k) {
+      const GroundOperator& op = task.operators[k];
+      for (const auto& e : op.effects) (e.add ? adders_ : deleters_)[e.atom].push_back(k);
+      for (int a : op.pre.pos) pre_pos_of_[a].push_back(k);
+      for (int a : op.pre.neg) pre_neg_of_[a].push_back(k);
+    }
+    interfere_.resize(no);
+    std::vector<int> mark(no, -1);
+    for (int k = 0; k < no; ++k) {
+      const GroundOperator& op = task.operators[k];
+      auto add = [&](const std::vector<int>& ops) {
+        for (int j : ops)
+          if (j != k && mark[j] != k) {
+            mark[j] = k;
+            interfere_[k].push_back(j);
+          }
+      };
+      for (const auto& e : op.effects) {
+        if (e.add) {
+          add(pre_neg_of_[e.atom]);  // k disables j
+          add(deleters_[e.atom]);    // conflict
+        } else {
+          add(pre_pos_of_[e.atom]);
+          add(adders_[e.atom]);
+        }
+      }
+      for (int a : op.pre.pos) add(deleters_[a]);  // j disables k
+      for (int a : op.pre.neg) add(adders_[a]);
+    }
+    in_set_.assign(no, 0);
+  }
+
+  bool enabled() const { return enabled_; }
+
+  /// The operators to expand in packed state s (all applicable ones if disabled), in increasing order.
+  void Compute(const StateWord* s, std::vector<int>* out) {
+    out->clear();
+    const int no = static_cast<int>(task_.operators.size());
+    if (!enabled_) {
+      for (int k = 0; k < no; ++k)
+        if (Applicable(task_.operators[k], s)) out->push_back(k);
+      return;
+    }
+    std::fill(in_set_.begin(), in_set_.end(), 0);
+    queue_.clear();
+    const GroundCondition& goal = task_.goal[0];
+    const std::vector<int>* start = nullptr;
+    // The unsatisfied goal literal with the fewest achievers.
+    for (int a : goal.pos)
+      if (!Holds(s, a) && (!start || adders_[a].size() < start->size())) start = &adders_[a];
+    for (int a : goal.neg)
+      if (Holds(s, a) && (!start || deleters_[a].size() < start->size())) start = &deleters_[a];
+    if (!start) return;  // goal state
+    Add(*start);
+    for (std::size_t i = 0; i < queue_.size(); ++i) {
+      const int k = queue_[i];
+      const GroundOperator& op = task_.operators[k];
+      if (Applicable(op, s)) {
+        Add(interfere_[k]);
+        continue;
+      }
+      const std::vector<int>* best = nullptr;
+      for (int a : op.pre.pos)
+        if (!Holds(s, a) && (!best || adders_[a].size() < best->size())) best = &adders_[a];
+      for (int a : op.pre.neg)
+        if (Holds(s, a) && (!best || deleters_[a].size() < best->size())) best = &deleters_[a];
+      if (best) Add(*best);
+    }
+    for (int k : queue_)
+      if (Applicable(task_.operators[k], s)) out->push_back(k);
+    std::sort(out->begin(), out->end());
+  }
+
+ private:
+  void Add(const std::vector<int>& ops) {
+    for (int j : ops)
+      if (!in_set_[j]) {
+        in_set_[j] = 1;
+        queue_.push_back(j);
+      }
+  }
+
+  const GroundTask& task_;
+  bool enabled_ = false;
+  std::vector<std::vector<int>> adders_, deleters_, pre_pos_of_, pre_neg_of_, interfere_;
+  std::vector<char> in_set_;
+  std::vector<int> queue_;
+};
+
 struct BestFirstParams {
   HeuristicKind heuristic = HeuristicKind::kLmCut;
   long long g_weight = 1;   // f = g_weight * g + h_weight * h
@@ -160,6 +267,12 @@ struct BestFirstParams {
   bool goal_at_generation = false;  // GBFS: test successors when generated
   bool reopen = true;               // re-expand states reached again more cheaply
   long long bound = LLONG_MAX;      // prune nodes with g + h >= bound (h admissible)
+  // Deferred evaluation: a successor enters the open list with the lower bound max(h(parent) - c, 0)
+  // (admissible because h(parent) <= h*(parent) <= c + h*(successor)) and is evaluated when popped; if
+  // its real f is larger it goes back with that f. Successors are generated in reverse operator order
+  // so that, among equal keys, the first operators of the domain (grasps) are tried first.
+  bool lazy = false;
+  bool stubborn_sets = false;  // partial-order reduction (optimality-preserving)
 };
 
 struct OpenEntry {
@@ -173,6 +286,7 @@ struct OpenOrder {
   bool operator()(const OpenEntry& a, const OpenEntry& b) const {
     if (a.f != b.f) return a.f > b.f;
     if (a.h != b.h) return a.h > b.h;
+    if (a.g != b.g) return a.g > b.g;  // GBFS: the cheaper path among equal h
     return a.seq < b.seq;  // LIFO among equals
   }
 };
@@ -181,7 +295,7 @@ class BestFirstSearch {
  public:
   BestFirstSearch(const GroundTask& task, const BestFirstParams& params, Heuristic* heuristic, Clock::time_point start,
                   const SearchLimits& limits)
-      : task_(task), p_(params), h_(heuristic), start_(start), limits_(limits), reg_(Words(task)) {}
+      : task_(task), p_(params), h_(heuristic), start_(start), limits_(limits), reg_(Words(task)), stubborn_(task) {}
 
   SearchResult Run() {
     SearchResult r;
@@ -201,6 +315,15 @@ class BestFirstSearch {
       open_.pop();
       if (e.g != g_[e.id]) continue;  // stale
       if (!p_.reopen && closed_[e.id]) continue;
+      if (p_.lazy && !evaluated_[e.id]) {
+        const int h = Evaluate(e.id, &r);
+        if (h == Heuristic::kInfinity) continue;
+        const long long f = p_.g_weight * e.g + p_.h_weight * h;
+        if (f > e.f) {
+          if (!(admissible() && e.g + h >= p_.bound)) open_.push({f, h, seq_++, e.id, e.g});
+          continue;
+        }
+      }
       closed_[e.id] = 1;
       const StateWord* cur = reg_.Get(e.id);
       if (!p_.goal_at_generation && IsGoal(task_, cur)) return Finish(&r, PlanStatus::kSolved, e.id);
@@ -210,9 +333,18 @@ class BestFirstSearch {
         if (Seconds(start_) > limits_.time_limit_s) return Finish(&r, PlanStatus::kTimeout, -1);
         if (Bytes() > memory_limit) return Finish(&r, PlanStatus::kOutOfMemory, -1);
       }
-      for (int k = 0; k < static_cast<int>(task_.operators.size()); ++k) {
+      const int parent_h = h_value_[e.id];
+      if (p_.stubborn_sets) {
+        stubborn_.Compute(reg_.Get(e.id), &ops_);
+      } else {
+        ops_.clear();
+        for (int k = 0; k < static_cast<int>(task_.operators.size()); ++k)
+          if (Applicable(task_.operators[k], reg_.Get(e.id))) ops_.push_back(k);
+      }
+      const int num_ops = static_cast<int>(ops_.size());
+      for (int i = 0; i < num_ops; ++i) {
+        const int k = ops_[p_.lazy ? num_ops - 1 - i : i];
         const GroundOperator& op = task_.operators[k];
-        if (!Applicable(op, reg_.Get(e.id))) continue;
         succ.assign(reg_.Get(e.id), reg_.Get(e.id) + Words(task_));
         Apply(op, &succ);
         ++r.stats.generated;
@@ -221,6 +353,13 @@ class BestFirstSearch {
         if (is_new) {
           Push(g2, e.id, k, Heuristic::kInfinity);
           if (p_.goal_at_generation && IsGoal(task_, reg_.Get(id))) return Finish(&r, PlanStatus::kSolved, id);
+          if (p_.lazy) {
+            const long long est = admissible() ? std::max<long long>(0, parent_h - op.cost) : parent_h;
+            h_value_[id] = static_cast<int>(est);
+            if (admissible() && g2 + est >= p_.bound) continue;
+            open_.push({p_.g_weight * g2 + p_.h_weight * est, parent_h, seq_++, id, g2});
+            continue;
+          }
           if (Evaluate(id, &r) == Heuristic::kInfinity) continue;
         } else {
           if (h_value_[id] == Heuristic::kInfinity || g2 >= g_[id]) continue;
@@ -251,15 +390,17 @@ class BestFirstSearch {
     parent_op_.push_back(op);
     h_value_.push_back(h);
     closed_.push_back(0);
+    evaluated_.push_back(0);
   }
   int Evaluate(int id, SearchResult* r) {
     ++r->stats.evaluations;
+    evaluated_[id] = 1;
     h_value_[id] = h_->Evaluate(reg_.Get(id));
     return h_value_[id];
   }
   std::size_t Bytes() const {
     return reg_.bytes() + g_.capacity() * 8 + (parent_.capacity() + parent_op_.capacity() + h_value_.capacity()) * 4 +
-           closed_.capacity() + open_.size() * sizeof(OpenEntry);
+           closed_.capacity() * 2 + open_.size() * sizeof(OpenEntry);
   }
   SearchResult Finish(SearchResult* r, PlanStatus status, int goal_id) {
     r->status = status;
@@ -283,7 +424,9 @@ class BestFirstSearch {
   StateRegistry reg_;
   std::vector<long long> g_;
   std::vector<int> parent_, parent_op_, h_value_;
-  std::vector<char> closed_;
+  std::vector<char> closed_, evaluated_;
+  StubbornSets stubborn_;
+  std::vector<int> ops_;
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenOrder> open_;
   std::uint32_t seq_ = 0;
 };
@@ -369,6 +512,8 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
     case SearchAlgorithm::kAstarHmax: {
       BestFirstParams p;
       p.heuristic = algorithm == SearchAlgorithm::kAstar ? HeuristicKind::kLmCut : HeuristicKind::kMax;
+      p.lazy = true;
+      p.stubborn_sets = true;
       SearchResult r = RunBestFirst(task, p, start, limits);
       r.proven_optimal = r.status == PlanStatus::kSolved;
       return r;
@@ -379,6 +524,7 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
       p.g_weight = 0;
       p.goal_at_generation = true;
       p.reopen = false;
+      p.stubborn_sets = true;
       return RunBestFirst(task, p, start, limits);
     }
     case SearchAlgorithm::kAnytime: {
@@ -399,6 +545,8 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
         q.h_weight = hw;
         q.g_weight = gw;
         q.bound = best.plan.cost;
+        q.lazy = true;
+        q.stubborn_sets = true;
         SearchResult r = RunBestFirst(task, q, start, limits);
         total.expansions += r.stats.expansions;
         total.evaluations += r.stats.evaluations;

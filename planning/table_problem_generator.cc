@@ -37,12 +37,15 @@ TableClearingProblem RandomTableClearingProblem(int n, Rng* rng, const RandomPro
   const auto& dirs = DirectionNames();
   for (const auto& [a, b] : pairs) {
     // Stack: one on the other, keeping chains acyclic (the upper one has the larger index).
+    bool stacked = false;
     if (rng->Bernoulli(c.stack_probability) && below[b] < 0 && above[a] < 0) {
       below[b] = a;
       above[a] = b;
       facts.insert({"on", {prob.objects[b], prob.objects[a]}});
+      stacked = true;
     }
-    if (rng->Bernoulli(c.block_grasp_probability)) {
+    // A stacked pair does not block each other's grasp (the upper one is grasped first).
+    if (rng->Bernoulli(c.block_grasp_probability) && !stacked) {
       const bool forward = rng->Bernoulli(0.5);
       const int u = forward ? a : b, v = forward ? b : a;
       facts.insert({"block_grasp", {prob.objects[u], prob.objects[v]}});

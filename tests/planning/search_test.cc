@@ -1,0 +1,188 @@
+// Search: A* against exhaustive uniform-cost search on random table-clearing problems, GBFS and
+// anytime validity, the outcomes for unsolvable tasks and exhausted limits, the plan format.
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "common/error.h"
+#include "common/rng.h"
+#include "planning/backtracking.h"
+#include "planning/heuristic.h"
+#include "planning/pddl.h"
+#include "planning/pddl_grounder.h"
+#include "planning/pddl_plan.h"
+#include "planning/search.h"
+#include "planning/search_planner.h"
+#include "planning/table_problem.h"
+#include "planning/table_problem_generator.h"
+
+using namespace declutter;
+using namespace declutter::planning;
+
+namespace {
+
+struct Grounded {
+  PddlDomain domain;
+  PddlProblem problem;
+  GroundTask task;
+};
+
+Grounded GroundTable(const TableClearingProblem& prob) {
+  Grounded g;
+  g.domain = ParseDomain(TableClearingDomainPddl(), "table_clearing.pddl");
+  g.problem = ParseProblem(WriteProblemPddl(prob), prob.name + ".pddl", g.domain);
+  g.task = Ground(g.domain, g.problem);
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("A* equals exhaustive uniform-cost search on 200 random problems; every plan validates",
+          "[planning][search]") {
+  Rng rng(20260612);
+  int solved = 0, unsolvable = 0, with_pushes = 0, gbfs_worse = 0;
+  for (int k = 0; k < 200; ++k) {
+    const int n = static_cast<int>(rng.UniformInt(3, 10));
+    const TableClearingProblem prob = RandomTableClearingProblem(n, &rng);
+    const Grounded g = GroundTable(prob);
+    INFO("problem " << k << " with " << n << " objects:\n" << WriteProblemPddl(prob));
+    const SearchResult ucs = Search(g.task, SearchAlgorithm::kUniformCost, SearchLimits{});
+    const SearchResult astar = Search(g.task, SearchAlgorithm::kAstar, SearchLimits{});
+    const SearchResult hmax = Search(g.task, SearchAlgorithm::kAstarHmax, SearchLimits{});
+    const SearchResult gbfs = Search(g.task, SearchAlgorithm::kGbfs, SearchLimits{});
+    const SearchResult any = Search(g.task, SearchAlgorithm::kAnytime, SearchLimits{});
+    REQUIRE((ucs.status == PlanStatus::kSolved || ucs.status == PlanStatus::kUnsolvable));
+    REQUIRE(astar.status == ucs.status);
+    REQUIRE(hmax.status == ucs.status);
+    REQUIRE(gbfs.status == ucs.status);
+    REQUIRE(any.status == ucs.status);
+    if (ucs.status == PlanStatus::kUnsolvable) {
+      ++unsolvable;
+      continue;
+    }
+    ++solved;
+    CHECK(astar.plan.cost == ucs.plan.cost);
+    CHECK(hmax.plan.cost == ucs.plan.cost);
+    CHECK(any.plan.cost == ucs.plan.cost);
+    CHECK(any.proven_optimal);
+    CHECK(astar.proven_optimal);
+    CHECK(gbfs.plan.cost >= ucs.plan.cost);
+    if (gbfs.plan.cost > ucs.plan.cost) ++gbfs_worse;
+    // Admissibility at the root: LM-cut and h^max never exceed the optimum.
+    const auto init = InitialState(g.task);
+    CHECK(MakeHeuristic(HeuristicKind::kLmCut, g.task)->Evaluate(init.data()) <= ucs.plan.cost);
+    CHECK(MakeHeuristic(HeuristicKind::kMax, g.task)->Evaluate(init.data()) <= ucs.plan.cost);
+    for (const SearchResult* r : {&ucs, &astar, &hmax, &gbfs, &any}) {
+      const PlanValidation v = ValidatePlan(g.domain, g.problem, PlanSteps(g.task, r->plan));
+      INFO(v.error);
+      CHECK(v.valid);
+      CHECK(v.cost == r->plan.cost);
+    }
+    for (OperatorId op : ucs.plan.operators) with_pushes += g.task.action_names[g.task.operators[op.value()].action] == "push";
+  }
+  // The generator makes problems of every kind: solvable ones that need pushes, unsolvable ones.
+  CHECK(solved >= 150);
+  CHECK(unsolvable >= 1);
+  CHECK(with_pushes >= 50);
+  WARN("200 random problems: " << solved << " solved, " << unsolvable << " unsolvable, " << with_pushes
+                               << " pushes in optimal plans, GBFS above the optimum on " << gbfs_worse);
+}
+
+TEST_CASE("a problem with mutual blockers that cannot be pushed is proven unsolvable", "[planning][search]") {
+  TableClearingProblem prob;
+  prob.objects = {"o0", "o1"};
+  prob.init = {{"block_grasp", {"o0", "o1"}}, {"block_grasp", {"o1", "o0"}}};
+  for (const auto& d : DirectionNames()) {
+    prob.init.push_back({"block_dir", {"o0", "o1", d}});
+    prob.init.push_back({"block_dir", {"o1", "o0", d}});
+  }
+  prob.goal_removed = prob.objects;
+  const Grounded g = GroundTable(prob);
+  for (auto a : {SearchAlgorithm::kAstar, SearchAlgorithm::kGbfs, SearchAlgorithm::kAnytime, SearchAlgorithm::kUniformCost})
+    CHECK(Search(g.task, a, SearchLimits{}).status == PlanStatus::kUnsolvable);
+  // Once one push direction is free, the optimum is that push plus two grasps.
+  prob.init.pop_back();  // (block_dir o1 o0 dir4) gone: o0 can be pushed along dir4
+  prob.push_cost[{"o0", "dir4"}] = 13;
+  const Grounded h = GroundTable(prob);
+  const SearchResult r = Search(h.task, SearchAlgorithm::kAstar, SearchLimits{});
+  REQUIRE(r.status == PlanStatus::kSolved);
+  CHECK(r.plan.cost == 15);
+  CHECK(PlanSteps(h.task, r.plan).front() == PlanStep{"push", {"o0", "dir4"}});
+}
+
+TEST_CASE("time and memory limits end the search with their own outcomes", "[planning][search]") {
+  Rng rng(7);
+  const Grounded g = GroundTable(RandomTableClearingProblem(40, &rng));
+  SearchLimits tight_time;
+  tight_time.time_limit_s = 1e-4;
+  CHECK(Search(g.task, SearchAlgorithm::kUniformCost, tight_time).status == PlanStatus::kTimeout);
+  SearchLimits tight_memory;
+  tight_memory.memory_limit_mb = 1;
+  CHECK(Search(g.task, SearchAlgorithm::kUniformCost, tight_memory).status == PlanStatus::kOutOfMemory);
+  SearchLimits bad;
+  bad.time_limit_s = 0;
+  CHECK_THROWS_AS(Search(g.task, SearchAlgorithm::kAstar, bad), BadInput);
+}
+
+TEST_CASE("the planners by name solve through the common interface", "[planning][search]") {
+  Rng rng(11);
+  TableClearingProblem prob = RandomTableClearingProblem(8, &rng);
+  PlanningInput in;
+  in.domain_text = TableClearingDomainPddl();
+  in.problem_text = WriteProblemPddl(prob);
+  long long optimum = -1;
+  for (const std::string& name : BuiltinPlannerNames()) {
+    auto planner = MakePlanner(name);
+    CHECK(planner->Name() == name);
+    const PlanResult r = planner->Solve(in, SearchLimits{});
+    REQUIRE(r.status == PlanStatus::kSolved);
+    if (planner->Optimal()) {
+      if (optimum < 0) optimum = r.cost;
+      CHECK(r.cost == optimum);
+    }
+  }
+  CHECK_THROWS_AS(MakePlanner("dijkstra"), BadInput);
+}
+
+TEST_CASE("sas_plan text round-trips and the validator rejects bad plans", "[planning][search]") {
+  const std::vector<PlanStep> steps = {{"push", {"o1", "dir2"}}, {"grasp", {"o1"}}, {"grasp", {"o0"}}};
+  const std::string text = WriteSasPlan(steps, 7, false);
+  CHECK(text == "(push o1 dir2)\n(grasp o1)\n(grasp o0)\n; cost = 7 (general cost)\n");
+  const ParsedPlan parsed = ParseSasPlan(text, "sas_plan");
+  CHECK(parsed.steps == steps);
+  REQUIRE(parsed.cost);
+  CHECK(*parsed.cost == 7);
+  CHECK(ParseSasPlan("(GRASP O1) ; comment\n\n", "x").steps == std::vector<PlanStep>{{"grasp", {"o1"}}});
+  try {
+    ParseSasPlan("(grasp o1)\n  grasp o2\n", "plan.txt");
+    FAIL("expected BadInput");
+  } catch (const BadInput& e) {
+    CHECK(std::string(e.what()) == "plan.txt:2:3: expected '(action args...)' or a ';' comment");
+  }
+
+  TableClearingProblem prob;
+  prob.objects = {"o0", "o1"};
+  prob.init = {{"block_grasp", {"o1", "o0"}}};
+  prob.push_cost[{"o1", "dir2"}] = 5;
+  prob.goal_removed = prob.objects;
+  const PddlDomain d = ParseDomain(TableClearingDomainPddl(), "table_clearing.pddl");
+  const PddlProblem p = ParseProblem(WriteProblemPddl(prob), "p.pddl", d);
+  const PlanValidation ok = ValidatePlan(d, p, {{"grasp", {"o1"}}, {"grasp", {"o0"}}});
+  CHECK(ok.valid);
+  CHECK(ok.cost == 2);
+  const PlanValidation pushed = ValidatePlan(d, p, {{"push", {"o1", "dir2"}}, {"grasp", {"o0"}}, {"grasp", {"o1"}}});
+  CHECK(pushed.valid);
+  CHECK(pushed.cost == 7);
+  const PlanValidation blocked = ValidatePlan(d, p, {{"grasp", {"o0"}}, {"grasp", {"o1"}}});
+  CHECK_FALSE(blocked.valid);
+  CHECK(blocked.failed_step == 0);
+  CHECK(blocked.error == "step 1 (grasp o0): precondition does not hold");
+  const PlanValidation twice = ValidatePlan(d, p, {{"grasp", {"o1"}}, {"grasp", {"o1"}}});
+  CHECK(twice.failed_step == 1);
+  const PlanValidation short_plan = ValidatePlan(d, p, {{"grasp", {"o1"}}});
+  CHECK_FALSE(short_plan.valid);
+  CHECK(short_plan.error == "the goal does not hold after the last step");
+  CHECK(ValidatePlan(d, p, {{"grasp", {"dir1"}}}).error == "step 1 (grasp dir1): 'dir1' is not of type 'obj'");
+  CHECK(ValidatePlan(d, p, {{"lift", {"o1"}}}).error == "step 1 (lift o1): unknown action 'lift'");
+}
