@@ -1,6 +1,7 @@
 #include "sim/kinect_noise.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
@@ -21,8 +22,6 @@ constexpr double kSixtyDegRad = M_PI / 3.0;
 inline double FastAcos01(double x) {
   return std::sqrt(1.0 - x) * (1.5707288 + x * (-0.2121144 + x * (0.0742610 + x * -0.0187293)));
 }
-
-inline int RoundToInt(double x) { return x >= 0 ? static_cast<int>(x + 0.5) : -static_cast<int>(0.5 - x); }
 
 inline double AxialSigmaFast(double z, double theta, bool steep) {
   double s = 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
@@ -102,6 +101,46 @@ Eigen::Isometry3d ProjectorPose(const Eigen::Isometry3d& X_BC, const KinectNoise
   return X_BP;
 }
 
+namespace {
+
+/// Lateral displacement tables: for the squared incidence cosine in bin b of kCos2Bins, the cumulative
+/// probabilities of |round(sigma_L n)| <= m, n ~ N(0, 1), as 25-bit integers, m = 0..kMaxShift - 1
+/// (|shift| = kMaxShift beyond: probability below 1e-5 even at 85 deg). The shift is rounded to whole
+/// pixels anyway, so drawing it from this discrete distribution is exact up to the bin's sigma_L
+/// (within 0.005 px below 60 deg, 0.05 px at 85 deg).
+constexpr int kCos2Bins = 512;
+constexpr int kMaxShift = 8;
+struct LateralTable {
+  std::int32_t cdf[kCos2Bins][kMaxShift];
+  LateralTable() {
+    for (int b = 0; b < kCos2Bins; ++b) {
+      const double c = std::sqrt((b + 0.5) / kCos2Bins);
+      const double sigma = LateralSigmaPx(std::acos(c));
+      for (int m = 0; m < kMaxShift; ++m) {
+        const double p = std::erf((m + 0.5) / (sigma * std::sqrt(2.0)));  // P(|sigma n| < m + 1/2)
+        cdf[b][m] = static_cast<std::int32_t>(p * 33554432.0);           // 2^25
+      }
+    }
+  }
+  /// A signed whole-pixel shift from 26 random bits (1 sign + 25 magnitude).
+  int Shift(int bin, std::uint32_t bits26) const {
+    // |shift| = the number of thresholds below u, counted without branches for the common shifts 0-2
+    // (0 and 1 are about equally likely, so a search loop would mispredict on most pixels).
+    const auto u = static_cast<std::int32_t>(bits26 >> 1);
+    const std::int32_t* t = cdf[bin];
+    int m = (u >= t[0]) + (u >= t[1]) + (u >= t[2]);
+    if (m == 3) {  // |shift| >= 3: rare (0.2% at 0 deg), so this branch predicts well
+      for (int k = 3; k < kMaxShift; ++k) m += u >= t[k];
+    }
+    const int negative = static_cast<int>(bits26 & 1u);
+    return (m ^ -negative) + negative;
+  }
+};
+
+inline int Cos2Bin(float c2) { return std::min(kCos2Bins - 1, std::max(0, static_cast<int>(c2 * kCos2Bins))); }
+
+}  // namespace
+
 void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K, const KinectNoiseConfig& config,
                       const ProjectorView* projector, Rng* rng, std::vector<float>* out) {
   const int W = K.width, H = K.height;
@@ -121,48 +160,62 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
                            P.width, P.height);
   }
 
-  // Pass 1, on the clean image: incidence angle per pixel, and the projector's shadows.
-  std::vector<float> src(clean);  // clean depth with shadowed pixels removed
-  std::vector<float> theta(n, 0.0f);
-  std::vector<double> a(W), b(H);  // ray slopes (u - cx) / fx and (v - cy) / fy
-  for (int u = 0; u < W; ++u) a[u] = (u - K.cx) / K.fx;
-  for (int v = 0; v < H; ++v) b[v] = (v - K.cy) / K.fy;
+  // Pass 1, on the clean image: squared cosine of the incidence angle per pixel (no square root on the
+  // common path), and the projector's shadows.
+  // Scratch buffers live on (per thread): fresh multi-megabyte allocations would cost page faults
+  // on every frame.
+  thread_local std::vector<float> src, cos2_theta;
+  thread_local std::vector<float> a, b;
+  src.assign(clean.begin(), clean.end());  // clean depth with shadowed pixels removed
+  cos2_theta.assign(n, 1.0f);
+  a.resize(W);  // ray slopes (u - cx) / fx and (v - cy) / fy
+  b.resize(H);
+  for (int u = 0; u < W; ++u) a[u] = static_cast<float>((u - K.cx) / K.fx);
+  for (int v = 0; v < H; ++v) b[v] = static_cast<float>((v - K.cy) / K.fy);
   const double tol = config.shadow_tolerance_m;
   for (int v = 0; v < H; ++v) {
+    // Projector pixel of camera point z (a_u, b_v, 1): the projector frame is the camera's shifted by
+    // projector_x_m along x, so v_P does not depend on z and u_P = fP (a_u - x_P / z) + cx_P.
+    int v0 = -1;
+    if (shadows) {
+      const CameraIntrinsics& P = projector->intrinsics;
+      const double vp = P.fy * b[v] + P.cy;
+      if (vp >= 0 && vp <= P.height - 1) v0 = std::min(static_cast<int>(vp), P.height - 2);
+    }
     for (int u = 0; u < W; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * W + u;
-      const double z = clean[i];
+      const float z = clean[i];
       if (std::isnan(z)) continue;
       // Tangents from the neighbour on the side with the smaller depth jump (keeps the surface's own
       // normal at occluding edges).
-      const double zl = u > 0 ? clean[i - 1] : NAN, zr = u + 1 < W ? clean[i + 1] : NAN;
-      const double zu = v > 0 ? clean[i - W] : NAN, zd = v + 1 < H ? clean[i + W] : NAN;
+      const float zl = u > 0 ? clean[i - 1] : NAN, zr = u + 1 < W ? clean[i + 1] : NAN;
+      const float zu = v > 0 ? clean[i - W] : NAN, zd = v + 1 < H ? clean[i + W] : NAN;
       const bool use_r = !std::isnan(zr) && (std::isnan(zl) || std::abs(zr - z) <= std::abs(z - zl));
       const bool use_d = !std::isnan(zd) && (std::isnan(zu) || std::abs(zd - z) <= std::abs(z - zu));
       const bool have_x = use_r || !std::isnan(zl), have_y = use_d || !std::isnan(zu);
       if (have_x && have_y) {
-        // P(u, v) = z (a_u, b_v, 1); tx = P(u+1) - P(u) or P(u) - P(u-1); likewise ty.
-        const double tx0 = use_r ? zr * a[u + 1] - z * a[u] : z * a[u] - zl * a[u - 1];
-        const double tx2 = use_r ? zr - z : z - zl;
-        const double tx1 = tx2 * b[v];
-        const double ty2 = use_d ? zd - z : z - zu;
-        const double ty0 = ty2 * a[u];
-        const double ty1 = use_d ? zd * b[v + 1] - z * b[v] : z * b[v] - zu * b[v - 1];
-        const double nx = tx1 * ty2 - tx2 * ty1, ny = tx2 * ty0 - tx0 * ty2, nz = tx0 * ty1 - tx1 * ty0;
-        const double rx = a[u], ry = b[v];
-        const double dot = std::abs(nx * rx + ny * ry + nz);
-        const double norm2 = (nx * nx + ny * ny + nz * nz) * (rx * rx + ry * ry + 1.0);
-        if (norm2 > 0) theta[i] = static_cast<float>(FastAcos01(std::min(1.0, dot / std::sqrt(norm2))));
+        // P(u, v) = z (a_u, b_v, 1); tx = P(u+1) - P(u) or P(u) - P(u-1); likewise ty; normal tx x ty.
+        const float tx0 = use_r ? zr * a[u + 1] - z * a[u] : z * a[u] - zl * a[u - 1];
+        const float tx2 = use_r ? zr - z : z - zl;
+        const float tx1 = tx2 * b[v];
+        const float ty2 = use_d ? zd - z : z - zu;
+        const float ty0 = ty2 * a[u];
+        const float ty1 = use_d ? zd * b[v + 1] - z * b[v] : z * b[v] - zu * b[v - 1];
+        const float nx = tx1 * ty2 - tx2 * ty1, ny = tx2 * ty0 - tx0 * ty2, nz = tx0 * ty1 - tx1 * ty0;
+        const float rx = a[u], ry = b[v];
+        const float dot = nx * rx + ny * ry + nz;
+        const float norm2 = (nx * nx + ny * ny + nz * nz) * (rx * rx + ry * ry + 1.0f);
+        if (norm2 > 0) cos2_theta[i] = std::min(1.0f, dot * dot / norm2);
       }
-      if (shadows) {
+      if (v0 >= 0) {
         const CameraIntrinsics& P = projector->intrinsics;
-        const double up = P.fx * (z * a[u] - config.projector_x_m) / z + P.cx;
-        const double vp = P.fy * (z * b[v]) / z + P.cy;
-        if (up >= 0 && vp >= 0 && up <= P.width - 1 && vp <= P.height - 1) {
-          const int u0 = std::min(static_cast<int>(up), P.width - 2), v0 = std::min(static_cast<int>(vp), P.height - 2);
+        const double up = P.fx * (a[u] - config.projector_x_m / z) + P.cx;
+        if (up >= 0 && up <= P.width - 1) {
+          const int u0 = std::min(static_cast<int>(up), P.width - 2);
           const float* pd = &projector->depth_m[static_cast<std::size_t>(v0) * P.width + u0];
           // The projector lights the point unless all four surrounding projector pixels see a surface in
-          // front of it (NaN: the projector sees nothing there, so nothing occludes).
+          // front of it (NaN: the projector sees nothing there, so nothing occludes). A point outside
+          // the projector image counts as lit.
           const float q[4] = {pd[0], pd[1], pd[P.width], pd[P.width + 1]};
           bool lit = false;
           for (float zq : q) lit = lit || std::isnan(zq) || z <= zq + tol;
@@ -174,32 +227,75 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
 
   // Pass 2: lateral displacement, disparity with axial noise, quantisation, range.
   static const NormalSampler normal;
+  static const LateralTable lateral;
   const double fb = K.fx * config.baseline_m;
-  const double steps = config.subpixel_steps;
-  const double max_theta = config.max_incidence_deg * M_PI / 180.0;
+  const int steps = config.subpixel_steps;
+  const double fb_steps = fb * steps;
+  const double cos_max = std::cos(config.max_incidence_deg * M_PI / 180.0);
+  const float min_cos2 = static_cast<float>(cos_max * cos_max);
   const double zmin = config.range_limits ? config.min_range_m() : 0.0;
   const double zmax = config.range_limits ? config.max_range_m() : std::numeric_limits<double>::infinity();
+  // z' = f b / (k / steps) for the quantised disparity k / steps, tabulated for k < kTable (z' above
+  // 0.1 m at the default focal length and baseline), NaN where z' is out of range.
+  thread_local std::vector<float> step_depth;
+  thread_local double table_key[3] = {0, 0, 0};
+  const std::size_t table_size = std::min<std::size_t>(static_cast<std::size_t>(fb_steps / 0.1) + 2, 1 << 16);
+  if (table_key[0] != fb_steps || table_key[1] != zmin || table_key[2] != zmax || step_depth.size() != table_size) {
+    step_depth.assign(table_size, nan);
+    for (std::size_t k = 1; k < table_size; ++k) {
+      const double z = fb_steps / static_cast<double>(k);
+      if (z >= zmin && z <= zmax) step_depth[k] = static_cast<float>(z);
+    }
+    table_key[0] = fb_steps;
+    table_key[1] = zmin;
+    table_key[2] = zmax;
+  }
+  const float* const steps_z = step_depth.data();
+  const float* const src_z = src.data();
+  const float* const cos2 = cos2_theta.data();
   out->resize(n);
+  float* const dst = out->data();
+  const bool lateral_on = config.lateral_noise, axial_on = config.axial_noise;
+  const bool steep_on = config.steep_angle_noise, quantise_on = config.quantise_disparity;
   for (int v = 0; v < H; ++v) {
     for (int u = 0; u < W; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * W + u;
       std::size_t s = i;
-      if (config.lateral_noise) {
-        const double sigma = LateralSigmaPx(std::min<double>(theta[i], max_theta));
-        const int su = std::clamp(RoundToInt(u + sigma * normal(rng)), 0, W - 1);
-        const int sv = std::clamp(RoundToInt(v + sigma * normal(rng)), 0, H - 1);
+      if (lateral_on) {
+        const auto bits = static_cast<std::uint64_t>(rng->Uniform01() * 9007199254740992.0);  // 53 bits
+        const int bin = Cos2Bin(cos2[i]);
+        const int su = std::clamp(u + lateral.Shift(bin, static_cast<std::uint32_t>(bits & 0x3FFFFFFu)), 0, W - 1);
+        const int sv = std::clamp(v + lateral.Shift(bin, static_cast<std::uint32_t>((bits >> 26) & 0x3FFFFFFu)), 0, H - 1);
         s = static_cast<std::size_t>(sv) * W + su;
       }
-      const double z = src[s];
-      if (std::isnan(z) || theta[s] > max_theta) {
-        (*out)[i] = nan;
+      const double z = src_z[s];
+      const float c2 = cos2[s];
+      if (std::isnan(z) || c2 < min_cos2) {
+        dst[i] = nan;
         continue;
       }
-      double d = fb / z;  // disparity [px]
-      if (config.axial_noise) d += fb / (z * z) * AxialSigmaFast(z, theta[s], config.steep_angle_noise) * normal(rng);
-      if (config.quantise_disparity) d = std::floor(d * steps + 0.5) / steps;
-      const double zm = d > 0 ? fb / d : std::numeric_limits<double>::infinity();
-      (*out)[i] = (zm < zmin || zm > zmax) ? nan : static_cast<float>(zm);
+      const double inv_z = 1.0 / z;
+      double d = fb * inv_z;  // disparity [px]
+      if (axial_on) {
+        double sigma_z = 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
+        if (steep_on && c2 < 0.25f) sigma_z = AxialSigmaFast(z, FastAcos01(std::sqrt(c2)), true);
+        d += d * inv_z * sigma_z * normal(rng);  // sigma_d = f b sigma_z / z^2
+      }
+      if (quantise_on) {
+        const double x = d * steps + 0.5;
+        const std::int64_t k = x >= 1 ? static_cast<std::int64_t>(x) : 0;  // floor(x) for x > 0
+        if (k < 1) {
+          dst[i] = nan;
+        } else if (k < static_cast<std::int64_t>(table_size)) {
+          dst[i] = steps_z[k];
+        } else {
+          const double zm = fb_steps / static_cast<double>(k);
+          dst[i] = (zm < zmin || zm > zmax) ? nan : static_cast<float>(zm);
+        }
+      } else {
+        const double zm = d > 0 ? fb / d : std::numeric_limits<double>::infinity();
+        dst[i] = (zm < zmin || zm > zmax) ? nan : static_cast<float>(zm);
+      }
     }
   }
 }
