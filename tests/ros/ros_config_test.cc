@@ -49,6 +49,11 @@ TEST_CASE("RosBackendConfig defaults match the URDF limits and the world file's 
   CHECK((-X_BC.linear().col(1) - w.camera.image_up_m.normalized()).norm() < 1e-6);
 }
 
+TEST_CASE("The shipped example configuration control/ros/wam_ros.json holds exactly the defaults") {
+  const RosBackendConfig c = control::LoadRosBackendConfig(DataPath("control/ros/wam_ros.json"));
+  CHECK(control::RosBackendConfigToJson(c) == control::RosBackendConfigToJson(RosBackendConfig()));
+}
+
 TEST_CASE("RosBackendConfig round-trips through JSON") {
   RosBackendConfig c;
   c.arm_command_topic = "/wam/arm_controller/command";
