@@ -46,12 +46,16 @@ constexpr const char* kHelp =
     "  - publishes sensor_msgs/JointState (arm + gripper joints) on the joint states topic at 500 Hz, one\n"
     "    message per 2 ms physics step;\n"
     "  - publishes the synthetic Kinect's organized cloud (x, y, z, rgb; frame camera_rgb_optical_frame) on\n"
-    "    the points topic, like a Kinect driver's registered points, while someone subscribes.\n\n"
+    "    the points topic, like a Kinect driver's registered points: one frame as soon as a subscriber\n"
+    "    connects, then one every 1/HZ s while someone subscribes. RosBackend subscribes only inside\n"
+    "    sense(), so with --cloud-rate-hz 0 every sense() gets exactly one capture (the k-th sense is the\n"
+    "    k-th capture of the seeded noise, as with SimBackend).\n"
+    "  - keeps running when the master goes away (as real drivers do: open connections keep working).\n\n"
     "Simulated time runs in real time: each 2 ms of wall-clock time advances the world by one 2 ms step,\n"
     "because the real drivers do and RosBackend's time-outs are wall-clock. Rendering a cloud takes tens\n"
     "of milliseconds; the physics catches up afterwards (at most 50 steps at once; beyond that the\n"
     "simulation slips behind the wall clock instead of running ahead). Messages are stamped with the\n"
-    "wall-clock ROS time that corresponds to their simulated time.\n\n"
+    "wall-clock ROS time that corresponds to their simulated time; clouds with the time of capture.\n\n"
     "options:\n"
     "  --scene FILE         scene file (required), e.g. scenes/isolated_box.json\n"
     "  --master URI         ROS master (default: the config's master_uri, else $ROS_MASTER_URI)\n"
@@ -59,10 +63,10 @@ constexpr const char* kHelp =
     "                       (default: the built-in WAM defaults, the same RosBackend uses)\n"
     "  --seed N             seed of the Kinect noise (default 1)\n"
     "  --no-noise           publish clean depth\n"
-    "  --cloud-rate-hz HZ   cloud rate while subscribed (default 5)\n"
+    "  --cloud-rate-hz HZ   cloud rate while subscribed, 0 = only one per new subscriber (default 5)\n"
     "  --duration-s S       stop after S seconds of wall-clock time (default 0 = until SIGINT/SIGTERM)\n\n"
     "exit codes: 0 stopped by a signal or --duration-s; 2 bad arguments, scene or config;\n"
-    "            5 the master went away or the simulation became unstable; 6 built without ROS.\n\n"
+    "            5 no master at start or the simulation became unstable; 6 built without ROS.\n\n"
     "examples:\n"
     "  rosmaster --core -p 11311 &\n"
     "  declutter sim-bridge --scene scenes/isolated_box.json --master http://127.0.0.1:11311\n";
@@ -79,10 +83,16 @@ class Bridge {
  public:
   Bridge(const control::RosBackendConfig& c, const sim::Scene& scene, const sim::KinectConfig& kinect, std::uint64_t seed,
          double cloud_rate_hz)
-      : c_(c), world_(scene), kinect_(world_.model(), kinect, seed), cloud_period_s_(1.0 / cloud_rate_hz) {
+      : c_(c),
+        world_(scene),
+        kinect_(world_.model(), kinect, seed),
+        cloud_period_s_(cloud_rate_hz > 0.0 ? 1.0 / cloud_rate_hz : 0.0) {
     nh_.setCallbackQueue(&queue_);
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>(c.joint_states_topic, 100);
-    cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>(c.points_topic, 1);
+    // A new subscriber gets a frame at once (then one every cloud period while it stays).
+    cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>(
+        c.points_topic, 1, ros::SubscriberStatusCallback([this](const ros::SingleSubscriberPublisher&) { new_subscriber_ = true; }),
+        ros::SubscriberStatusCallback());
     arm_sub_ = nh_.subscribe<trajectory_msgs::JointTrajectory>(c.arm_command_topic, 10, &Bridge::OnArm, this,
                                                                ros::TransportHints().tcpNoDelay());
     grip_sub_ = nh_.subscribe<trajectory_msgs::JointTrajectory>(c.gripper_command_topic, 10, &Bridge::OnGripper, this,
@@ -116,10 +126,12 @@ class Bridge {
       if (duration_s > 0.0 && wall_s >= duration_s) break;
       if (std::chrono::duration<double>(now - last_master_check).count() > 0.5) {
         last_master_check = now;
-        if (!control::RosMasterAlive()) {
-          std::fprintf(stderr, "sim-bridge: the ROS master went away\n");
-          return static_cast<int>(ExitCode::kBackendFailure);
-        }
+        // Like the real drivers, keep going without the master: established connections still work.
+        const bool alive = control::RosMasterAlive();
+        if (alive != master_alive_)
+          std::fprintf(stderr, alive ? "sim-bridge: the ROS master is back\n"
+                                     : "sim-bridge: warning: the ROS master went away; still publishing\n");
+        master_alive_ = alive;
       }
       queue_.callAvailable();
       std::int64_t due = static_cast<std::int64_t>(wall_s / kStepS) - steps;
@@ -137,11 +149,12 @@ class Bridge {
           return static_cast<int>(ExitCode::kBackendFailure);
         }
       }
-      if (cloud_pub_.getNumSubscribers() > 0 &&
-          std::chrono::duration<double>(now - last_cloud).count() >= cloud_period_s_) {
+      const bool periodic = cloud_period_s_ > 0.0 && cloud_pub_.getNumSubscribers() > 0 &&
+                            std::chrono::duration<double>(now - last_cloud).count() >= cloud_period_s_;
+      if (periodic || new_subscriber_) {
+        new_subscriber_ = false;
         last_cloud = now;
-        const ros::Time stamp =
-            ros0 + ros::Duration(world_.time_s() - sim0 + static_cast<double>(slipped_steps_) * kStepS);
+        const ros::Time stamp = ros::Time::now();  // the state being rendered is the state now
         perception::DepthFrame frame = kinect_.Capture(world_.data());
         frame.timestamp_s = stamp.toSec();
         cloud_pub_.publish(control::CloudFromDepthFrame(frame, "camera_rgb_optical_frame"));
@@ -238,6 +251,8 @@ class Bridge {
   std::optional<control::JointTrajectory> trajectory_;
   double trajectory_start_s_ = 0.0;
   std::int64_t slipped_steps_ = 0;
+  bool master_alive_ = true;
+  std::atomic<bool> new_subscriber_{false};
 };
 
 int RunSimBridge(const std::vector<std::string>& tokens) {
@@ -250,7 +265,7 @@ int RunSimBridge(const std::vector<std::string>& tokens) {
   if (args.Has("config")) c = control::LoadRosBackendConfig(args.Str("config", ""));
   if (args.Has("master")) c.master_uri = args.Str("master", "");
   const double rate_hz = args.Double("cloud-rate-hz", 5.0);
-  if (!(rate_hz > 0.0 && rate_hz <= 30.0)) throw BadInput("sim-bridge: --cloud-rate-hz must be in (0, 30]");
+  if (!(rate_hz >= 0.0 && rate_hz <= 30.0)) throw BadInput("sim-bridge: --cloud-rate-hz must be in [0, 30]");
   const double duration_s = args.Double("duration-s", 0.0);
   if (!(duration_s >= 0.0)) throw BadInput("sim-bridge: --duration-s must be >= 0");
   sim::KinectConfig kinect;

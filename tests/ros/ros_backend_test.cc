@@ -178,3 +178,33 @@ TEST_CASE("RosBackend senses a frame stamped after the last motion, with the con
   const perception::DepthFrame g = backend.sense();
   CHECK(g.timestamp_s > home_s - 0.05);
 }
+
+TEST_CASE("RosBackend senses from a depth image with its CameraInfo") {
+  control::RosBackendConfig c = test::TestConfig();
+  c.depth_source = control::RosDepthSource::kImage;
+  TestDriver driver(c, c.home_q());
+  perception::DepthFrame published;
+  published.intrinsics.width = 320;
+  published.intrinsics.height = 240;
+  published.intrinsics.fx = published.intrinsics.fy = 287.9;
+  published.intrinsics.cx = 159.5;
+  published.intrinsics.cy = 119.5;
+  published.depth_m.assign(published.size(), 0.9f);
+  published.depth_m[7] = NAN;
+  driver.PublishDepthImage(published);
+  control::RosBackend backend(c);
+  const perception::DepthFrame f = backend.sense();
+  CHECK(f.intrinsics.width == 320);
+  CHECK(f.intrinsics.fx == Approx(287.9));
+  CHECK(f.intrinsics.cy == Approx(119.5));
+  CHECK(f.depth(100, 100) == Approx(0.9f));
+  CHECK(std::isnan(f.depth_m[7]));
+  CHECK(f.X_BC.isApprox(c.X_BC()));
+}
+
+TEST_CASE("RosBackend refuses to start without joint states, naming the topic") {
+  control::RosBackendConfig c = test::TestConfig();
+  c.connect_timeout_s = 0.5;
+  c.joint_states_topic = "/nobody_publishes_here";
+  CHECK_THROWS_WITH(control::RosBackend(c), Catch::Contains("/nobody_publishes_here"));
+}

@@ -17,6 +17,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -189,6 +190,14 @@ class TestDriver {
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>(config_.points_topic, 1);
   }
 
+  /// Publishes this frame as a 32FC1 depth image plus CameraInfo (re-stamped) at 10 Hz.
+  void PublishDepthImage(const perception::DepthFrame& frame) {
+    std::lock_guard<std::mutex> lock(mu_);
+    image_frame_ = frame;
+    image_pub_ = nh_.advertise<sensor_msgs::Image>(config_.depth_image_topic, 1);
+    info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>(config_.camera_info_topic, 1);
+  }
+
   std::vector<trajectory_msgs::JointTrajectory> arm_commands() {
     std::lock_guard<std::mutex> lock(mu_);
     return arm_commands_;
@@ -224,13 +233,15 @@ class TestDriver {
   void Loop() {
     const auto period = std::chrono::duration<double>(1.0 / rate_hz_);
     auto next = std::chrono::steady_clock::now();
-    auto last_cloud = next;
+    auto last_cloud = next, last_image = next;
     while (!stop_) {
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
       std::this_thread::sleep_until(next);
       sensor_msgs::JointState js;
       sensor_msgs::PointCloud2 cloud;
-      bool send_cloud = false;
+      sensor_msgs::Image image;
+      sensor_msgs::CameraInfo info;
+      bool send_cloud = false, send_image = false;
       {
         std::lock_guard<std::mutex> lock(mu_);
         const auto now = std::chrono::steady_clock::now();
@@ -260,9 +271,27 @@ class TestDriver {
           cloud = control::CloudFromDepthFrame(f, "camera_rgb_optical_frame");
           send_cloud = true;
         }
+        if (image_pub_ && now - last_image > std::chrono::milliseconds(100)) {
+          last_image = now;
+          const auto& k = image_frame_.intrinsics;
+          image.header.stamp = info.header.stamp = ros::Time::now();
+          image.header.frame_id = info.header.frame_id = "camera_depth_optical_frame";
+          image.width = info.width = k.width;
+          image.height = info.height = k.height;
+          image.encoding = "32FC1";
+          image.step = 4 * k.width;
+          image.data.resize(4 * image_frame_.depth_m.size());
+          std::memcpy(image.data.data(), image_frame_.depth_m.data(), image.data.size());
+          info.K = {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0};
+          send_image = true;
+        }
       }
       if (mode_ != Mode::kSilent) joint_pub_.publish(js);
       if (send_cloud) cloud_pub_.publish(cloud);
+      if (send_image) {
+        info_pub_.publish(info);
+        image_pub_.publish(image);
+      }
     }
   }
 
@@ -270,7 +299,7 @@ class TestDriver {
   ros::NodeHandle nh_;
   ros::CallbackQueue queue_;
   std::unique_ptr<ros::AsyncSpinner> spinner_;
-  ros::Publisher joint_pub_, cloud_pub_;
+  ros::Publisher joint_pub_, cloud_pub_, image_pub_, info_pub_;
   ros::Subscriber arm_sub_, grip_sub_;
   std::mutex mu_;
   control::JointVector q_;
@@ -283,7 +312,7 @@ class TestDriver {
   double pending_delay_s_ = 0.0;
   std::atomic<Mode> mode_{Mode::kFollow};
   std::vector<trajectory_msgs::JointTrajectory> arm_commands_, gripper_commands_;
-  perception::DepthFrame cloud_frame_;
+  perception::DepthFrame cloud_frame_, image_frame_;
   double rate_hz_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
