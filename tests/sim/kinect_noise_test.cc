@@ -54,8 +54,7 @@ Rendered Render(const std::string& xml, const KinectNoiseConfig& noise = {}) {
 /// The model's prediction, computed independently of the implementation: sigma_z (Nguyen) as a
 /// disparity deviation, then the exact standard deviation of the depth after rounding the disparity to
 /// 1/8 px (sum over the quantisation bins of a Gaussian).
-double PredictedStddev(double z, double fx, double baseline) {
-  const double sigma_z = 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
+double PredictedStddevForSigma(double z, double sigma_z, double fx, double baseline) {
   const double fb = fx * baseline, d = fb / z, sigma_d = fb * sigma_z / (z * z);
   const auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
   double mean = 0, mean2 = 0;
@@ -66,6 +65,9 @@ double PredictedStddev(double z, double fx, double baseline) {
     mean2 += p * zk * zk;
   }
   return std::sqrt(mean2 - mean * mean);
+}
+double PredictedStddev(double z, double fx, double baseline) {
+  return PredictedStddevForSigma(z, 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4), fx, baseline);
 }
 
 TEST_CASE("normal sampler: moments and tails of N(0, 1)", "[sim][noise]") {
@@ -149,6 +151,68 @@ TEST_CASE("kinect noise: per-pixel std on a flat plane matches the model; depths
     CHECK(std::sqrt(mean_var) == Approx(predicted).epsilon(0.25));
     CHECK(std::sqrt(mean_var) == Approx(predicted).epsilon(0.05));  // the pooled estimate is much tighter
   }
+}
+
+TEST_CASE("kinect noise: steep surfaces get Nguyen's angle term from the depth gradients", "[sim][noise]") {
+  // A plane tilted 70 deg about the world y axis under the camera: incidence angles 62-81 deg across
+  // the valid part of the image. Lateral noise off, so a pixel's spread is axial noise + quantisation.
+  const double alpha = 70 * M_PI / 180;
+  const Rendered r = Render(R"(<mujoco><compiler angle="radian"/><visual><global offwidth="640" offheight="480"/></visual>
+    <worldbody><geom name="table_top" type="box" pos="0 0 0" size="1.5 1.5 0.01" euler="0 )" +
+                            std::to_string(alpha) + R"( 0"/>
+    <camera name="kinect" pos="0 0 1" xyaxes="1 0 0 0 1 0"/></worldbody></mujoco>)");
+  const CameraIntrinsics K;
+  const Eigen::Vector3d n_B(std::sin(alpha), 0, std::cos(alpha));  // the plane's normal
+  KinectNoiseConfig with_angle;
+  with_angle.lateral_noise = false;
+  KinectNoiseConfig without_angle = with_angle;
+  without_angle.steep_angle_noise = false;
+  struct Pixel {
+    std::size_t index;
+    double predicted;  // with the angle term
+  };
+  std::vector<Pixel> pixels;
+  for (int v = 20; v < K.height - 20; v += 9) {
+    for (int u = 0; u < K.width; u += 3) {
+      const std::size_t i = static_cast<std::size_t>(v) * K.width + u;
+      const double z = r.depth[i];
+      if (!(z > 0.85 && z < 2.0)) continue;
+      // The ray in B: optical (a, b, 1) -> world (a, -b, -1) for this camera.
+      const Eigen::Vector3d ray_B((u - K.cx) / K.fx, -(v - K.cy) / K.fy, -1.0);
+      const double theta = std::acos(std::abs(n_B.dot(ray_B)) / ray_B.norm());
+      if (theta < 62 * M_PI / 180 || theta > 80 * M_PI / 180) continue;
+      const double sigma_z = 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4) +
+                             0.0001 * theta * theta / (std::sqrt(z) * (M_PI / 2 - theta) * (M_PI / 2 - theta));
+      pixels.push_back({i, PredictedStddevForSigma(z, sigma_z, K.fx, with_angle.baseline_m)});
+    }
+  }
+  REQUIRE(pixels.size() > 500);
+  const auto median_ratio = [&](const KinectNoiseConfig& config) {
+    const int frames = 40;
+    std::vector<double> sum(pixels.size(), 0), sum2(pixels.size(), 0);
+    Rng rng(11);
+    std::vector<float> noisy;
+    for (int f = 0; f < frames; ++f) {
+      ApplyKinectNoise(r.depth, K, config, &r.projector, &rng, &noisy);
+      for (std::size_t k = 0; k < pixels.size(); ++k) {
+        const double z = noisy[pixels[k].index];
+        REQUIRE(std::isfinite(z));
+        sum[k] += z;
+        sum2[k] += z * z;
+      }
+    }
+    std::vector<double> ratio(pixels.size());
+    for (std::size_t k = 0; k < pixels.size(); ++k) {
+      const double m = sum[k] / frames;
+      ratio[k] = std::sqrt(std::max(0.0, (sum2[k] - frames * m * m) / (frames - 1))) / pixels[k].predicted;
+    }
+    std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
+    return ratio[ratio.size() / 2];
+  };
+  const double with = median_ratio(with_angle), without = median_ratio(without_angle);
+  INFO("median measured / predicted: with the angle term " << with << ", without " << without);
+  CHECK(with == Approx(1.0).epsilon(0.25));
+  CHECK(without < 0.8);  // the angle term is a large part of the spread at these angles
 }
 
 TEST_CASE("kinect noise: projector shadows fall on the side away from the projector", "[sim][noise]") {

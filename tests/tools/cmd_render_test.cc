@@ -1,0 +1,77 @@
+// `declutter render` end to end: the files it writes and its exit codes (house rule 12).
+
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "common/json_reader.h"
+#include "common/paths.h"
+#include "common/png_io.h"
+#include "perception/frame_io.h"
+
+using namespace declutter;
+
+namespace {
+
+struct Run {
+  int code;
+  std::string out;
+};
+
+Run Declutter(const std::string& args) {
+  const std::string cmd = std::string(DECLUTTER_BINARY_DIR) + "/declutter " + args + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("declutter_cmd_render_test_" + name);
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+}  // namespace
+
+TEST_CASE("declutter render writes depth, rgb, labels, cloud and frame.json", "[tools][render]") {
+  const std::string dir = TempDir("ok");
+  const std::string scene = DataPath("scenes/isolated_box.json");
+  const Run run = Declutter("render " + scene + " --out " + dir + " --noise off --seed 3");
+  INFO(run.out);
+  REQUIRE(run.code == 0);
+  for (const char* f : {"depth.png", "rgb.png", "labels.png", "cloud.pcd", "frame.json"})
+    CHECK(std::filesystem::exists(dir + "/" + f));
+  const perception::DepthFrame frame = perception::ReadFrame(dir + "/frame.json", dir + "/depth.png");
+  CHECK(frame.intrinsics.width == 640);
+  CHECK(frame.intrinsics.cx == 314.5);
+  CHECK((frame.X_BC.translation() - Eigen::Vector3d(0.65, 0.0, 1.10)).norm() < 1e-9);  // models/world.json
+  CHECK(!frame.metadata.at("gl_renderer").get<std::string>().empty());
+  CHECK(frame.metadata.at("config").at("noise").at("enabled") == false);
+  CHECK(frame.metadata.at("seed") == 3);
+  // The isolated box (top at z = 0.08 m) is seen 1.02 m away below the camera axis's foot point.
+  int box_top = 0;
+  for (float z : frame.depth_m) box_top += std::abs(z - 1.02f) < 0.0015f;
+  CHECK(box_top > 1000);
+  const RgbImage labels = ReadPngRgb(dir + "/labels.png");
+  CHECK(labels.width == 640);
+}
+
+TEST_CASE("declutter render: bad arguments exit with 2", "[tools][render]") {
+  const std::string dir = TempDir("bad");
+  const std::string scene = DataPath("scenes/isolated_box.json");
+  CHECK(Declutter("render " + scene).code == 2);                                   // no --out
+  CHECK(Declutter("render " + scene + " --out " + dir + " --noise maybe").code == 2);
+  CHECK(Declutter("render /no/such/scene.json --out " + dir).code == 2);
+  CHECK(Declutter("render " + scene + " --out " + dir + " --config /no/such.json").code == 2);
+  CHECK(Declutter("render --help").code == 0);
+  CHECK(!std::filesystem::exists(dir + "/depth.png"));
+}
