@@ -104,10 +104,11 @@ Eigen::Isometry3d ProjectorPose(const Eigen::Isometry3d& X_BC, const KinectNoise
 namespace {
 
 /// Lateral displacement tables: for the squared incidence cosine in bin b of kCos2Bins, the cumulative
-/// probabilities of |round(sigma_L n)| <= m, n ~ N(0, 1), as 25-bit integers, m = 0..kMaxShift - 1
-/// (|shift| = kMaxShift beyond: probability below 1e-5 even at 85 deg). The shift is rounded to whole
-/// pixels anyway, so drawing it from this discrete distribution is exact up to the bin's sigma_L
-/// (within 0.005 px below 60 deg, 0.05 px at 85 deg).
+/// probabilities of |round(sigma_L n)| <= m, n ~ N(0, 1), as 12-bit integers, m = 0..kMaxShift - 1.
+/// The shift is rounded to whole pixels anyway, so drawing it from this discrete distribution is exact
+/// up to the bin's sigma_L (within 0.005 px below 60 deg, 0.05 px at 85 deg) and the 1/4096 resolution
+/// of the probabilities (shifts of 4 px and more, probability 1e-5 at sigma_L = 0.8 px, are dropped;
+/// at grazing angles, sigma_L = 1.4 px, they keep their 1.2%).
 constexpr int kCos2Bins = 512;
 constexpr int kMaxShift = 8;
 struct LateralTable {
@@ -118,21 +119,21 @@ struct LateralTable {
       const double sigma = LateralSigmaPx(std::acos(c));
       for (int m = 0; m < kMaxShift; ++m) {
         const double p = std::erf((m + 0.5) / (sigma * std::sqrt(2.0)));  // P(|sigma n| < m + 1/2)
-        cdf[b][m] = static_cast<std::int32_t>(p * 33554432.0);           // 2^25
+        cdf[b][m] = static_cast<std::int32_t>(p * 4096.0 + 0.5);         // 2^12
       }
     }
   }
-  /// A signed whole-pixel shift from 26 random bits (1 sign + 25 magnitude).
-  int Shift(int bin, std::uint32_t bits26) const {
+  /// A signed whole-pixel shift from 13 random bits (1 sign + 12 magnitude).
+  int Shift(int bin, std::uint32_t bits13) const {
     // |shift| = the number of thresholds below u, counted without branches for the common shifts 0-2
     // (0 and 1 are about equally likely, so a search loop would mispredict on most pixels).
-    const auto u = static_cast<std::int32_t>(bits26 >> 1);
+    const auto u = static_cast<std::int32_t>(bits13 >> 1);
     const std::int32_t* t = cdf[bin];
     int m = (u >= t[0]) + (u >= t[1]) + (u >= t[2]);
     if (m == 3) {  // |shift| >= 3: rare (0.2% at 0 deg), so this branch predicts well
       for (int k = 3; k < kMaxShift; ++k) m += u >= t[k];
     }
-    const int negative = static_cast<int>(bits26 & 1u);
+    const int negative = static_cast<int>(bits13 & 1u);
     return (m ^ -negative) + negative;
   }
 };
@@ -261,11 +262,13 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
     for (int u = 0; u < W; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * W + u;
       std::size_t s = i;
+      // One Rng draw per pixel: 53 bits, 2 x 13 for the lateral shifts and 27 for the axial noise.
+      std::uint64_t bits = 0;
+      if (lateral_on || axial_on) bits = static_cast<std::uint64_t>(rng->Uniform01() * 9007199254740992.0);
       if (lateral_on) {
-        const auto bits = static_cast<std::uint64_t>(rng->Uniform01() * 9007199254740992.0);  // 53 bits
         const int bin = Cos2Bin(cos2[i]);
-        const int su = std::clamp(u + lateral.Shift(bin, static_cast<std::uint32_t>(bits & 0x3FFFFFFu)), 0, W - 1);
-        const int sv = std::clamp(v + lateral.Shift(bin, static_cast<std::uint32_t>((bits >> 26) & 0x3FFFFFFu)), 0, H - 1);
+        const int su = std::clamp(u + lateral.Shift(bin, static_cast<std::uint32_t>(bits & 0x1FFFu)), 0, W - 1);
+        const int sv = std::clamp(v + lateral.Shift(bin, static_cast<std::uint32_t>((bits >> 13) & 0x1FFFu)), 0, H - 1);
         s = static_cast<std::size_t>(sv) * W + su;
       }
       const double z = src_z[s];
@@ -279,7 +282,8 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
       if (axial_on) {
         double sigma_z = 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
         if (steep_on && c2 < 0.25f) sigma_z = AxialSigmaFast(z, FastAcos01(std::sqrt(c2)), true);
-        d += d * inv_z * sigma_z * normal(rng);  // sigma_d = f b sigma_z / z^2
+        // sigma_d = f b sigma_z / z^2
+        d += d * inv_z * sigma_z * normal.FromBits(static_cast<std::uint32_t>(bits >> 26) & 0x7FFFFFFu, rng);
       }
       if (quantise_on) {
         const double x = d * steps + 0.5;

@@ -33,16 +33,22 @@ NormalSampler::NormalSampler() {
 double NormalSampler::operator()(Rng* rng) const {
   for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
     const auto bits = static_cast<std::uint64_t>(rng->Uniform01() * k2Pow53);  // the draw's 53 bits
-    const int layer = static_cast<int>(bits & (kLayers - 1));
-    const bool negative = (bits >> 7) & 1u;
-    const double u = static_cast<double>(bits >> 8) * k2PowMinus45;  // uniform in [0, 1)
-    const double x = u * (layer == 0 ? base_width_ : x_[layer - 1]);
-    // Inside the part of the layer that lies under the curve at every height of the layer: accept.
-    if (x < x_[layer == 0 ? 0 : layer]) return negative ? -x : x;
-    const double slow = Slow(rng, layer, x, negative);
+    const double fast = Try(bits & 0x7F, (bits >> 7) & 1u, static_cast<double>(bits >> 8) * k2PowMinus45);
+    if (!std::isnan(fast)) return fast;
+    const double slow = Slow(rng, static_cast<int>(bits & 0x7F), Abscissa(bits & 0x7F, static_cast<double>(bits >> 8) * k2PowMinus45), (bits >> 7) & 1u);
     if (!std::isnan(slow)) return slow;
   }
   return rng->Normal(0.0, 1.0);
+}
+
+double NormalSampler::FromBits(std::uint32_t bits27, Rng* rng) const {
+  const unsigned layer = bits27 & 0x7F;
+  const bool negative = (bits27 >> 7) & 1u;
+  const double u = static_cast<double>(bits27 >> 8) * (1.0 / 524288.0);  // 19 bits: uniform in [0, 1)
+  const double fast = Try(layer, negative, u);
+  if (!std::isnan(fast)) return fast;
+  const double slow = Slow(rng, static_cast<int>(layer), Abscissa(layer, u), negative);
+  return std::isnan(slow) ? (*this)(rng) : slow;
 }
 
 double NormalSampler::Slow(Rng* rng, int layer, double x, bool negative) const {

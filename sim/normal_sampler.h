@@ -12,6 +12,8 @@
 /// values on every platform that has the same libm `exp` and `log` in the rare rejection branches.
 
 #include <array>
+#include <cstdint>
+#include <limits>
 
 #include "common/rng.h"
 
@@ -24,9 +26,21 @@ class NormalSampler {
   NormalSampler();
   /// One standard normal draw.
   double operator()(Rng* rng) const;
+  /// One standard normal draw whose common path (98.8%) uses the 27 random bits given (7 layer, 1 sign,
+  /// 19 abscissa: a resolution of 2e-6 of the layer width) instead of a fresh Rng draw, so one Rng
+  /// draw can serve several per-pixel decisions; the rare slow path draws from `rng`.
+  double FromBits(std::uint32_t bits27, Rng* rng) const;
 
  private:
   static constexpr int kLayers = 128;
+  /// x for layer `layer` and uniform `u` in [0, 1).
+  double Abscissa(unsigned layer, double u) const { return u * (layer == 0 ? base_width_ : x_[layer - 1]); }
+  /// The accepted value if (layer, u) falls in the layer's part under the curve, else NaN.
+  double Try(unsigned layer, bool negative, double u) const {
+    const double x = Abscissa(layer, u);
+    if (x < x_[layer == 0 ? 0 : layer]) return negative ? -x : x;
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   double Slow(Rng* rng, int layer, double x, bool negative) const;
   std::array<double, kLayers> x_{};  ///< layer edges, decreasing: x_[0] = r, x_[127] = 0 (the top)
   std::array<double, kLayers> f_{};  ///< f(x_[i]), increasing to f_[127] = 1

@@ -90,6 +90,21 @@ TEST_CASE("normal sampler: moments and tails of N(0, 1)", "[sim][noise]") {
   CHECK(sum4 / n == Approx(3.0).epsilon(0.03));
   CHECK(beyond2 / double(n) == Approx(0.0455).epsilon(0.05));
   CHECK(beyond_r / double(n) == Approx(4.65e-4).epsilon(0.2));
+  // The same from 27 given bits per draw.
+  sum = sum2 = sum4 = 0;
+  beyond2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto bits = static_cast<std::uint32_t>(rng.UniformInt(0, (1 << 27) - 1));
+    const double x = normal.FromBits(bits, &rng);
+    sum += x;
+    sum2 += x * x;
+    sum4 += x * x * x * x;
+    beyond2 += std::abs(x) > 2.0;
+  }
+  CHECK(std::abs(sum / n) < 0.006);
+  CHECK(sum2 / n == Approx(1.0).epsilon(0.01));
+  CHECK(sum4 / n == Approx(3.0).epsilon(0.03));
+  CHECK(beyond2 / double(n) == Approx(0.0455).epsilon(0.05));
 }
 
 TEST_CASE("kinect noise: Nguyen coefficients as tabulated in facts/kinect.md", "[sim][noise]") {
