@@ -17,11 +17,32 @@
 #include <thread>
 
 #include "common/error.h"
+#include "common/json_reader.h"
 #include "planning/pddl.h"
 
 namespace declutter::planning {
 
 namespace fs = std::filesystem;
+
+FastDownwardConfig LoadFastDownwardConfig(const JsonReader& json) {
+  FastDownwardConfig c;
+  json.Optional("program", &c.program);
+  std::string mode = "optimal";
+  json.Optional("mode", &mode);
+  json.Optional("kill_grace_s", &c.kill_grace_s);
+  json.RejectUnknownKeys();
+  if (mode == "optimal") {
+    c.mode = FastDownwardMode::kOptimal;
+  } else if (mode == "satisficing") {
+    c.mode = FastDownwardMode::kSatisficing;
+  } else if (mode == "anytime") {
+    c.mode = FastDownwardMode::kAnytime;
+  } else {
+    json.Fail("mode", "expected \"optimal\", \"satisficing\" or \"anytime\", got \"" + mode + "\"");
+  }
+  json.RequireRange("kill_grace_s", c.kill_grace_s, 0, 3600);
+  return c;
+}
 
 std::string FindFastDownward(const std::string& explicit_path) {
   auto usable = [](const std::string& p) { return !p.empty() && ::access(p.c_str(), X_OK) == 0 && fs::is_regular_file(p); };

@@ -19,6 +19,10 @@
 #include "planning/pddl_plan.h"
 #include "planning/search_planner.h"
 
+namespace declutter {
+class JsonReader;
+}
+
 namespace declutter::planning {
 
 /// How Fast Downward is asked to plan.
@@ -30,6 +34,10 @@ struct FastDownwardConfig {
   FastDownwardMode mode = FastDownwardMode::kOptimal;  ///< search configuration
   double kill_grace_s = 5.0;  ///< extra wall time after the limit before the process group is killed (s)
 };
+
+/// Reads FastDownwardConfig: "program" (string), "mode" ("optimal" | "satisficing" | "anytime"),
+/// "kill_grace_s" (>= 0); unknown keys rejected.
+FastDownwardConfig LoadFastDownwardConfig(const JsonReader& json);
 
 /// The Fast Downward program to run: `explicit_path` if non-empty (it must exist), else
 /// $DECLUTTER_FAST_DOWNWARD, else fast-downward.py / fast-downward on PATH; "" if none is found.

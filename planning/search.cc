@@ -31,6 +31,7 @@ const char* ToString(SearchAlgorithm a) {
     case SearchAlgorithm::kAstar: return "astar";
     case SearchAlgorithm::kAstarHmax: return "astar-hmax";
     case SearchAlgorithm::kGbfs: return "gbfs";
+    case SearchAlgorithm::kWeightedAstar: return "wastar";
     case SearchAlgorithm::kAnytime: return "anytime";
     case SearchAlgorithm::kUniformCost: return "ucs";
   }
@@ -498,6 +499,44 @@ SearchResult RunUniformCost(const GroundTask& task, Clock::time_point start, con
 
 }  // namespace
 
+Plan EliminateActions(const GroundTask& task, const Plan& plan) {
+  Plan best = plan;
+  const std::vector<StateWord> init = InitialState(task);
+  std::vector<StateWord> s;
+  std::vector<char> removed;
+  // Each success removes at least one step, so at most |plan| + 1 passes.
+  for (std::size_t pass = 0; pass <= plan.operators.size(); ++pass) {
+    bool improved = false;
+    for (std::size_t i = 0; i < best.operators.size() && !improved; ++i) {
+      removed.assign(best.operators.size(), 0);
+      removed[i] = 1;
+      s = init;
+      for (std::size_t j = 0; j < best.operators.size(); ++j) {
+        if (removed[j]) continue;
+        const GroundOperator& op = task.operators[best.operators[j].value()];
+        if (Applicable(op, s.data())) {
+          Apply(op, &s);
+        } else {
+          removed[j] = 1;
+        }
+      }
+      if (!IsGoal(task, s.data())) continue;
+      Plan shorter;
+      for (std::size_t j = 0; j < best.operators.size(); ++j) {
+        if (removed[j]) continue;
+        shorter.operators.push_back(best.operators[j]);
+        shorter.cost += task.operators[best.operators[j].value()].cost;
+      }
+      if (shorter.cost > best.cost || (shorter.cost == best.cost && shorter.operators.size() >= best.operators.size()))
+        continue;
+      best = std::move(shorter);
+      improved = true;
+    }
+    if (!improved) break;
+  }
+  return best;
+}
+
 SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const SearchLimits& limits) {
   ValidateSearchLimits(limits);
   const Clock::time_point start = Clock::now();
@@ -525,7 +564,21 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
       p.goal_at_generation = true;
       p.reopen = false;
       p.stubborn_sets = true;
-      return RunBestFirst(task, p, start, limits);
+      SearchResult r = RunBestFirst(task, p, start, limits);
+      if (r.status == PlanStatus::kSolved) r.plan = EliminateActions(task, r.plan);
+      r.stats.search_time_s = Seconds(start);
+      return r;
+    }
+    case SearchAlgorithm::kWeightedAstar: {
+      BestFirstParams p;
+      p.heuristic = HeuristicKind::kFF;
+      p.h_weight = 2;
+      p.reopen = false;
+      p.stubborn_sets = true;
+      SearchResult r = RunBestFirst(task, p, start, limits);
+      if (r.status == PlanStatus::kSolved) r.plan = EliminateActions(task, r.plan);
+      r.stats.search_time_s = Seconds(start);
+      return r;
     }
     case SearchAlgorithm::kAnytime: {
       BestFirstParams p;
@@ -533,8 +586,10 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
       p.g_weight = 0;
       p.goal_at_generation = true;
       p.reopen = false;
+      p.stubborn_sets = true;
       SearchResult best = RunBestFirst(task, p, start, limits);
       if (best.status != PlanStatus::kSolved) return best;
+      best.plan = EliminateActions(task, best.plan);
       best.improvements.push_back({Seconds(start), best.plan.cost});
       // Weighted A* with LM-cut, w = g_weight/h_weight... as (h_weight, g_weight) pairs.
       const std::pair<long long, long long> weights[] = {{3, 1}, {2, 1}, {3, 2}, {1, 1}};

@@ -48,12 +48,13 @@ void ValidateSearchLimits(const SearchLimits& limits);
 enum class SearchAlgorithm {
   kAstar,        ///< A* with LM-cut: optimal
   kAstarHmax,    ///< A* with h^max: optimal, weaker heuristic
-  kGbfs,         ///< greedy best-first search with h^FF: fast, satisficing
+  kGbfs,         ///< greedy best-first search with h^FF (+ action elimination): fast, satisficing
+  kWeightedAstar,  ///< weighted A* with h^FF, f = g + 2 h (+ action elimination): satisficing, cost-aware
   kAnytime,      ///< GBFS, then weighted A* (w = 3, 2, 1.5, 1) bounded by the best cost: ends optimal
   kUniformCost,  ///< exhaustive uniform-cost (Dijkstra) search without heuristic: optimal, slow
 };
 
-/// Name of an algorithm ("astar", "astar-hmax", "gbfs", "anytime", "ucs").
+/// Name of an algorithm ("astar", "astar-hmax", "gbfs", "wastar", "anytime", "ucs").
 const char* ToString(SearchAlgorithm algorithm);
 
 /// A plan: the ground operators in order and their total cost (minimal data).
@@ -84,6 +85,12 @@ struct SearchResult {
 
 /// Runs `algorithm` on `task` within `limits`. Never throws for expected outcomes.
 SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const SearchLimits& limits);
+
+/// Greedy action elimination (Nakhost & Müller, "Action elimination and plan neighborhood graph
+/// search", ICAPS 2010): drops a step together with every later step that thereby becomes inapplicable,
+/// whenever the rest still reaches the goal at a lower cost (or the same cost in fewer steps). `plan`
+/// must be valid for `task`; the result is valid and never costs more. GBFS and anytime apply it.
+Plan EliminateActions(const GroundTask& task, const Plan& plan);
 
 /// The packed initial state of `task`.
 std::vector<StateWord> InitialState(const GroundTask& task);

@@ -58,7 +58,7 @@ PlanResult BuiltinPlanner::Solve(const PlanningInput& input, const SearchLimits&
 }
 
 const std::vector<std::string>& BuiltinPlannerNames() {
-  static const std::vector<std::string> k = {"astar", "astar-hmax", "gbfs", "anytime", "ucs"};
+  static const std::vector<std::string> k = {"astar", "astar-hmax", "gbfs", "wastar", "anytime", "ucs"};
   return k;
 }
 
@@ -67,6 +67,7 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const std::string&
   if (name == "astar-hmax") return std::make_unique<BuiltinPlanner>(SearchAlgorithm::kAstarHmax);
   if (name == "gbfs") return std::make_unique<GbfsPlanner>();
   if (name == "anytime") return std::make_unique<AnytimePlanner>();
+  if (name == "wastar") return std::make_unique<BuiltinPlanner>(SearchAlgorithm::kWeightedAstar);
   if (name == "ucs") return std::make_unique<UniformCostPlanner>();
   FastDownwardConfig fd;
   fd.program = fd_path;
@@ -75,7 +76,7 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const std::string&
   else if (name == "fast-downward-anytime") fd.mode = FastDownwardMode::kAnytime;
   else
     throw BadInput("unknown planner '" + name +
-                   "' (astar, astar-hmax, gbfs, anytime, ucs, fast-downward-astar, fast-downward-gbfs, fast-downward-anytime)");
+                   "' (astar, astar-hmax, gbfs, wastar, anytime, ucs, fast-downward-astar, fast-downward-gbfs, fast-downward-anytime)");
   return std::make_unique<FastDownwardPlanner>(fd);
 }
 

@@ -2,7 +2,7 @@
 /// @file
 /// The planner interface (OMPL / Fast Downward style): one class per algorithm, chosen by name, all
 /// solving the same input (domain and problem PDDL text) into the same result type. Implementations:
-/// the built-in planners here ("astar", "astar-hmax", "gbfs", "anytime", "ucs") and
+/// the built-in planners here ("astar", "astar-hmax", "gbfs", "wastar", "anytime", "ucs") and
 /// FastDownwardPlanner (planning/fast_downward.h).
 
 #include <memory>
@@ -59,7 +59,10 @@ class BuiltinPlanner : public Planner {
  public:
   explicit BuiltinPlanner(SearchAlgorithm algorithm) : algorithm_(algorithm) {}
   std::string Name() const override { return ToString(algorithm_); }
-  bool Optimal() const override { return algorithm_ != SearchAlgorithm::kGbfs && algorithm_ != SearchAlgorithm::kAnytime; }
+  bool Optimal() const override {
+    return algorithm_ == SearchAlgorithm::kAstar || algorithm_ == SearchAlgorithm::kAstarHmax ||
+           algorithm_ == SearchAlgorithm::kUniformCost;
+  }
   PlanResult Solve(const PlanningInput& input, const SearchLimits& limits) override;
 
  private:
@@ -90,7 +93,7 @@ class UniformCostPlanner : public BuiltinPlanner {
 /// The built-in planner names MakePlanner accepts.
 const std::vector<std::string>& BuiltinPlannerNames();
 
-/// A planner by name: a built-in one ("astar", "astar-hmax", "gbfs", "anytime", "ucs"), or
+/// A planner by name: a built-in one ("astar", "astar-hmax", "gbfs", "wastar", "anytime", "ucs"), or
 /// "fast-downward-astar", "fast-downward-gbfs", "fast-downward-anytime" (Fast Downward with the
 /// program found as FastDownwardPlanner does; `fd_path` overrides). Throws BadInput for other names.
 std::unique_ptr<Planner> MakePlanner(const std::string& name, const std::string& fd_path = "");

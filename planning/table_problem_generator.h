@@ -14,6 +14,10 @@
 #include "common/rng.h"
 #include "planning/table_problem.h"
 
+namespace declutter {
+class JsonReader;
+}
+
 namespace declutter::planning {
 
 /// Parameters of the random problem generator (house rule 7).
@@ -25,6 +29,11 @@ struct RandomProblemConfig {
   double block_dir_probability = 0.25;    ///< a neighbour blocks a push direction (per direction)
   double costly_push_probability = 0.4;   ///< a push has a cost above 1
 };
+
+/// Reads the fields of RandomProblemConfig (same names; unknown keys rejected) and validates them.
+RandomProblemConfig LoadRandomProblemConfig(const JsonReader& json);
+/// Throws BadInput naming the first field out of range (probabilities in [0, 1], mean_neighbours >= 0).
+void ValidateRandomProblemConfig(const RandomProblemConfig& config);
 
 /// The thesis' push-cost values (facts/original-implementation.md §1.2, getCost), ascending.
 const std::vector<int>& ThesisPushCosts();

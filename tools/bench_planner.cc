@@ -22,7 +22,7 @@ namespace {
 
 constexpr const char* kHelp =
     "usage: declutter bench planner [--sizes LIST] [--problems N] [--seed S] [--time-limit S]\n"
-    "                               [--write-problems DIR]\n\n"
+    "                               [--satisficing gbfs|wastar|anytime] [--write-problems DIR]\n\n"
     "Runs the built-in planner on seeded random table-clearing problems (planning/table_problem_generator.h)\n"
     "and prints, per problem size: the time to an optimal plan (A* with LM-cut) and to a satisficing plan\n"
     "(GBFS with h^FF) -- median, p10, p90, max, each the whole call (parse, ground, search) on one core --\n"
@@ -35,6 +35,8 @@ constexpr const char* kHelp =
     "  --problems N        problems per size (default 20)\n"
     "  --seed S            seed of the problem generator (default 1)\n"
     "  --time-limit S      per planning call (default 10)\n"
+    "  --satisficing P     the satisficing planner: gbfs (default), wastar (weighted A*, w = 2, h^FF)\n"
+    "                      or anytime\n"
     "  --write-problems D  also write every problem as D/random_<n>_<k>.pddl\n\n"
     "example:\n"
     "  declutter bench planner --sizes 20 --problems 50\n";
@@ -57,7 +59,7 @@ std::vector<int> ParseSizes(const std::string& s) {
 }
 
 int RunBenchPlanner(const std::vector<std::string>& tokens) {
-  Args args(tokens, {{"sizes"}, {"problems"}, {"seed"}, {"time-limit"}, {"write-problems"}}, "bench planner");
+  Args args(tokens, {{"sizes"}, {"problems"}, {"seed"}, {"time-limit"}, {"write-problems"}, {"satisficing"}}, "bench planner");
   args.RequirePositional(0, "no positional arguments");
   const std::vector<int> sizes = ParseSizes(args.Str("sizes", "5,10,20,30,50"));
   const int problems = static_cast<int>(args.IntInRange("problems", 20, 1, 100000));
@@ -68,12 +70,14 @@ int RunBenchPlanner(const std::vector<std::string>& tokens) {
   const std::string domain = planning::TableClearingDomainPddl();
   const planning::PddlDomain parsed_domain = planning::ParseDomain(domain, "table_clearing.pddl");
   planning::AstarPlanner astar;
-  planning::GbfsPlanner gbfs;
+  const std::string sat_name = args.Choice("satisficing", "gbfs", {"gbfs", "wastar", "anytime"});
+  auto gbfs = planning::MakePlanner(sat_name);
 
   std::printf("declutter bench planner: %d problems per size, seed %llu, time limit %.1f s per call\n", problems,
               static_cast<unsigned long long>(seed), limits.time_limit_s);
+  const std::string sat_title = sat_name == "gbfs" ? "GBFS + h^FF" : sat_name == "wastar" ? "wA* (w=2) + h^FF" : "anytime";
   std::printf("%5s | %-44s | %-30s | %-28s | %s\n", "", "A* + LM-cut (optimal), ms", "expansions / memory",
-              "GBFS + h^FF, ms", "GBFS cost / optimum");
+              (sat_title + ", ms").c_str(), "cost / optimum");
   std::printf("%5s | %7s %7s %7s %7s %6s %6s | %9s %9s %9s | %7s %7s %7s %4s | %6s %6s %6s\n", "objs", "median", "p10",
               "p90", "max", "solved", "fail", "exp.med", "exp.max", "KiB.med", "median", "p90", "max", "fail", "mean",
               "max", "<=1.1");
@@ -92,7 +96,7 @@ int RunBenchPlanner(const std::vector<std::string>& tokens) {
       if (!out_dir.empty()) WriteTextFile(out_dir + "/" + in.problem_file, in.problem_text);
       const planning::PddlProblem parsed = planning::ParseProblem(in.problem_text, in.problem_file, parsed_domain);
       const planning::PlanResult a = astar.Solve(in, limits);
-      const planning::PlanResult g = gbfs.Solve(in, limits);
+      const planning::PlanResult g = gbfs->Solve(in, limits);
       auto check = [&](const planning::PlanResult& r, const char* who) {
         if (r.status != planning::PlanStatus::kSolved) return;
         const auto v = planning::ValidatePlan(parsed_domain, parsed, r.steps);
@@ -102,7 +106,7 @@ int RunBenchPlanner(const std::vector<std::string>& tokens) {
         }
       };
       check(a, "A*");
-      check(g, "GBFS");
+      check(g, sat_name.c_str());
       if (a.status == planning::PlanStatus::kUnsolvable && g.status == planning::PlanStatus::kUnsolvable) {
         ++unsolvable;
         continue;
@@ -134,8 +138,8 @@ int RunBenchPlanner(const std::vector<std::string>& tokens) {
     std::printf("\n");
     std::fflush(stdout);
   }
-  std::printf("targets: optimal 20 objects median <= 50 ms, max <= 1000 ms; GBFS 50 objects median <= 200 ms; "
-              "GBFS cost <= 1.1 x optimum\n");
+  std::printf("targets: optimal 20 objects median <= 50 ms, max <= 1000 ms; satisficing 50 objects median <= 200 ms; "
+              "satisficing cost <= 1.1 x optimum\n");
   return invalid ? static_cast<int>(ExitCode::kMismatch) : 0;
 }
 

@@ -18,14 +18,15 @@ namespace {
 using planning::PlanStatus;
 
 constexpr const char* kPlanHelp =
-    "usage: declutter plan DOMAIN PROBLEM [--search astar|gbfs|anytime] [--planner builtin|fast-downward]\n"
+    "usage: declutter plan DOMAIN PROBLEM [--search astar|gbfs|wastar|anytime] [--planner builtin|fast-downward]\n"
     "                      [--time-limit S] [--memory-limit MB] [--plan-file F] [--fd PATH]\n\n"
     "Solves a PDDL task and prints the plan in Fast Downward's sas_plan format (one '(action args)' line\n"
     "per step, then '; cost = N (general cost)'), followed by a summary on stderr.\n\n"
     "options:\n"
     "  --search S        astar (optimal, A* with LM-cut; default), gbfs (greedy best-first with h^FF),\n"
     "                    anytime (gbfs, then bounded weighted A* down to w = 1; optimal if it finishes),\n"
-    "                    also astar-hmax (A* with h^max) and ucs (uniform-cost, no heuristic)\n"
+    "                    wastar (weighted A*, f = g + 2 h^FF: satisficing but cost-aware), also\n"
+    "                    astar-hmax (A* with h^max) and ucs (uniform-cost, no heuristic)\n"
     "  --planner P       builtin (default) or fast-downward (runs fast-downward.py: astar -> astar(lmcut())\n"
     "                    on an encoding with quantifiers expanded, gbfs -> lama-first, anytime ->\n"
     "                    seq-sat-lama-2011)\n"
@@ -67,7 +68,7 @@ int ExitFor(PlanStatus s) {
 int RunPlan(const std::vector<std::string>& tokens) {
   Args args(tokens, {{"search"}, {"planner"}, {"time-limit"}, {"memory-limit"}, {"plan-file"}, {"fd"}}, "plan");
   args.RequirePositional(2, "DOMAIN PROBLEM");
-  const std::string search = args.Choice("search", "astar", {"astar", "gbfs", "anytime", "astar-hmax", "ucs"});
+  const std::string search = args.Choice("search", "astar", {"astar", "gbfs", "wastar", "anytime", "astar-hmax", "ucs"});
   const std::string backend = args.Choice("planner", "builtin", {"builtin", "fast-downward"});
   planning::SearchLimits limits;
   limits.time_limit_s = args.Double("time-limit", 60.0);

@@ -6,8 +6,10 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/json_reader.h"
 #include "common/rng.h"
 #include "planning/backtracking.h"
+#include "planning/fast_downward.h"
 #include "planning/heuristic.h"
 #include "planning/pddl.h"
 #include "planning/pddl_grounder.h"
@@ -52,11 +54,13 @@ TEST_CASE("A* equals exhaustive uniform-cost search on 200 random problems; ever
     const SearchResult hmax = Search(g.task, SearchAlgorithm::kAstarHmax, SearchLimits{});
     const SearchResult gbfs = Search(g.task, SearchAlgorithm::kGbfs, SearchLimits{});
     const SearchResult any = Search(g.task, SearchAlgorithm::kAnytime, SearchLimits{});
+    const SearchResult wastar = Search(g.task, SearchAlgorithm::kWeightedAstar, SearchLimits{});
     REQUIRE((ucs.status == PlanStatus::kSolved || ucs.status == PlanStatus::kUnsolvable));
     REQUIRE(astar.status == ucs.status);
     REQUIRE(hmax.status == ucs.status);
     REQUIRE(gbfs.status == ucs.status);
     REQUIRE(any.status == ucs.status);
+    REQUIRE(wastar.status == ucs.status);
     if (ucs.status == PlanStatus::kUnsolvable) {
       ++unsolvable;
       continue;
@@ -73,7 +77,8 @@ TEST_CASE("A* equals exhaustive uniform-cost search on 200 random problems; ever
     const auto init = InitialState(g.task);
     CHECK(MakeHeuristic(HeuristicKind::kLmCut, g.task)->Evaluate(init.data()) <= ucs.plan.cost);
     CHECK(MakeHeuristic(HeuristicKind::kMax, g.task)->Evaluate(init.data()) <= ucs.plan.cost);
-    for (const SearchResult* r : {&ucs, &astar, &hmax, &gbfs, &any}) {
+    CHECK(wastar.plan.cost >= ucs.plan.cost);
+    for (const SearchResult* r : {&ucs, &astar, &hmax, &gbfs, &any, &wastar}) {
       const PlanValidation v = ValidatePlan(g.domain, g.problem, PlanSteps(g.task, r->plan));
       INFO(v.error);
       CHECK(v.valid);
@@ -185,4 +190,25 @@ TEST_CASE("sas_plan text round-trips and the validator rejects bad plans", "[pla
   CHECK(short_plan.error == "the goal does not hold after the last step");
   CHECK(ValidatePlan(d, p, {{"grasp", {"dir1"}}}).error == "step 1 (grasp dir1): 'dir1' is not of type 'obj'");
   CHECK(ValidatePlan(d, p, {{"lift", {"o1"}}}).error == "step 1 (lift o1): unknown action 'lift'");
+}
+
+TEST_CASE("planner configs load from JSON and name the bad field", "[planning][search]") {
+  const auto ok = ParseJson(R"({"time_limit_s": 2.5, "memory_limit_mb": 64})", "limits.json");
+  const SearchLimits l = LoadSearchLimits(JsonReader(ok, "limits.json"));
+  CHECK(l.time_limit_s == 2.5);
+  CHECK(l.memory_limit_mb == 64);
+  auto error = [](const std::string& text, auto load) {
+    try {
+      load(JsonReader(ParseJson(text, "c.json"), "c.json"));
+    } catch (const BadInput& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(error(R"({"time_limit_s": 0})", LoadSearchLimits).find("time_limit_s") != std::string::npos);
+  CHECK(error(R"({"time_limit": 3})", LoadSearchLimits).find("time_limit") != std::string::npos);
+  CHECK(error(R"({"stack_probability": 1.5})", LoadRandomProblemConfig).find("stack_probability") != std::string::npos);
+  CHECK(error(R"({"mode": "fast"})", LoadFastDownwardConfig).find("mode") != std::string::npos);
+  const FastDownwardConfig fd = LoadFastDownwardConfig(JsonReader(ParseJson(R"({"mode": "anytime"})", "f"), "f"));
+  CHECK(fd.mode == FastDownwardMode::kAnytime);
 }
