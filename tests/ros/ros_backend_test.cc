@@ -111,6 +111,24 @@ TEST_CASE("RosBackend stops with a hold when the tracking error exceeds the boun
   CHECK(commands[1].points.size() == 1);
 }
 
+TEST_CASE("RosBackend stops with a hold when the goal is not reached in time after the trajectory's end") {
+  control::RosBackendConfig c = test::TestConfig();
+  c.path_tolerance_rad = 1.0;  // so that only the goal time-out can fire
+  c.goal_time_tolerance_s = 0.3;
+  TestDriver driver(c, c.home_q());
+  driver.SetMode(TestDriver::Mode::kFrozen);
+  control::RosBackend backend(c);
+  JointVector q1 = c.home_q();
+  q1(2) += 0.3;
+  const control::JointTrajectory t = control::RestToRestMove(c.home_q(), q1, 1.0);
+  const control::ExecutionReport r = backend.execute(t);
+  CHECK_FALSE(r.reached);
+  CHECK_THAT(r.message, Catch::Contains("goal not reached") && Catch::Contains("hold"));
+  CHECK(r.duration_s >= t.duration_s() + c.goal_time_tolerance_s);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  CHECK(driver.arm_commands().size() == 2);
+}
+
 TEST_CASE("RosBackend stops with a hold and throws when the ROS master goes away") {
   const control::RosBackendConfig c = test::TestConfig();
   {

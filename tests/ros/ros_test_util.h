@@ -3,12 +3,7 @@
 // test-side robot driver (joint states, command capture, optional depth clouds) on the other side of
 // the topics. The driver stands in for the robot, not for RosBackend, which is what these tests test.
 
-#include <arpa/inet.h>
-#include <fcntl.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <ros/callback_queue.h>
@@ -16,6 +11,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -30,51 +26,6 @@
 #include "control/ros/trajectory_checks.h"
 
 namespace declutter::test {
-
-/// A free TCP port on 127.0.0.1 (bind to port 0, read it back, close).
-inline int FreeLoopbackPort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  DECLUTTER_DEMAND(fd >= 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  DECLUTTER_DEMAND(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
-  socklen_t len = sizeof addr;
-  DECLUTTER_DEMAND(::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0);
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
-/// Waits (at most `timeout_s`) for child `pid` to exit; SIGKILLs it if it does not.
-inline void ReapChild(pid_t pid, double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (::waitpid(pid, nullptr, WNOHANG) == pid) return;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ::kill(pid, SIGKILL);
-  ::waitpid(pid, nullptr, 0);
-}
-
-/// Starts a child process running `argv` (stdout and stderr to `log_path`); returns its pid.
-inline pid_t Spawn(const std::vector<std::string>& argv, const std::string& log_path) {
-  const pid_t pid = ::fork();
-  DECLUTTER_DEMAND(pid >= 0);
-  if (pid == 0) {
-    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-    }
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execv(args[0], args.data());
-    ::_exit(127);
-  }
-  return pid;
-}
 
 /// This test process's rosmaster (`rosmaster --core -p PORT` on loopback) and ROS node. Started on
 /// first use; every wait is bounded; the master is killed when the process exits.
@@ -96,17 +47,15 @@ class TestMaster {
   const std::string& dir() const { return dir_; }
 
   /// Kills the master at once (SIGKILL): "the master goes away".
-  void Kill() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGKILL);
-    ReapChild(pid_, 5.0);
-    pid_ = 0;
-  }
+  void Kill() { master_->Kill(); }
   /// Starts the master again on the same port (after Kill) and waits for it.
   void Restart() {
-    Kill();
-    Start();
-    WaitAlive();
+    master_->Restart();
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!control::RosMasterAlive()) {
+      if (std::chrono::steady_clock::now() > deadline) throw Error("rosmaster did not come back at " + uri_);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   }
 
  private:
@@ -114,37 +63,18 @@ class TestMaster {
     char tmpl[] = "/tmp/declutter-ros-test-XXXXXX";
     DECLUTTER_DEMAND(::mkdtemp(tmpl) != nullptr);
     dir_ = tmpl;
-    port_ = FreeLoopbackPort();
-    uri_ = "http://127.0.0.1:" + std::to_string(port_);
-    ::setenv("ROS_HOME", dir_.c_str(), 1);
-    ::setenv("ROS_LOG_DIR", dir_.c_str(), 1);
     ::setenv("ROS_IP", "127.0.0.1", 1);
     ::unsetenv("ROS_HOSTNAME");
+    master_ = std::make_unique<control::LocalRosMaster>(DECLUTTER_ROSMASTER, dir_);
+    uri_ = master_->uri();
     ::setenv("ROS_MASTER_URI", uri_.c_str(), 1);
-    Start();
     control::EnsureRosNode(uri_, "declutter_test", 20.0);
   }
-  void Start() {
-    pid_ = Spawn({DECLUTTER_ROSMASTER, "--core", "-p", std::to_string(port_), "-w", "2"}, dir_ + "/rosmaster.log");
-  }
-  void WaitAlive() {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (!control::RosMasterAlive()) {
-      if (std::chrono::steady_clock::now() > deadline) throw Error("rosmaster did not come back at " + uri_);
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-  }
-  void Stop() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    ReapChild(pid_, 5.0);
-    pid_ = 0;
-  }
+  void Stop() { master_.reset(); }
 
   std::string dir_;
   std::string uri_;
-  int port_ = 0;
-  pid_t pid_ = 0;
+  std::unique_ptr<control::LocalRosMaster> master_;
 };
 
 /// The test-side robot: publishes /joint_states at `rate_hz` from its own thread and records every

@@ -20,14 +20,14 @@ class BridgeProcess {
  public:
   explicit BridgeProcess(const std::string& scene) {
     const test::TestMaster& master = test::TestMaster::Get();
-    pid_ = test::Spawn({std::string(DECLUTTER_BINARY_DIR) + "/declutter", "sim-bridge", "--scene", DataPath(scene),
+    pid_ = control::SpawnProcess({std::string(DECLUTTER_BINARY_DIR) + "/declutter", "sim-bridge", "--scene", DataPath(scene),
                         "--master", master.uri(), "--seed", "3", "--duration-s", "120"},
                        master.dir() + "/sim_bridge.log");
   }
   ~BridgeProcess() {
     ::kill(pid_, SIGCONT);
     ::kill(pid_, SIGTERM);
-    test::ReapChild(pid_, 10.0);
+    control::ReapProcess(pid_, 10.0);
   }
   pid_t pid() const { return pid_; }
 
