@@ -325,10 +325,9 @@ GripperReport RosBackend::gripper(GripperCommand command) {
 perception::DepthFrame RosBackend::sense() {
   Impl& m = *impl_;
   m.ThrowIfBroken();
-  const JointVector q_now = m.FreshJoints();
-  const double off_home = (q_now - m.c.home_q()).cwiseAbs().maxCoeff();
-  if (off_home > m.c.goal_tolerance_rad)
-    throw Error("sense(): the arm is " + Num(off_home) + " rad from home; call home() first");
+  // Like SimBackend: bring the arm home (out of the camera's view) first.
+  const ExecutionReport h = home();
+  if (!h.reached) throw Error("sense(): could not bring the arm home: " + h.message);
   ros::Time after;
   {
     std::lock_guard<std::mutex> lock(m.mu);

@@ -41,9 +41,10 @@ class RosBackend final : public Backend {
   RosBackend(const RosBackend&) = delete;
   RosBackend& operator=(const RosBackend&) = delete;
 
-  /// The first frame stamped after the end of the last motion (or after construction), from the
-  /// configured depth source, with X_BC from the configuration. Throws Error if the arm is not at
-  /// home (goal_tolerance_rad), or no such frame comes within sense_timeout_s.
+  /// Brings the arm home (home(); nothing moves if it is there), then returns the first frame
+  /// stamped after the end of the last motion (or after construction) from the configured depth
+  /// source, with X_BC from the configuration. Throws Error if the arm cannot be brought home or no
+  /// such frame comes within sense_timeout_s.
   perception::DepthFrame sense() override;
   /// The latest measured arm joints; throws Error if none arrived within joint_state_timeout_s
   /// (waiting at most connect_timeout_s for a fresh one).

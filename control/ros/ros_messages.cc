@@ -99,7 +99,7 @@ JointTrajectory FromTrajectoryMsg(const trajectory_msgs::JointTrajectory& msg, c
     }
     t.time_s.push_back(time);
     t.position.push_back(q);
-    if (all_velocities) t.velocity.push_back(v);
+    t.velocity.push_back(v);
   }
   return t;
 }

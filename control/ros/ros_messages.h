@@ -28,7 +28,8 @@ trajectory_msgs::JointTrajectory HoldMsg(const std::vector<std::string>& names, 
                                          double time_from_start_s);
 /// The arm trajectory in `msg` with its joints reordered to `names`. Throws BadInput (naming
 /// `source`) if a joint of `names` is missing, the points have the wrong sizes, or the times do not
-/// increase. Missing velocities become an empty velocity vector.
+/// increase. Without velocities in every point, all velocities are 0 (the interpolation then stops
+/// at every point).
 JointTrajectory FromTrajectoryMsg(const trajectory_msgs::JointTrajectory& msg, const std::vector<std::string>& names,
                                   const std::string& source);
 

@@ -16,7 +16,7 @@ std::string CheckTrajectory(const JointTrajectory& t, const RosBackendConfig& c,
     os << "trajectory has " << n << " times but " << t.position.size() << " positions";
     return os.str();
   }
-  if (!t.velocity.empty() && t.velocity.size() != n) {
+  if (t.velocity.size() != n) {
     os << "trajectory has " << n << " times but " << t.velocity.size() << " velocities";
     return os.str();
   }
@@ -25,7 +25,7 @@ std::string CheckTrajectory(const JointTrajectory& t, const RosBackendConfig& c,
     return os.str();
   }
   for (std::size_t k = 0; k < n; ++k) {
-    if (!std::isfinite(t.time_s[k]) || !t.position[k].allFinite() || (!t.velocity.empty() && !t.velocity[k].allFinite())) {
+    if (!std::isfinite(t.time_s[k]) || !t.position[k].allFinite() || !t.velocity[k].allFinite()) {
       os << "sample " << k << ": non-finite time, position or velocity";
       return os.str();
     }
@@ -44,7 +44,7 @@ std::string CheckTrajectory(const JointTrajectory& t, const RosBackendConfig& c,
         return os.str();
       }
       const double v_max = c.velocity_limit_rad_per_s[j];
-      if (!t.velocity.empty() && std::abs(t.velocity[k](j)) > v_max) {
+      if (std::abs(t.velocity[k](j)) > v_max) {
         os << "sample " << k << ", joint " << j + 1 << " (" << c.joint_names[j] << "): velocity " << t.velocity[k](j)
            << " rad/s above the velocity limit " << v_max << " rad/s";
         return os.str();

@@ -12,7 +12,8 @@ namespace declutter::control {
 
 /// Checks `trajectory` against the robot's limits before it is sent. Returns "" if it may be sent,
 /// otherwise why not, naming the sample and joint (e.g. "sample 4, joint 2: 2.31 rad/s above the
-/// velocity limit 2 rad/s"). Refused: an empty trajectory; sizes that disagree; times that do not
+/// velocity limit 2 rad/s"). Refused: an empty trajectory; sizes that disagree (a position and a
+/// velocity per sample, as control/joint_trajectory.h defines); times that do not
 /// start at 0 or do not strictly increase; a non-finite number; a position outside
 /// [lower + margin, upper - margin]; a sample velocity, or the mean speed between two samples,
 /// above the velocity limit; a first sample farther than start_tolerance_rad from `q_now`.

@@ -188,13 +188,15 @@ TEST_CASE("RosBackend senses a frame stamped after the last motion, with the con
   CHECK(f.depth(10, 10) == Approx(1.1f));
   CHECK(std::isnan(f.depth_m[5]));
   CHECK(f.X_BC.isApprox(c.X_BC()));
-  // After a motion, the frame is one taken after it ended.
+  // Away from home: sense() brings the arm home first, and the frame is one taken after that.
   REQUIRE(backend.execute(control::RestToRestMove(c.home_q(), Away(c), 1.5)).reached);
-  CHECK_THROWS_WITH(backend.sense(), Catch::Contains("home"));
-  REQUIRE(backend.home().reached);
-  const double home_s = ros::Time::now().toSec();
   const perception::DepthFrame g = backend.sense();
-  CHECK(g.timestamp_s > home_s - 0.05);
+  const double after_s = ros::Time::now().toSec();
+  CHECK((backend.joints() - c.home_q()).cwiseAbs().maxCoeff() <= c.goal_tolerance_rad);
+  REQUIRE(driver.arm_commands().size() == 2);  // the move and the way home
+  const double home_duration_s = driver.arm_commands()[1].points.back().time_from_start.toSec();
+  CHECK(g.timestamp_s > after_s - 0.3);  // newer than the end of the way home (frames every 0.1 s)
+  CHECK(home_duration_s > 1.0);
 }
 
 TEST_CASE("RosBackend senses from a depth image with its CameraInfo") {
