@@ -245,3 +245,38 @@ TEST_CASE("Fingers hold a 0.5 kg box by friction while the arm moves", "[sim][wo
   world.Step(250);
   CHECK((box_in_tcp() - held).norm() > 0.05);
 }
+
+TEST_CASE("Bad states become a status, not a crash", "[sim][world]") {
+  Scene scene = EmptyScene();
+  scene.objects.push_back(Box(0, {0.05, 0.05, 0.05}, {0.55, 0.0, 0.025}));
+  SimWorld world(scene);
+  REQUIRE(world.Step(10) == SimStatus::kOk);
+  // A NaN in the state: MuJoCo resets it; we record it.
+  world.data()->qvel[world.model()->nv - 1] = std::nan("");
+  CHECK(world.Step(5) == SimStatus::kUnstable);
+  CHECK_FALSE(world.status_message().empty());
+  CHECK(world.Step(5) == SimStatus::kUnstable);  // sticky
+  // An absurd speed.
+  SimWorld fast(scene);
+  fast.data()->qvel[world.model()->nv - 6] = 100.0;  // object 0, 100 m/s along x
+  CHECK(fast.Step(1) == SimStatus::kUnstable);
+  INFO(fast.status_message());
+  CHECK(fast.status_message().find("object 0") != std::string::npos);
+  // Placing the objects again clears the status.
+  fast.RestoreObjects(scene);
+  CHECK(fast.status() == SimStatus::kOk);
+  CHECK(fast.Step(10) == SimStatus::kOk);
+}
+
+TEST_CASE("Settle is bounded in time and reports whether objects came to rest", "[sim][world]") {
+  Scene scene = EmptyScene();
+  scene.objects.push_back(Box(0, {0.05, 0.05, 0.05}, {0.55, 0.0, 0.30}));  // dropped from 0.3 m
+  SimWorld world(scene);
+  const SettleResult quick = world.Settle(0.05, 0.005);
+  CHECK_FALSE(quick.settled);
+  CHECK(quick.time_s <= 0.05 + 0.011);
+  const SettleResult full = world.Settle(3.0, 0.005);
+  CHECK(full.settled);
+  CHECK(full.max_speed_mps < 0.005);
+  CHECK(world.ObjectPose(0).translation().z() == Approx(0.025).margin(0.002));
+}
