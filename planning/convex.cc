@@ -1,0 +1,283 @@
+#include "planning/convex.h"
+
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include "common/error.h"
+
+namespace declutter::planning {
+namespace {
+
+struct HullFace {
+  int v[3];
+  Eigen::Vector3d normal;
+  double offset;
+  bool alive;
+};
+
+std::int64_t EdgeKey(int a, int b, int n) { return static_cast<std::int64_t>(a) * n + b; }
+
+bool MakeFace(const std::vector<Eigen::Vector3d>& p, int a, int b, int c, HullFace* f) {
+  Eigen::Vector3d n = (p[b] - p[a]).cross(p[c] - p[a]);
+  const double len = n.norm();
+  if (!(len > 0)) return false;
+  n /= len;
+  *f = HullFace{{a, b, c}, n, -n.dot(p[a]), true};
+  return true;
+}
+
+// The hull of points that span 3-D (checked by the caller), or an empty mesh when the initial
+// simplex is degenerate at tolerance `tol`.
+bool IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, perception::TriangleMesh* out) {
+  const int n = static_cast<int>(p.size());
+  // Initial simplex: extreme point, farthest point, farthest from the line, farthest from the plane.
+  int i0 = 0;
+  for (int i = 1; i < n; ++i)
+    if (p[i].x() < p[i0].x() || (p[i].x() == p[i0].x() && p[i].y() < p[i0].y())) i0 = i;
+  int i1 = -1;
+  double best = tol;
+  for (int i = 0; i < n; ++i) {
+    const double d = (p[i] - p[i0]).norm();
+    if (d > best) best = d, i1 = i;
+  }
+  if (i1 < 0) return false;
+  const Eigen::Vector3d u = (p[i1] - p[i0]).normalized();
+  int i2 = -1;
+  best = tol;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d w = p[i] - p[i0];
+    const double d = (w - w.dot(u) * u).norm();
+    if (d > best) best = d, i2 = i;
+  }
+  if (i2 < 0) return false;
+  const Eigen::Vector3d pn = (p[i1] - p[i0]).cross(p[i2] - p[i0]).normalized();
+  int i3 = -1;
+  best = tol;
+  for (int i = 0; i < n; ++i) {
+    const double d = std::abs(pn.dot(p[i] - p[i0]));
+    if (d > best) best = d, i3 = i;
+  }
+  if (i3 < 0) return false;
+
+  std::vector<HullFace> faces;
+  faces.reserve(4 * n);
+  std::unordered_map<std::int64_t, int> edge_face;  // directed edge -> alive face owning it
+  const Eigen::Vector3d inside = (p[i0] + p[i1] + p[i2] + p[i3]) / 4.0;
+  auto add_face = [&](int a, int b, int c) {
+    HullFace f;
+    if (!MakeFace(p, a, b, c, &f)) return;
+    faces.push_back(f);
+    const int id = static_cast<int>(faces.size()) - 1;
+    edge_face[EdgeKey(a, b, n)] = id;
+    edge_face[EdgeKey(b, c, n)] = id;
+    edge_face[EdgeKey(c, a, n)] = id;
+  };
+  const int simplex[4] = {i0, i1, i2, i3};
+  const int tri[4][3] = {{0, 1, 2}, {0, 3, 1}, {1, 3, 2}, {0, 2, 3}};
+  for (const auto& t : tri) {
+    int a = simplex[t[0]], b = simplex[t[1]], c = simplex[t[2]];
+    const Eigen::Vector3d nn = (p[b] - p[a]).cross(p[c] - p[a]);
+    if (nn.dot(inside - p[a]) > 0) std::swap(b, c);
+    add_face(a, b, c);
+  }
+
+  // Far points first, so that points on the final hull's faces and edges arrive after the corners
+  // that hide them (they would otherwise stay as redundant coplanar vertices).
+  std::vector<int> order;
+  order.reserve(n);
+  for (int i = 0; i < n; ++i)
+    if (i != i0 && i != i1 && i != i2 && i != i3) order.push_back(i);
+  std::vector<double> far(n);
+  Eigen::AlignedBox3d bounds;
+  for (const auto& q : p) bounds.extend(q);
+  for (int i = 0; i < n; ++i) far[i] = (p[i] - bounds.center()).squaredNorm();
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return far[a] > far[b]; });
+  std::vector<int> visible;
+  for (int i : order) {
+    visible.clear();
+    for (int f = 0; f < static_cast<int>(faces.size()); ++f)
+      if (faces[f].alive && faces[f].normal.dot(p[i]) + faces[f].offset > tol) visible.push_back(f);
+    if (visible.empty()) continue;
+    for (int f : visible) faces[f].alive = false;
+    // Horizon: edges of visible faces whose twin belongs to a face that stays.
+    std::vector<std::pair<int, int>> horizon;
+    for (int f : visible) {
+      for (int k = 0; k < 3; ++k) {
+        const int a = faces[f].v[k], b = faces[f].v[(k + 1) % 3];
+        const auto twin = edge_face.find(EdgeKey(b, a, n));
+        if (twin != edge_face.end() && faces[twin->second].alive) horizon.emplace_back(a, b);
+      }
+    }
+    for (int f : visible)
+      for (int k = 0; k < 3; ++k) {
+        const auto it = edge_face.find(EdgeKey(faces[f].v[k], faces[f].v[(k + 1) % 3], n));
+        if (it != edge_face.end() && it->second == f) edge_face.erase(it);
+      }
+    for (const auto& [a, b] : horizon) add_face(a, b, i);
+  }
+
+  // Compact: keep the vertices of alive faces.
+  std::vector<int> remap(n, -1);
+  out->vertices.clear();
+  out->triangles.clear();
+  for (const auto& f : faces) {
+    if (!f.alive) continue;
+    Eigen::Vector3i t;
+    for (int k = 0; k < 3; ++k) {
+      if (remap[f.v[k]] < 0) {
+        remap[f.v[k]] = static_cast<int>(out->vertices.size());
+        out->vertices.push_back(p[f.v[k]]);
+      }
+      t[k] = remap[f.v[k]];
+    }
+    out->triangles.push_back(t);
+  }
+  return out->triangles.size() >= 4;
+}
+
+}  // namespace
+
+perception::TriangleMesh ConvexHull3d(const std::vector<Eigen::Vector3d>& points, double thicken_m) {
+  DECLUTTER_THROW_UNLESS(!points.empty(), "ConvexHull3d: no points");
+  Eigen::AlignedBox3d box;
+  for (const auto& q : points) {
+    DECLUTTER_THROW_UNLESS(q.allFinite(), "ConvexHull3d: non-finite point", q.transpose());
+    box.extend(q);
+  }
+  const double scale = std::max(box.diagonal().norm(), 1e-3);
+  const double tol = 1e-10 * scale;
+  perception::TriangleMesh mesh;
+  if (IncrementalHull(points, std::max(tol, 1e-3 * thicken_m), &mesh)) return mesh;
+  // Degenerate: thicken every point along the three axes (a flat or thin set becomes a thin slab).
+  std::vector<Eigen::Vector3d> thick;
+  thick.reserve(points.size() * 8);
+  for (const auto& q : points)
+    for (int k = 0; k < 8; ++k)
+      thick.push_back(q + 0.5 * thicken_m * Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1));
+  DECLUTTER_DEMAND(IncrementalHull(thick, tol, &mesh), "ConvexHull3d: thickened hull failed", points.size());
+  return mesh;
+}
+
+std::vector<Eigen::Vector2d> ConvexHull2d(std::vector<Eigen::Vector2d> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+double PolygonArea(const std::vector<Eigen::Vector2d>& poly) {
+  double a = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const auto& p = poly[i];
+    const auto& q = poly[(i + 1) % poly.size()];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+std::vector<Eigen::Vector2d> ClipConvexPolygons(const std::vector<Eigen::Vector2d>& subject,
+                                                const std::vector<Eigen::Vector2d>& clip) {
+  std::vector<Eigen::Vector2d> out = subject;
+  if (clip.size() < 3) return {};
+  for (std::size_t i = 0; i < clip.size() && !out.empty(); ++i) {
+    const Eigen::Vector2d a = clip[i], b = clip[(i + 1) % clip.size()];
+    auto side = [&](const Eigen::Vector2d& p) { return (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x()); };
+    std::vector<Eigen::Vector2d> in = std::move(out);
+    out.clear();
+    for (std::size_t j = 0; j < in.size(); ++j) {
+      const Eigen::Vector2d p = in[j], q = in[(j + 1) % in.size()];
+      const double sp = side(p), sq = side(q);
+      if (sp >= 0) out.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) out.push_back(p + (q - p) * (sp / (sp - sq)));
+    }
+  }
+  return out;
+}
+
+double ConvexPolygonSignedDistance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& poly) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d a = poly[i], b = poly[(i + 1) % poly.size()];
+    const Eigen::Vector2d e = b - a;
+    const double len = e.norm();
+    if (!(len > 0)) continue;
+    // Outward normal of a counter-clockwise polygon's edge: (e.y, -e.x).
+    const double d = ((p - a).x() * e.y() - (p - a).y() * e.x()) / len;
+    worst = std::max(worst, d);
+  }
+  return worst;
+}
+
+ConvexSolid MakeConvexSolid(const std::vector<Eigen::Vector3d>& points) {
+  const perception::TriangleMesh mesh = ConvexHull3d(points);
+  auto verts = std::make_shared<std::vector<fcl::Vector3d>>(mesh.vertices.begin(), mesh.vertices.end());
+  auto faces = std::make_shared<std::vector<int>>();
+  faces->reserve(4 * mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    faces->push_back(3);
+    faces->push_back(t[0]);
+    faces->push_back(t[1]);
+    faces->push_back(t[2]);
+  }
+  auto shape = std::make_shared<fcl::Convexd>(verts, static_cast<int>(mesh.triangles.size()), faces);
+  shape->computeLocalAABB();
+  ConvexSolid s;
+  s.shape = shape;
+  s.vertices = mesh.vertices;
+  for (const auto& v : mesh.vertices) s.local_box.extend(v);
+  return s;
+}
+
+ConvexSolid MakeBoxSolid(const Eigen::AlignedBox3d& box) {
+  std::vector<Eigen::Vector3d> corners;
+  for (int k = 0; k < 8; ++k) corners.push_back(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
+  return MakeConvexSolid(corners);
+}
+
+Eigen::AlignedBox3d PlacedSolid::BoxInBase() const {
+  Eigen::AlignedBox3d b;
+  if (X_BS.linear().isIdentity(0.0)) {
+    b = solid->local_box;
+    b.translate(X_BS.translation());
+    return b;
+  }
+  for (const auto& v : solid->vertices) b.extend(X_BS * v);
+  return b;
+}
+
+double SignedDistance(const PlacedSolid& a, const PlacedSolid& b, double cutoff_m, QueryStats* stats) {
+  const double box_gap = a.BoxInBase().exteriorDistance(b.BoxInBase());
+  if (box_gap > cutoff_m) {
+    if (stats) ++stats->box_rejects;
+    return box_gap;
+  }
+  if (stats) ++stats->fcl_queries;
+  fcl::DistanceRequestd request(false, true, 1e-6, 1e-6, 1e-7, fcl::GST_LIBCCD);
+  fcl::DistanceResultd result;
+  const fcl::Transform3d ta(a.X_BS.matrix()), tb(b.X_BS.matrix());
+  fcl::distance(a.solid->shape.get(), ta, b.solid->shape.get(), tb, request, result);
+  return result.min_distance;
+}
+
+}  // namespace declutter::planning

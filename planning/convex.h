@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// Convex geometry for the predicates: 3-D and 2-D convex hulls, convex polygon clipping, and FCL
+/// convex-convex signed distance with an axis-aligned-box early exit and a query counter.
+/// Every FCL shape is built once (per frame, per object or per sweep) and reused through transforms
+/// (facts/original-implementation.md bug B12).
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "perception/tabletop_scene.h"
+
+namespace fcl {
+template <typename S>
+class Convex;
+}  // namespace fcl
+
+namespace declutter::planning {
+
+/// 3-D convex hull of `points` (incremental algorithm), as a closed triangle mesh with
+/// counter-clockwise (outward) triangles and only the hull's vertices. Flat or degenerate inputs
+/// (all points coplanar, collinear or coincident) are thickened by `thicken_m` along the missing
+/// directions so that the result is always a valid solid. Throws BadInput on an empty input or a
+/// non-finite point.
+perception::TriangleMesh ConvexHull3d(const std::vector<Eigen::Vector3d>& points, double thicken_m = 1e-4);
+
+/// 2-D convex hull (Andrew's monotone chain), counter-clockwise, without collinear points. Returns
+/// fewer than 3 points for degenerate inputs.
+std::vector<Eigen::Vector2d> ConvexHull2d(std::vector<Eigen::Vector2d> points);
+/// Area of a simple polygon (positive for counter-clockwise order).
+double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
+/// Intersection of two convex counter-clockwise polygons (Sutherland-Hodgman); empty if disjoint.
+std::vector<Eigen::Vector2d> ClipConvexPolygons(const std::vector<Eigen::Vector2d>& subject,
+                                                const std::vector<Eigen::Vector2d>& clip);
+/// Signed distance from p to the border of a convex counter-clockwise polygon: negative inside
+/// (minus the distance to the nearest edge line), positive outside (an upper bound of the
+/// Euclidean distance is not needed: the value is the largest edge-line violation).
+double ConvexPolygonSignedDistance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& polygon);
+
+/// An FCL convex solid built once: its shape in its own frame and its vertices (for bounding boxes).
+struct ConvexSolid {
+  std::shared_ptr<const fcl::Convex<double>> shape;  ///< FCL shape, vertices in the solid's frame
+  std::vector<Eigen::Vector3d> vertices;             ///< the same vertices
+  Eigen::AlignedBox3d local_box;                     ///< bounding box in the solid's frame
+};
+
+/// Builds the FCL solid of the convex hull of `points` (the points are hulled first, so any point
+/// set is accepted).
+ConvexSolid MakeConvexSolid(const std::vector<Eigen::Vector3d>& points);
+/// Builds the FCL solid of an axis-aligned box given in the solid's frame.
+ConvexSolid MakeBoxSolid(const Eigen::AlignedBox3d& box);
+
+/// A solid placed in the base frame B: X_BS maps the solid's frame to B.
+struct PlacedSolid {
+  const ConvexSolid* solid = nullptr;
+  Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
+  /// Bounding box in B (of the transformed vertices).
+  Eigen::AlignedBox3d BoxInBase() const;
+};
+
+/// Counts of narrow-phase queries, for the benchmark.
+struct QueryStats {
+  std::int64_t fcl_queries = 0;    ///< FCL signed-distance calls made
+  std::int64_t box_rejects = 0;    ///< queries answered by the bounding boxes alone
+  std::int64_t hulls_built = 0;    ///< convex hulls built (objects and sweeps)
+};
+
+/// Signed distance between two placed solids [m]: the Euclidean distance when apart, minus the
+/// penetration depth when they overlap (FCL + libccd GJK/EPA). When the bounding boxes are more than
+/// `cutoff_m` apart the box distance (a lower bound, >= cutoff_m) is returned without an FCL call.
+double SignedDistance(const PlacedSolid& a, const PlacedSolid& b, double cutoff_m, QueryStats* stats);
+
+}  // namespace declutter::planning

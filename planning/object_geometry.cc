@@ -1,0 +1,277 @@
+#include "planning/object_geometry.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "common/error.h"
+#include "common/json_reader.h"
+#include "planning/convex.h"
+
+namespace declutter::planning {
+namespace {
+
+std::string Fmt(const char* format, double a, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), format, a, b, c, d);
+  return buf;
+}
+
+Eigen::Vector2d Perp(const Eigen::Vector2d& v) { return {-v.y(), v.x()}; }
+
+// Extents of `poly` along the orthonormal axes (a, Perp(a)): min and max per axis.
+void AxisExtents(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& a, Eigen::Vector2d* lo,
+                 Eigen::Vector2d* hi) {
+  const Eigen::Vector2d b = Perp(a);
+  *lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  *hi = -*lo;
+  for (const auto& p : poly) {
+    const Eigen::Vector2d q(a.dot(p), b.dot(p));
+    *lo = lo->cwiseMin(q);
+    *hi = hi->cwiseMax(q);
+  }
+}
+
+// Gripper orientation: z_G = -n (approach down), x_G = `x` (horizontal), y_G = z x x.
+Eigen::Matrix3d VerticalGripperRotation(const Eigen::Vector3d& x, const Eigen::Vector3d& n) {
+  Eigen::Matrix3d R;
+  const Eigen::Vector3d z = -n;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return R;
+}
+
+}  // namespace
+
+ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, const std::string& source) {
+  ObjectGeometryConfig c;
+  JsonReader r(json, source);
+  r.Optional("grasp_depth_below_top_m", &c.grasp_depth_below_top_m);
+  r.Optional("grasp_min_tcp_height_m", &c.grasp_min_tcp_height_m);
+  r.Optional("pregrasp_distance_m", &c.pregrasp_distance_m);
+  r.Optional("grasp_width_margin_m", &c.grasp_width_margin_m);
+  r.Optional("min_pinch_depth_m", &c.min_pinch_depth_m);
+  r.Optional("push_gap_m", &c.push_gap_m);
+  r.Optional("push_cover_depth_m", &c.push_cover_depth_m);
+  r.Optional("push_min_tcp_height_m", &c.push_min_tcp_height_m);
+  r.Optional("push_step_m", &c.push_step_m);
+  r.Optional("push_limit_m", &c.push_limit_m);
+  std::string rule = c.push_length_rule == PushLengthRule::kUntilGraspable ? "until_graspable" : "fixed_multiple";
+  r.Optional("push_length_rule", &rule);
+  if (rule == "until_graspable") {
+    c.push_length_rule = PushLengthRule::kUntilGraspable;
+  } else if (rule == "fixed_multiple") {
+    c.push_length_rule = PushLengthRule::kFixedMultiple;
+  } else {
+    r.Fail("push_length_rule", "must be \"until_graspable\" or \"fixed_multiple\" (got \"" + rule + "\")");
+  }
+  r.Optional("push_fixed_multiple", &c.push_fixed_multiple);
+  r.Optional("push_table_margin_m", &c.push_table_margin_m);
+  r.Optional("pca_min_anisotropy", &c.pca_min_anisotropy);
+  r.Optional("round_fill_ratio", &c.round_fill_ratio);
+  r.RejectUnknownKeys();
+  try {
+    Validate(c);
+  } catch (const BadInput& e) {
+    throw BadInput(r.Where() + ": " + e.what());
+  }
+  return c;
+}
+
+void Validate(const ObjectGeometryConfig& c) {
+  auto need = [](bool ok, const char* field, double value, const char* rule) {
+    if (!ok) throw BadInput(std::string(field) + ": " + rule + " (got " + std::to_string(value) + ")");
+  };
+  need(c.grasp_depth_below_top_m >= 0, "grasp_depth_below_top_m", c.grasp_depth_below_top_m, "must be >= 0");
+  need(c.grasp_min_tcp_height_m >= 0, "grasp_min_tcp_height_m", c.grasp_min_tcp_height_m, "must be >= 0");
+  need(c.pregrasp_distance_m > 0, "pregrasp_distance_m", c.pregrasp_distance_m, "must be > 0");
+  need(c.grasp_width_margin_m >= 0, "grasp_width_margin_m", c.grasp_width_margin_m, "must be >= 0");
+  need(c.min_pinch_depth_m >= 0, "min_pinch_depth_m", c.min_pinch_depth_m, "must be >= 0");
+  need(c.push_gap_m >= 0, "push_gap_m", c.push_gap_m, "must be >= 0");
+  need(c.push_cover_depth_m >= 0, "push_cover_depth_m", c.push_cover_depth_m, "must be >= 0");
+  need(c.push_min_tcp_height_m >= 0, "push_min_tcp_height_m", c.push_min_tcp_height_m, "must be >= 0");
+  need(c.push_step_m >= 1e-3, "push_step_m", c.push_step_m, "must be >= 0.001");
+  need(c.push_limit_m > 0 && c.push_limit_m <= 5.0, "push_limit_m", c.push_limit_m, "must be in (0, 5]");
+  need(c.push_limit_m / c.push_step_m <= 10000, "push_step_m", c.push_step_m, "gives more than 10000 steps");
+  need(c.push_fixed_multiple > 0, "push_fixed_multiple", c.push_fixed_multiple, "must be > 0");
+  need(c.push_table_margin_m >= 0, "push_table_margin_m", c.push_table_margin_m, "must be >= 0");
+  need(c.pca_min_anisotropy >= 0 && c.pca_min_anisotropy < 1, "pca_min_anisotropy", c.pca_min_anisotropy,
+       "must be in [0, 1)");
+  need(c.round_fill_ratio >= 0 && c.round_fill_ratio <= 1, "round_fill_ratio", c.round_fill_ratio, "must be in [0, 1]");
+}
+
+TableFrame::TableFrame(const perception::TablePlane& plane) : normal_B(plane.normal_B.normalized()), offset_m(plane.offset_m) {
+  DECLUTTER_THROW_UNLESS(plane.normal_B.norm() > 0.5, "TableFrame: table normal must be unit length", plane.normal_B.norm());
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - normal_B.x() * normal_B;
+  if (x.norm() < 0.1) x = Eigen::Vector3d::UnitY() - normal_B.y() * normal_B;
+  e1_B = x.normalized();
+  e2_B = normal_B.cross(e1_B);
+}
+
+ObjectFrame ComputeObjectFrame(const perception::TabletopObject& object, const TableFrame& table,
+                               const ObjectGeometryConfig& config) {
+  const auto& src = object.points_B.empty() ? object.hull.vertices : object.points_B;
+  DECLUTTER_THROW_UNLESS(!src.empty(), "ComputeObjectFrame: object has neither points nor hull", object.id);
+  ObjectFrame f;
+  // Footprint and heights from the hull and the points together.
+  std::vector<Eigen::Vector2d> flat;
+  f.top_height_m = -std::numeric_limits<double>::infinity();
+  f.bottom_height_m = std::numeric_limits<double>::infinity();
+  for (const auto* set : {&object.hull.vertices, &object.points_B}) {
+    for (const auto& p : *set) {
+      flat.push_back(table.To2d(p));
+      f.top_height_m = std::max(f.top_height_m, table.Height(p));
+    }
+  }
+  for (const auto& p : src) f.bottom_height_m = std::min(f.bottom_height_m, table.Height(p));
+  f.footprint = ConvexHull2d(flat);
+  f.footprint_area_m2 = f.footprint.size() >= 3 ? PolygonArea(f.footprint) : 0.0;
+  if (f.footprint.empty()) f.footprint = {flat.front()};
+
+  // 2-D PCA of the projected points.
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : src) mean += table.To2d(p);
+  mean /= static_cast<double>(src.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& p : src) {
+    const Eigen::Vector2d d = table.To2d(p) - mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const double l1 = eig.eigenvalues()(1), l2 = eig.eigenvalues()(0);
+  Eigen::Vector2d axis = Eigen::Vector2d::UnitX();
+  bool prefer_longer_side = false;
+  if (l1 > 1e-12 && (l1 - l2) / l1 >= config.pca_min_anisotropy) {
+    axis = eig.eigenvectors().col(1).normalized();
+    f.direction_rule = "pca";
+  } else {
+    // Ill-defined PCA: minimum-area bounding rectangle of the footprint; round tops keep e1.
+    double best_area = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i + 1 < f.footprint.size() + 1 && f.footprint.size() >= 3; ++i) {
+      const Eigen::Vector2d e = f.footprint[(i + 1) % f.footprint.size()] - f.footprint[i];
+      if (e.norm() < 1e-9) continue;
+      Eigen::Vector2d lo, hi;
+      AxisExtents(f.footprint, e.normalized(), &lo, &hi);
+      const double area = (hi - lo).prod();
+      if (area < best_area * (1 - 1e-9)) best_area = area, axis = e.normalized();
+    }
+    const bool round = !(best_area < std::numeric_limits<double>::infinity()) ||
+                       f.footprint_area_m2 < config.round_fill_ratio * best_area;
+    if (round) {
+      axis = Eigen::Vector2d::UnitX();
+      f.direction_rule = "round_default";
+    } else {
+      f.direction_rule = "min_area_rectangle";
+      prefer_longer_side = true;
+    }
+  }
+  // Canonical choice among the rectangle's sides and signs.
+  Eigen::Vector2d lo, hi;
+  AxisExtents(f.footprint, axis, &lo, &hi);
+  if (prefer_longer_side) {
+    const Eigen::Vector2d ext = hi - lo;
+    const bool swap = ext.y() > ext.x() + 1e-3 ||
+                      (std::abs(ext.y() - ext.x()) <= 1e-3 && std::abs(Perp(axis).x()) > std::abs(axis.x()) + 1e-9);
+    if (swap) axis = Perp(axis);
+  }
+  if (axis.x() < -1e-9 || (std::abs(axis.x()) <= 1e-9 && axis.y() < 0)) axis = -axis;
+  AxisExtents(f.footprint, axis, &lo, &hi);
+  f.extents_m = hi - lo;
+  const Eigen::Vector2d c_ab = 0.5 * (lo + hi);
+  const Eigen::Vector2d center2 = c_ab.x() * axis + c_ab.y() * Perp(axis);
+  f.center_B = table.To3d(center2, 0.0);
+  const Eigen::Vector3d d1 = table.Dir3d(axis), d3 = table.Dir3d(Perp(axis));
+  f.directions_B = {d1, -d1, d3, -d3};
+  return f;
+}
+
+GraspGeometry ComputeGrasp(const ObjectFrame& f, const TableFrame& table, const GripperModel& gripper,
+                           const ObjectGeometryConfig& config) {
+  GraspGeometry g;
+  const bool across_dir3 = f.extents_m.y() <= f.extents_m.x();
+  const Eigen::Vector3d x = across_dir3 ? f.directions_B[2] : f.directions_B[0];
+  g.closing_extent_m = across_dir3 ? f.extents_m.y() : f.extents_m.x();
+  double tcp_h = f.top_height_m - config.grasp_depth_below_top_m;
+  std::string height_note = "";
+  if (tcp_h < config.grasp_min_tcp_height_m) {
+    tcp_h = config.grasp_min_tcp_height_m;
+    height_note = " (raised to the lowest TCP height)";
+  }
+  g.X_BG.linear() = VerticalGripperRotation(x, table.normal_B);
+  g.X_BG.translation() = f.center_B + tcp_h * table.normal_B;
+  g.X_BG_pregrasp = g.X_BG;
+  g.X_BG_pregrasp.translation() -= config.pregrasp_distance_m * g.X_BG.linear().col(2);
+  const double max_width = gripper.dimensions().opening_width_m - config.grasp_width_margin_m;
+  const double pinch = f.top_height_m - tcp_h;
+  if (g.closing_extent_m > max_width) {
+    g.graspable = false;
+    g.reason = Fmt("too wide: %.3f m across the fingers > opening %.3f m - margin %.3f m", g.closing_extent_m,
+                   gripper.dimensions().opening_width_m, config.grasp_width_margin_m);
+  } else if (pinch < config.min_pinch_depth_m) {
+    g.graspable = false;
+    g.reason = Fmt("too low: top %.3f m above the table, fingers overlap it by %.3f m < %.3f m", f.top_height_m, pinch,
+                   config.min_pinch_depth_m);
+  } else {
+    g.graspable = true;
+    g.reason = std::string("closing across ") + (across_dir3 ? "dir3" : "dir1") +
+               Fmt(" (%.3f m), TCP %.3f m above the table", g.closing_extent_m, tcp_h) + height_note;
+  }
+  return g;
+}
+
+PushGeometry ComputePushStart(const ObjectFrame& f, int k, const TableFrame& table, const GripperModel& gripper,
+                              const ObjectGeometryConfig& config) {
+  DECLUTTER_THROW_UNLESS(k >= 0 && k < 4, "ComputePushStart: direction index", k);
+  PushGeometry p;
+  p.direction_B = f.directions_B[k];
+  const double back = 0.5 * f.ExtentAlong(k) + gripper.closed_half_width_m() + config.push_gap_m;
+  const double tcp_h = std::max(f.top_height_m - config.push_cover_depth_m, config.push_min_tcp_height_m);
+  p.X_BG_start.linear() = VerticalGripperRotation(p.direction_B, table.normal_B);
+  p.X_BG_start.translation() = f.center_B - back * p.direction_B + tcp_h * table.normal_B;
+  SetPushLength(0.0, "not set", config, &p);
+  return p;
+}
+
+void SetPushLength(double length_m, const std::string& reason, const ObjectGeometryConfig& config, PushGeometry* p) {
+  p->length_m = length_m;
+  p->length_reason = reason;
+  p->X_BG_end = p->X_BG_start;
+  p->X_BG_end.translation() += (config.push_gap_m + length_m) * p->direction_B;
+}
+
+PushLengthChoice ChoosePushLength(const ObjectFrame& f, int k, const ObjectGeometryConfig& config,
+                                  const std::function<bool(double)>& grasp_clear_after,
+                                  const std::function<bool(double)>& on_table_after) {
+  PushLengthChoice c;
+  if (config.push_length_rule == PushLengthRule::kFixedMultiple) {
+    c.length_m = std::min(config.push_fixed_multiple * f.ExtentAlong(k), config.push_limit_m);
+    c.off_table = !on_table_after(c.length_m);
+    c.reason = Fmt("fixed: %.2f x extent %.3f m", config.push_fixed_multiple, f.ExtentAlong(k));
+    if (c.off_table) c.reason += " (leaves the table)";
+    return c;
+  }
+  const int steps = static_cast<int>(std::ceil(config.push_limit_m / config.push_step_m - 1e-9));
+  for (int i = 0; i <= steps; ++i) {
+    const double s = std::min(i * config.push_limit_m / steps, config.push_limit_m);
+    if (i > 0 && !on_table_after(s)) {
+      c.length_m = s;
+      c.off_table = true;
+      c.reason = Fmt("leaves the table after %.3f m before its grasp is clear", s);
+      return c;
+    }
+    if (grasp_clear_after(s)) {
+      c.length_m = s;
+      c.reason = Fmt("until graspable: grasp clear after %.3f m", s);
+      return c;
+    }
+  }
+  c.length_m = config.push_limit_m;
+  c.reason = Fmt("grasp never clear within the %.3f m limit", config.push_limit_m);
+  return c;
+}
+
+}  // namespace declutter::planning

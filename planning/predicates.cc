@@ -1,0 +1,271 @@
+#include "planning/predicates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+
+#include "common/error.h"
+#include "common/json_reader.h"
+
+namespace declutter::planning {
+namespace {
+
+std::string Fmt(const char* format, double a = 0, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), format, a, b, c, d);
+  return buf;
+}
+
+std::string Name(const FrameGeometry& f, int i) { return "o" + std::to_string(f.objects[i].id.value()); }
+
+std::vector<Eigen::Vector3d> PartCorners(const GripperPart& part, const Eigen::Isometry3d& X_BG) {
+  std::vector<Eigen::Vector3d> c;
+  for (int k = 0; k < 8; ++k) c.push_back(X_BG * part.box_G.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
+  return c;
+}
+
+ConvexSolid SweptPart(const GripperPart& part, const Eigen::Isometry3d& X0, const Eigen::Isometry3d& X1, QueryStats* stats) {
+  std::vector<Eigen::Vector3d> pts = PartCorners(part, X0);
+  const auto more = PartCorners(part, X1);
+  pts.insert(pts.end(), more.begin(), more.end());
+  ++stats->hulls_built;
+  return MakeConvexSolid(pts);
+}
+
+PlacedSolid At(const ConvexSolid& s, const Eigen::Isometry3d& X = Eigen::Isometry3d::Identity()) {
+  PlacedSolid p;
+  p.solid = &s;
+  p.X_BS = X;
+  return p;
+}
+
+Eigen::Isometry3d Shift(const Eigen::Vector3d& t) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = t;
+  return X;
+}
+
+// How far the footprint of object j, shifted by s along direction k, reaches beyond the table hull
+// (+ margin); negative when inside.
+double TableViolation(const FrameGeometry& f, int j, int k, double s, double margin_m) {
+  const Eigen::Vector2d d = f.table.To2d(f.objects[j].frame.directions_B[k]);
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const auto& v : f.objects[j].frame.footprint)
+    worst = std::max(worst, ConvexPolygonSignedDistance(v + s * d, f.table_polygon) + margin_m);
+  return worst;
+}
+
+}  // namespace
+
+PredicateConfig PredicateConfigFromJson(const nlohmann::json& json, const std::string& source) {
+  PredicateConfig c;
+  JsonReader r(json, source);
+  if (r.Has("geometry")) c.geometry = ObjectGeometryConfigFromJson(r.Child("geometry").json(), r.Where("geometry"));
+  r.Optional("grasp_clearance_m", &c.grasp_clearance_m);
+  r.Optional("contact_tolerance_m", &c.contact_tolerance_m);
+  r.Optional("push_descent_height_m", &c.push_descent_height_m);
+  r.Optional("on_min_overlap_fraction", &c.on_min_overlap_fraction);
+  r.Optional("on_height_tolerance_m", &c.on_height_tolerance_m);
+  r.Optional("on_min_height_step_m", &c.on_min_height_step_m);
+  r.Optional("cost_free_clearance_m", &c.cost_free_clearance_m);
+  r.Optional("cost_gain_per_m", &c.cost_gain_per_m);
+  r.RejectUnknownKeys();
+  try {
+    Validate(c);
+  } catch (const BadInput& e) {
+    throw BadInput(r.Where() + ": " + e.what());
+  }
+  return c;
+}
+
+void Validate(const PredicateConfig& c) {
+  Validate(c.geometry);
+  auto need = [](bool ok, const char* field, double value, const char* rule) {
+    if (!ok) throw BadInput(std::string(field) + ": " + rule + " (got " + std::to_string(value) + ")");
+  };
+  need(c.grasp_clearance_m >= 0, "grasp_clearance_m", c.grasp_clearance_m, "must be >= 0");
+  need(c.contact_tolerance_m >= 0, "contact_tolerance_m", c.contact_tolerance_m, "must be >= 0");
+  need(c.push_descent_height_m >= 0, "push_descent_height_m", c.push_descent_height_m, "must be >= 0");
+  need(c.on_min_overlap_fraction > 0 && c.on_min_overlap_fraction <= 1, "on_min_overlap_fraction",
+       c.on_min_overlap_fraction, "must be in (0, 1]");
+  need(c.on_height_tolerance_m >= 0, "on_height_tolerance_m", c.on_height_tolerance_m, "must be >= 0");
+  need(c.on_min_height_step_m >= 0, "on_min_height_step_m", c.on_min_height_step_m, "must be >= 0");
+  need(c.cost_free_clearance_m >= 0, "cost_free_clearance_m", c.cost_free_clearance_m, "must be >= 0");
+  need(c.cost_gain_per_m >= 0 && c.cost_gain_per_m * c.cost_free_clearance_m <= 20, "cost_gain_per_m",
+       c.cost_gain_per_m, "must be >= 0 with gain x free clearance <= 20");
+}
+
+int PushCost(double d, const PredicateConfig& c) {
+  if (d >= c.cost_free_clearance_m) return 1;
+  const double x = c.cost_gain_per_m * (c.cost_free_clearance_m - std::max(d, 0.0));
+  return std::max(1, static_cast<int>(std::ceil(std::exp(x) - 1e-9)));
+}
+
+FrameGeometry BuildFrameGeometry(const perception::TabletopScene& scene, const GripperModel& gripper,
+                                 const PredicateConfig& config) {
+  FrameGeometry f(scene.table);
+  std::vector<Eigen::Vector2d> table2;
+  for (const auto& p : scene.table_hull_B) table2.push_back(f.table.To2d(p));
+  f.table_polygon = ConvexHull2d(table2);
+  if (f.table_polygon.size() < 3) f.table_polygon.clear();
+  std::set<ObjectId> seen;
+  for (const auto& o : scene.objects) {
+    DECLUTTER_THROW_UNLESS(o.id.valid(), "BuildFrameGeometry: object id must be >= 0", o.id);
+    DECLUTTER_THROW_UNLESS(seen.insert(o.id).second, "BuildFrameGeometry: duplicate object id", o.id);
+    ObjectGeometry g;
+    g.id = o.id;
+    g.frame = ComputeObjectFrame(o, f.table, config.geometry);
+    g.grasp = ComputeGrasp(g.frame, f.table, gripper, config.geometry);
+    for (int k = 0; k < 4; ++k) g.push[k] = ComputePushStart(g.frame, k, f.table, gripper, config.geometry);
+    // The object's solid: its hull (rebuilt, so that any mesh becomes a valid convex solid).
+    std::vector<Eigen::Vector3d> pts = o.hull.vertices;
+    if (pts.size() < 4) {
+      pts = o.points_B;
+      for (const auto& p : o.points_B) pts.push_back(f.table.To3d(f.table.To2d(p), 0.0));
+    }
+    f.hulls.push_back(MakeConvexSolid(pts));
+    ++f.stats.hulls_built;
+    std::vector<ConvexSolid> sweeps;
+    for (const auto& part : gripper.open()) sweeps.push_back(SweptPart(part, g.grasp.X_BG_pregrasp, g.grasp.X_BG, &f.stats));
+    f.grasp_sweeps.push_back(std::move(sweeps));
+    f.objects.push_back(std::move(g));
+  }
+  return f;
+}
+
+Verdict OnPredicate(const FrameGeometry& f, int i, int h, const PredicateConfig& c) {
+  const ObjectFrame& up = f.objects[i].frame;
+  const ObjectFrame& lo = f.objects[h].frame;
+  Verdict v;
+  if (up.footprint.size() < 3 || lo.footprint.size() < 3 || up.footprint_area_m2 <= 0) return v;
+  const auto overlap = ClipConvexPolygons(up.footprint, lo.footprint);
+  const double frac = overlap.size() >= 3 ? PolygonArea(overlap) / up.footprint_area_m2 : 0.0;
+  if (frac < c.on_min_overlap_fraction) return v;
+  const bool rests = up.bottom_height_m >= lo.top_height_m - c.on_height_tolerance_m;
+  const bool higher = up.top_height_m >= lo.top_height_m + c.on_min_height_step_m;
+  v.holds = rests && higher;
+  v.reason = "projection overlap " + Fmt("%.2f", frac) + " of " + Name(f, i) + "'s area (>= " +
+             Fmt("%.2f", c.on_min_overlap_fraction) + "); " + Name(f, i) + " lowest point " +
+             Fmt("%.3f", up.bottom_height_m) + " m, top " + Fmt("%.3f", up.top_height_m) + " m; " + Name(f, h) +
+             " top " + Fmt("%.3f", lo.top_height_m) + " m" + (v.holds ? "" : " (height test fails)");
+  return v;
+}
+
+Verdict BlockGraspPredicate(FrameGeometry* f, const GripperModel& gripper, int i, int j, const PredicateConfig& c) {
+  Verdict v;
+  const auto& parts = gripper.open();
+  double worst = std::numeric_limits<double>::infinity();
+  int worst_part = -1;
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const double d = SignedDistance(At(f->grasp_sweeps[j][p]), At(f->hulls[i]), c.grasp_clearance_m, &f->stats);
+    if (d < worst) worst = d, worst_part = static_cast<int>(p);
+  }
+  if (!(worst < c.grasp_clearance_m)) return v;
+  // Where: at the grasp pose itself, or only on the approach?
+  const double at_pose = SignedDistance(At(parts[worst_part].solid, f->objects[j].grasp.X_BG), At(f->hulls[i]),
+                                        c.grasp_clearance_m, &f->stats);
+  v.holds = true;
+  const bool at_grasp = at_pose < c.grasp_clearance_m;
+  v.reason = "open gripper " + parts[worst_part].name + (at_grasp ? " at the grasp pose" : " on the approach from the pre-grasp") +
+             (worst < 0 ? " collides with " + Name(*f, i) + Fmt(" (depth %.3f m)", -worst)
+                        : " within " + Fmt("%.3f", worst) + " m of " + Name(*f, i) + Fmt(" (< %.3f m)", c.grasp_clearance_m));
+  return v;
+}
+
+void ComputePushes(FrameGeometry* f, const GripperModel& gripper, int j, const PredicateConfig& c) {
+  ObjectGeometry& g = f->objects[j];
+  const int n = static_cast<int>(f->objects.size());
+  for (int k = 0; k < 4; ++k) {
+    PushGeometry& push = g.push[k];
+    const Eigen::Vector3d d = push.direction_B;
+    auto grasp_clear = [&](double s) {
+      const Eigen::Isometry3d X = Shift(s * d);
+      for (int i = 0; i < n; ++i) {
+        if (i == j) continue;
+        for (const auto& sweep : f->grasp_sweeps[j])
+          if (SignedDistance(At(sweep, X), At(f->hulls[i]), c.grasp_clearance_m, &f->stats) < c.grasp_clearance_m) return false;
+      }
+      return true;
+    };
+    const double margin = c.geometry.push_table_margin_m;
+    const double start_violation = f->table_polygon.empty() ? 0.0 : std::max(0.0, TableViolation(*f, j, k, 0.0, margin));
+    auto on_table = [&](double s) {
+      if (f->table_polygon.empty()) return true;
+      return TableViolation(*f, j, k, s, margin) <= start_violation + 1e-9;
+    };
+    const PushLengthChoice choice = ChoosePushLength(g.frame, k, c.geometry, grasp_clear, on_table);
+    SetPushLength(choice.length_m, choice.reason, c.geometry, &push);
+    push.off_table = choice.off_table;
+    // Cost: clearance of the closed gripper at the push start to the nearest other object.
+    double clearance = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      if (i == j) continue;
+      for (const auto& part : gripper.closed())
+        clearance = std::min(clearance, SignedDistance(At(part.solid, push.X_BG_start), At(f->hulls[i]),
+                                                       c.cost_free_clearance_m, &f->stats));
+    }
+    push.clearance_m = clearance;
+    push.cost = PushCost(clearance, c);
+  }
+}
+
+PushSweeps BuildPushSweeps(FrameGeometry* f, const GripperModel& gripper, int j, int k, const PredicateConfig& c) {
+  const PushGeometry& push = f->objects[j].push[k];
+  PushSweeps s;
+  std::vector<Eigen::Vector3d> pts = f->hulls[j].vertices;
+  const std::size_t nv = pts.size();
+  for (std::size_t v = 0; v < nv; ++v) pts.push_back(pts[v] + push.length_m * push.direction_B);
+  s.object = MakeConvexSolid(pts);
+  ++f->stats.hulls_built;
+  Eigen::Isometry3d above = push.X_BG_start;
+  above.translation() += c.push_descent_height_m * f->table.normal_B;
+  for (const auto& part : gripper.closed()) {
+    s.descent.push_back(SweptPart(part, above, push.X_BG_start, &f->stats));
+    s.path.push_back(SweptPart(part, push.X_BG_start, push.X_BG_end, &f->stats));
+  }
+  return s;
+}
+
+Verdict BlockDirPredicate(FrameGeometry* f, const GripperModel& gripper, const PushSweeps& s, int i, int j, int k,
+                          const PredicateConfig& c) {
+  Verdict v;
+  const PushGeometry& push = f->objects[j].push[k];
+  const auto& parts = gripper.closed();
+  std::vector<std::string> why;
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const double d = SignedDistance(At(parts[p].solid, push.X_BG_start), At(f->hulls[i]), 0.0, &f->stats);
+    if (d < 0) {
+      why.push_back("closed gripper " + parts[p].name + " at the push start collides" + Fmt(" (depth %.3f m)", -d));
+      break;
+    }
+  }
+  for (std::size_t p = 0; p < parts.size() && why.empty(); ++p) {
+    const double d = SignedDistance(At(s.descent[p]), At(f->hulls[i]), 0.0, &f->stats);
+    if (d < 0) why.push_back("closed gripper " + parts[p].name + Fmt(" collides on the descent from %.2f m above", c.push_descent_height_m));
+  }
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const double d = SignedDistance(At(s.path[p]), At(f->hulls[i]), 0.0, &f->stats);
+    if (d < 0) {
+      why.push_back("closed gripper " + parts[p].name + Fmt(" collides along its %.3f m path", c.geometry.push_gap_m + push.length_m));
+      break;
+    }
+  }
+  if (push.length_m > 0) {
+    const double d0 = SignedDistance(At(f->hulls[j]), At(f->hulls[i]), 0.0, &f->stats);
+    const double pen0 = std::max(0.0, -d0);
+    const double d1 = SignedDistance(At(s.object), At(f->hulls[i]), 0.0, &f->stats);
+    const double pen1 = std::max(0.0, -d1);
+    if (pen1 > pen0 + c.contact_tolerance_m) {
+      why.push_back(Fmt("swept hull over %.3f m penetrates %.3f m", push.length_m, pen1) +
+                    (pen0 > 0 ? Fmt(" (%.3f m at the start)", pen0) : std::string()));
+    }
+  }
+  if (why.empty()) return v;
+  v.holds = true;
+  for (std::size_t w = 0; w < why.size(); ++w) v.reason += (w ? "; " : "") + why[w];
+  return v;
+}
+
+}  // namespace declutter::planning

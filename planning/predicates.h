@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// The geometric predicates of the table-clearing domain (thesis §3.3, §4.2; facts/
+/// original-implementation.md §2.3-2.5 and the bugs of §6 they avoid):
+/// - `(on o1 o2)`: overlap of the table projections as a fraction of o1's projected area plus a
+///   height test (no raw point counts, B6);
+/// - `(block_grasp o1 o2)`: the open gripper at o2's grasp pose, or on its straight approach from
+///   the pre-grasp, comes within grasp_clearance of o1's hull (or collides);
+/// - `(block_dir o1 o2 dK)`: pushing o2 along dK is impeded by o1: o2's hull swept continuously
+///   (the hull of its start and end positions, B2) drives deeper into o1 than it already is (so
+///   touching objects do not block a push that moves them apart or along their contact, B1), or the
+///   closed gripper at the push start, on its descent from push_descent_height above, or along its
+///   straight path collides with o1 (B3, B4). `(block_dir o o dK)` (a self-block) says the push
+///   would leave o (partly) off the table hull (B5);
+/// - `(block_grasp o o)` (a self-block) says o cannot be grasped at all (too wide or too low, B11);
+/// - push costs from the clearance of the closed gripper at the push start (B3).
+/// All collision tests are FCL convex-convex signed distances on solids built once per frame (B12).
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "perception/tabletop_scene.h"
+#include "planning/convex.h"
+#include "planning/gripper_model.h"
+#include "planning/object_geometry.h"
+
+namespace declutter::planning {
+
+/// Parameters of the predicates and costs (defaults: facts §2.0 where the thesis had a value).
+struct PredicateConfig {
+  ObjectGeometryConfig geometry;          ///< grasp and push geometry (JSON: "geometry")
+  double grasp_clearance_m = 0.02;        ///< open gripper closer than this to another object blocks the grasp
+  double contact_tolerance_m = 0.003;     ///< push sweep must penetrate this much deeper than at the start to block
+  double push_descent_height_m = 0.20;    ///< the pusher descends from this far above the push start
+  double on_min_overlap_fraction = 0.3;   ///< on(o1, o2): overlap >= this fraction of o1's projected area
+  double on_height_tolerance_m = 0.02;    ///< on(o1, o2): o1's lowest point >= o2's top - this
+  double on_min_height_step_m = 0.01;     ///< on(o1, o2): o1's top >= o2's top + this
+  double cost_free_clearance_m = 0.05;    ///< push cost 1 at or beyond this clearance
+  double cost_gain_per_m = 100.0;         ///< push cost ceil(exp(gain (free - d))) below it
+};
+
+/// Reads a config from JSON (every field optional, unknown keys rejected).
+PredicateConfig PredicateConfigFromJson(const nlohmann::json& json, const std::string& source);
+/// Throws BadInput naming the first field out of range.
+void Validate(const PredicateConfig& config);
+
+/// The push cost for clearance d [m]: 1 if d >= free, else ceil(exp(gain (free - max(d, 0)))).
+int PushCost(double clearance_m, const PredicateConfig& config);
+
+/// One frame's geometry, built once and read by every predicate: the table, each object's hull as
+/// an FCL solid, its frame, grasp and push starts, and the swept open gripper of its grasp approach.
+struct FrameGeometry {
+  explicit FrameGeometry(const perception::TablePlane& plane) : table(plane) {}
+  TableFrame table;
+  std::vector<Eigen::Vector2d> table_polygon;   ///< table hull in TableFrame 2-D coordinates, CCW (empty: unknown)
+  std::vector<ObjectGeometry> objects;          ///< per object (scene order); push lengths set by ComputePushLengths
+  std::vector<ConvexSolid> hulls;               ///< per object, in B
+  std::vector<std::vector<ConvexSolid>> grasp_sweeps;  ///< per object, per open-gripper part: pre-grasp to grasp hull, in B
+  QueryStats stats;                             ///< queries made so far
+};
+
+/// Builds the frame geometry (hulls, frames, grasps, push starts). Throws BadInput on duplicate
+/// or invalid ids, or an object without points and hull.
+FrameGeometry BuildFrameGeometry(const perception::TabletopScene& scene, const GripperModel& gripper,
+                                 const PredicateConfig& config);
+
+/// A predicate's verdict and the check that decided it.
+struct Verdict {
+  bool holds = false;
+  std::string reason;
+};
+
+/// on(upper, lower) for objects i and j of `frame`.
+Verdict OnPredicate(const FrameGeometry& frame, int upper, int lower, const PredicateConfig& config);
+/// block_grasp(blocker, target): the open gripper's approach to `target` vs `blocker`'s hull.
+Verdict BlockGraspPredicate(FrameGeometry* frame, const GripperModel& gripper, int blocker, int target,
+                            const PredicateConfig& config);
+/// Sets the push length (config rule), the off-table flag, the clearance and the cost of each push of
+/// object j.
+void ComputePushes(FrameGeometry* frame, const GripperModel& gripper, int j, const PredicateConfig& config);
+
+/// Swept solids of one push, built once and shared by the checks against every other object.
+struct PushSweeps {
+  ConvexSolid object;                   ///< the pushed hull's start-to-end hull
+  std::vector<ConvexSolid> descent;     ///< per closed-gripper part: from above down to the start
+  std::vector<ConvexSolid> path;        ///< per closed-gripper part: start to end
+};
+/// Builds the sweeps of push k of object j (after ComputePushes).
+PushSweeps BuildPushSweeps(FrameGeometry* frame, const GripperModel& gripper, int j, int k,
+                           const PredicateConfig& config);
+/// block_dir(blocker, pushed, k) given the push's sweeps.
+Verdict BlockDirPredicate(FrameGeometry* frame, const GripperModel& gripper, const PushSweeps& sweeps, int blocker,
+                          int pushed, int k, const PredicateConfig& config);
+
+}  // namespace declutter::planning
