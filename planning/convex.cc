@@ -246,6 +246,15 @@ ConvexSolid MakeConvexSolid(const std::vector<Eigen::Vector3d>& points) {
   s.shape = shape;
   s.vertices = mesh.vertices;
   for (const auto& v : mesh.vertices) s.local_box.extend(v);
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d n =
+        (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    if (!(n.norm() > 1e-15)) continue;
+    const Eigen::Vector3d u = n.normalized();
+    bool seen = false;
+    for (const auto& m : s.face_normals) seen = seen || m.dot(u) > 1 - 1e-9;
+    if (!seen) s.face_normals.push_back(u);
+  }
   return s;
 }
 
@@ -266,6 +275,28 @@ Eigen::AlignedBox3d PlacedSolid::BoxInBase() const {
   return b;
 }
 
+double FaceAxisPenetration(const PlacedSolid& a, const PlacedSolid& b) {
+  double pen = std::numeric_limits<double>::infinity();
+  for (const PlacedSolid* owner : {&a, &b}) {
+    for (const auto& n_S : owner->solid->face_normals) {
+      const Eigen::Vector3d n = owner->X_BS.linear() * n_S;
+      double amin = std::numeric_limits<double>::infinity(), amax = -amin, bmin = amin, bmax = -amin;
+      for (const auto& v : a.solid->vertices) {
+        const double x = n.dot(a.X_BS * v);
+        amin = std::min(amin, x), amax = std::max(amax, x);
+      }
+      for (const auto& v : b.solid->vertices) {
+        const double x = n.dot(b.X_BS * v);
+        bmin = std::min(bmin, x), bmax = std::max(bmax, x);
+      }
+      const double overlap = std::min(amax - bmin, bmax - amin);
+      if (overlap <= 0) return 0.0;
+      pen = std::min(pen, overlap);
+    }
+  }
+  return std::isfinite(pen) ? pen : 0.0;
+}
+
 double SignedDistance(const PlacedSolid& a, const PlacedSolid& b, double cutoff_m, QueryStats* stats) {
   const double box_gap = a.BoxInBase().exteriorDistance(b.BoxInBase());
   if (box_gap > cutoff_m) {
@@ -277,7 +308,11 @@ double SignedDistance(const PlacedSolid& a, const PlacedSolid& b, double cutoff_
   fcl::DistanceResultd result;
   const fcl::Transform3d ta(a.X_BS.matrix()), tb(b.X_BS.matrix());
   fcl::distance(a.solid->shape.get(), ta, b.solid->shape.get(), tb, request, result);
-  return result.min_distance;
+  const double d = result.min_distance;
+  if (d > 1e-9) return d;
+  const double pen = FaceAxisPenetration(a, b);
+  if (pen <= 0) return 0.0;
+  return -std::max(-d, pen);
 }
 
 }  // namespace declutter::planning

@@ -45,6 +45,7 @@ struct ConvexSolid {
   std::shared_ptr<const fcl::Convex<double>> shape;  ///< FCL shape, vertices in the solid's frame
   std::vector<Eigen::Vector3d> vertices;             ///< the same vertices
   Eigen::AlignedBox3d local_box;                     ///< bounding box in the solid's frame
+  std::vector<Eigen::Vector3d> face_normals;         ///< distinct outward face normals, in the solid's frame
 };
 
 /// Builds the FCL solid of the convex hull of `points` (the points are hulled first, so any point
@@ -68,9 +69,17 @@ struct QueryStats {
   std::int64_t hulls_built = 0;    ///< convex hulls built (objects and sweeps)
 };
 
+/// Penetration depth of two placed solids by the separating-axis test over both solids' face
+/// normals [m]: 0 if one of them separates the solids, else the smallest overlap along them. Exact
+/// for vertical prisms (the rich hulls, boxes, upright cylinders) and an upper bound otherwise.
+double FaceAxisPenetration(const PlacedSolid& a, const PlacedSolid& b);
+
 /// Signed distance between two placed solids [m]: the Euclidean distance when apart, minus the
 /// penetration depth when they overlap (FCL + libccd GJK/EPA). When the bounding boxes are more than
 /// `cutoff_m` apart the box distance (a lower bound, >= cutoff_m) is returned without an FCL call.
+/// libccd's EPA reports a depth of 0 for some overlaps with coplanar faces (a box inside a longer
+/// box of the same cross-section): for touching or overlapping solids the depth is therefore the
+/// larger of EPA's and FaceAxisPenetration's, and a separating face axis overrides EPA.
 double SignedDistance(const PlacedSolid& a, const PlacedSolid& b, double cutoff_m, QueryStats* stats);
 
 }  // namespace declutter::planning

@@ -153,23 +153,25 @@ Verdict OnPredicate(const FrameGeometry& f, int i, int h, const PredicateConfig&
   return v;
 }
 
-Verdict BlockGraspPredicate(FrameGeometry* f, const GripperModel& gripper, int i, int j, const PredicateConfig& c) {
+Verdict BlockGraspPredicate(FrameGeometry* f, const GripperModel& gripper, int i, int j, bool support,
+                            const PredicateConfig& c) {
   Verdict v;
+  const double clearance = support ? 0.0 : c.grasp_clearance_m;
   const auto& parts = gripper.open();
   double worst = std::numeric_limits<double>::infinity();
   int worst_part = -1;
   for (std::size_t p = 0; p < parts.size(); ++p) {
-    const double d = SignedDistance(At(f->grasp_sweeps[j][p]), At(f->hulls[i]), c.grasp_clearance_m, &f->stats);
+    const double d = SignedDistance(At(f->grasp_sweeps[j][p]), At(f->hulls[i]), clearance, &f->stats);
     if (d < worst) worst = d, worst_part = static_cast<int>(p);
   }
-  if (!(worst < c.grasp_clearance_m)) return v;
+  if (!(worst < clearance) || (support && !(worst < 0))) return v;
   // Where: at the grasp pose itself, or only on the approach?
   const double at_pose = SignedDistance(At(parts[worst_part].solid, f->objects[j].grasp.X_BG), At(f->hulls[i]),
-                                        c.grasp_clearance_m, &f->stats);
+                                        clearance, &f->stats);
   v.holds = true;
-  const bool at_grasp = at_pose < c.grasp_clearance_m;
+  const bool at_grasp = support ? at_pose < 0 : at_pose < clearance;
   v.reason = "open gripper " + parts[worst_part].name + (at_grasp ? " at the grasp pose" : " on the approach from the pre-grasp") +
-             (worst < 0 ? " collides with " + Name(*f, i) + Fmt(" (depth %.3f m)", -worst)
+             (worst < 0 ? " collides with " + Name(*f, i) + (support ? " (its support)" : "") + Fmt(" (depth %.3f m)", -worst)
                         : " within " + Fmt("%.3f", worst) + " m of " + Name(*f, i) + Fmt(" (< %.3f m)", c.grasp_clearance_m));
   return v;
 }

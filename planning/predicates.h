@@ -74,9 +74,11 @@ struct Verdict {
 
 /// on(upper, lower) for objects i and j of `frame`.
 Verdict OnPredicate(const FrameGeometry& frame, int upper, int lower, const PredicateConfig& config);
-/// block_grasp(blocker, target): the open gripper's approach to `target` vs `blocker`'s hull.
+/// block_grasp(blocker, target): the open gripper's approach to `target` vs `blocker`'s hull. When
+/// `blocker_supports_target` (on(target, blocker) holds) only a collision blocks: the fingers reach
+/// down towards the supporting object by design, so the clearance does not apply to it.
 Verdict BlockGraspPredicate(FrameGeometry* frame, const GripperModel& gripper, int blocker, int target,
-                            const PredicateConfig& config);
+                            bool blocker_supports_target, const PredicateConfig& config);
 /// Sets the push length (config rule), the off-table flag, the clearance and the cost of each push of
 /// object j.
 void ComputePushes(FrameGeometry* frame, const GripperModel& gripper, int j, const PredicateConfig& config);

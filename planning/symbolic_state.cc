@@ -54,7 +54,8 @@ SymbolicState ComputeSymbolicState(const perception::TabletopScene& scene, const
     }
     for (int i = 0; i < n; ++i) {
       if (i == j) continue;
-      const Verdict v = BlockGraspPredicate(&f, gripper, i, j, config);
+      const bool support = st.Holds({"on", {names[j], names[i]}});
+      const Verdict v = BlockGraspPredicate(&f, gripper, i, j, support, config);
       if (v.holds) st.facts.push_back({{"block_grasp", {names[i], names[j]}}, v.reason});
     }
   }

@@ -1,0 +1,267 @@
+// Predicates from ground truth: small sim::Scene values built in code, through
+// sim::GroundTruthTabletopScene into the symbolic state.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <iostream>
+
+#include "common/gripper_dimensions.h"
+#include "planning/symbolic_state.h"
+#include "sim/ground_truth.h"
+
+using namespace declutter;
+using namespace declutter::planning;
+
+namespace {
+
+sim::SceneObject Box(int id, double x, double y, Eigen::Vector3d size, double bottom_z = 0.0) {
+  sim::SceneObject o;
+  o.id = ObjectId(id);
+  o.shape = sim::ShapeType::kBox;
+  o.size_m = size;
+  o.position_m = Eigen::Vector3d(x, y, bottom_z + 0.5 * size.z());
+  return o;
+}
+
+sim::Scene MakeScene(std::vector<sim::SceneObject> objects) {
+  sim::Scene s;
+  s.name = "test";
+  s.objects = std::move(objects);
+  s.world = WorldSpec();  // table centre (0.65, 0), 0.80 x 1.00 m, top at z = 0
+  return s;
+}
+
+SymbolicState Compute(const sim::Scene& scene, const PredicateConfig& config = {}) {
+  const GripperModel gripper(DefaultGripperDimensions());
+  SymbolicState st = ComputeSymbolicState(sim::GroundTruthTabletopScene(scene), gripper, config);
+  // Every fact carries the check that produced it.
+  for (const auto& f : st.facts) CHECK_FALSE(f.reason.empty());
+  return st;
+}
+
+// The direction name of object `o` closest to `v` (directions are chosen by PCA, so tests look them up).
+std::string Dir(const SymbolicState& st, const std::string& o, const Eigen::Vector3d& v) {
+  const SymbolicObject* obj = st.FindObject(o);
+  REQUIRE(obj != nullptr);
+  for (int k = 0; k < 4; ++k)
+    if (obj->geometry.push[k].direction_B.dot(v.normalized()) > 0.99) return DirectionNames()[k];
+  FAIL("no push direction of " << o << " along " << v.transpose());
+  return "";
+}
+
+std::vector<Fact> FactsOf(const SymbolicState& st, const std::string& predicate) {
+  std::vector<Fact> out;
+  for (const auto& f : st.facts)
+    if (f.atom.predicate == predicate) out.push_back(f);
+  return out;
+}
+
+GroundAtom BlockDir(const std::string& blocker, const std::string& pushed, const std::string& dir) {
+  return {"block_dir", {blocker, pushed, dir}};
+}
+
+const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kY = Eigen::Vector3d::UnitY();
+// 4 cm along x (the closing axis), 6 cm along y, 5 cm high: graspable, fingers close along x.
+const Eigen::Vector3d kSize(0.04, 0.06, 0.05);
+
+PredicateConfig FixedPushes(double multiple) {
+  PredicateConfig c;
+  c.geometry.push_length_rule = PushLengthRule::kFixedMultiple;
+  c.geometry.push_fixed_multiple = multiple;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("Two boxes with room for the pusher: each blocks only the other's push towards it", "[planning][predicates]") {
+  // 16 cm between the faces: more than the 12 cm the pusher needs behind an object (3 cm gap + the
+  // closed gripper's 9 cm), and pushes of 5 x 4 cm = 20 cm reach the other box.
+  const double gap = 0.16;
+  const auto st = Compute(MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.50 + 0.04 + gap, 0.0, kSize)}), FixedPushes(5.0));
+  std::cout << FormatState(st);
+  const auto blocks = FactsOf(st, "block_dir");
+  REQUIRE(blocks.size() == 2);
+  CHECK(st.Holds(BlockDir("o1", "o0", Dir(st, "o0", kX))));
+  CHECK(st.Holds(BlockDir("o0", "o1", Dir(st, "o1", -kX))));
+  for (const auto& f : blocks) CHECK(f.reason.find("swept hull") != std::string::npos);
+  CHECK(FactsOf(st, "block_grasp").empty());
+  CHECK(FactsOf(st, "on").empty());
+}
+
+TEST_CASE("Two boxes 10 cm apart: pushes towards each other blocked by the sweep, away by the pusher", "[planning][predicates]") {
+  // The 10 cm gap is narrower than the 12 cm the closed gripper needs behind an object, so
+  // the push away from the other box is blocked too, by the pusher at its start pose (B3/B4).
+  const auto st = Compute(MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.64, 0.0, kSize)}), FixedPushes(3.0));
+  std::cout << FormatState(st);
+  const Fact* towards = st.Find(BlockDir("o1", "o0", Dir(st, "o0", kX)));
+  REQUIRE(towards != nullptr);
+  CHECK(towards->reason.find("swept hull") != std::string::npos);
+  const Fact* away = st.Find(BlockDir("o1", "o0", Dir(st, "o0", -kX)));
+  REQUIRE(away != nullptr);
+  CHECK(away->reason.find("at the push start") != std::string::npos);
+  CHECK(away->reason.find("swept hull") == std::string::npos);
+  CHECK_FALSE(st.Holds(BlockDir("o1", "o0", Dir(st, "o0", kY))));
+  CHECK_FALSE(st.Holds(BlockDir("o1", "o0", Dir(st, "o0", -kY))));
+  CHECK(FactsOf(st, "block_dir").size() == 4);
+}
+
+TEST_CASE("Grasps block each other exactly when the open fingers come within the clearance", "[planning][predicates]") {
+  const GripperDimensions g = DefaultGripperDimensions();
+  const PredicateConfig config;
+  // Fingers close along x; the outer finger face is opening/2 + thickness from the TCP, the other
+  // box's face half its width + gap: the finger is within the clearance iff gap < threshold.
+  const double threshold = 0.5 * g.opening_width_m + g.finger_thickness_m - 0.5 * kSize.x() + config.grasp_clearance_m;
+  for (const double delta : {-0.002, 0.002}) {
+    const double gap = threshold + delta;
+    const auto st = Compute(MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.50 + kSize.x() + gap, 0.0, kSize)}), config);
+    INFO("gap " << gap << " threshold " << threshold);
+    std::cout << FormatState(st);
+    const bool expect = delta < 0;
+    CHECK(st.Holds({"block_grasp", {"o0", "o1"}}) == expect);
+    CHECK(st.Holds({"block_grasp", {"o1", "o0"}}) == expect);
+    if (expect) {
+      const Fact* f = st.Find({"block_grasp", {"o0", "o1"}});
+      CHECK(f->reason.find("finger") != std::string::npos);
+      CHECK(f->reason.find("within") != std::string::npos);
+    }
+    // Push until graspable: a push apart makes the grasp clear within a few steps.
+    if (expect) {
+      const auto& push = st.FindObject("o1")->geometry.push;
+      for (const auto& p : push)
+        if (p.direction_B.dot(kX) > 0.99) {
+          CHECK(p.length_m > 0);
+          CHECK(p.length_m <= 0.03 + 1e-9);
+        }
+    }
+  }
+}
+
+TEST_CASE("A box on a box: on, no push, the bottom one cannot be grasped", "[planning][predicates]") {
+  const auto st = Compute(MakeScene({Box(0, 0.60, 0.0, {0.06, 0.06, 0.05}), Box(1, 0.60, 0.0, {0.04, 0.04, 0.04}, 0.05)}));
+  std::cout << FormatState(st);
+  REQUIRE(st.Holds({"on", {"o1", "o0"}}));
+  CHECK_FALSE(st.Holds({"on", {"o0", "o1"}}));
+  CHECK(st.Find({"on", {"o1", "o0"}})->reason.find("overlap") != std::string::npos);
+  // The domain's push precondition forbids pushing either object of an on fact; the grasp of the
+  // bottom one is blocked by the top one (and by the on fact).
+  CHECK(st.Holds({"block_grasp", {"o1", "o0"}}));
+  CHECK_FALSE(st.Holds({"block_grasp", {"o0", "o1"}}));
+  const auto problem = ToProblem(st);
+  const std::string pddl = WriteProblemPddl(problem);
+  CHECK(pddl.find("(on o1 o0)") != std::string::npos);
+  CHECK(pddl.find("(block_grasp o1 o0)") != std::string::npos);
+}
+
+TEST_CASE("Side by side is not on, whatever the heights", "[planning][predicates]") {
+  const auto st = Compute(MakeScene({Box(0, 0.60, 0.0, {0.06, 0.06, 0.03}), Box(1, 0.70, 0.0, {0.04, 0.04, 0.12})}));
+  CHECK(FactsOf(st, "on").empty());
+}
+
+TEST_CASE("An object at the table edge: the push off the table is blocked", "[planning][predicates]") {
+  const double edge_x = WorldSpec().table.center_m.x() + 0.5 * WorldSpec().table.size_m.x();
+  SECTION("fixed-length pushes") {
+    const auto st = Compute(MakeScene({Box(0, edge_x - 0.04, 0.0, kSize)}), FixedPushes(1.0));
+    std::cout << FormatState(st);
+    const Fact* off = st.Find(BlockDir("o0", "o0", Dir(st, "o0", kX)));
+    REQUIRE(off != nullptr);
+    CHECK(off->reason.find("off the table") != std::string::npos);
+    CHECK(FactsOf(st, "block_dir").size() == 1);
+  }
+  SECTION("push until graspable, away from a neighbour that blocks the grasp") {
+    const auto st = Compute(MakeScene({Box(0, edge_x - 0.03, 0.0, kSize), Box(1, edge_x - 0.03 - 0.08, 0.0, kSize)}));
+    std::cout << FormatState(st);
+    REQUIRE(st.Holds({"block_grasp", {"o1", "o0"}}));
+    const Fact* off = st.Find(BlockDir("o0", "o0", Dir(st, "o0", kX)));
+    REQUIRE(off != nullptr);
+    CHECK(off->reason.find("leaves the table") != std::string::npos);
+  }
+}
+
+TEST_CASE("Two touching boxes: a push that moves them apart or along the contact is not blocked by the other's hull",
+          "[planning][predicates]") {
+  // 7 cm deep along x, so that the pusher (6 cm deep) stays within the box's width when pushing
+  // sideways. Touching, and (as perception noise would make them) 2 mm interpenetrating.
+  const Eigen::Vector3d size(0.07, 0.05, 0.05);
+  for (const double overlap : {0.0, 0.002}) {
+    INFO("overlap " << overlap);
+    const auto st = Compute(MakeScene({Box(0, 0.55, 0.0, size), Box(1, 0.55 + 0.07 - overlap, 0.0, size)}), FixedPushes(2.0));
+    std::cout << FormatState(st);
+    for (const auto& [blocker, pushed, dir] : {std::tuple{"o0", "o1", Eigen::Vector3d(kX)}, std::tuple{"o1", "o0", Eigen::Vector3d(-kX)}}) {
+      // Away: the hulls do not block (B1); only the pusher, which would have to stand in the other box.
+      const Fact* away = st.Find(BlockDir(blocker, pushed, Dir(st, pushed, dir)));
+      REQUIRE(away != nullptr);
+      CHECK(away->reason.find("swept hull") == std::string::npos);
+      CHECK(away->reason.find("at the push start") != std::string::npos);
+      // Along the contact: free.
+      CHECK_FALSE(st.Holds(BlockDir(blocker, pushed, Dir(st, pushed, kY))));
+      CHECK_FALSE(st.Holds(BlockDir(blocker, pushed, Dir(st, pushed, -kY))));
+      // Towards: the sweep drives into the other box.
+      const Fact* towards = st.Find(BlockDir(blocker, pushed, Dir(st, pushed, -dir)));
+      REQUIRE(towards != nullptr);
+      CHECK(towards->reason.find("swept hull") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("A box wider than the opening is not graspable, with the reason", "[planning][predicates]") {
+  const auto st = Compute(MakeScene({Box(0, 0.60, 0.0, {0.08, 0.08, 0.05}), Box(1, 0.60, 0.25, {0.03, 0.03, 0.01})}));
+  std::cout << FormatState(st);
+  const Fact* wide = st.Find({"block_grasp", {"o0", "o0"}});
+  REQUIRE(wide != nullptr);
+  CHECK(wide->reason.find("too wide") != std::string::npos);
+  CHECK_FALSE(st.FindObject("o0")->geometry.grasp.graspable);
+  // 1 cm high: the fingers (TCP at least 1 cm above the table) cannot pinch it.
+  const Fact* low = st.Find({"block_grasp", {"o1", "o1"}});
+  REQUIRE(low != nullptr);
+  CHECK(low->reason.find("too low") != std::string::npos);
+  // Ungraspable objects are left out of the goal.
+  CHECK(ToProblem(st).goal_removed.empty());
+}
+
+TEST_CASE("Push costs follow the clearance of the pusher at its start pose", "[planning][predicates]") {
+  const PredicateConfig c;
+  const std::vector<std::pair<double, int>> table = {{0.05, 1},  {0.045, 2}, {0.04, 3},  {0.035, 5}, {0.03, 8}, {0.025, 13},
+                                                     {0.02, 21}, {0.015, 34}, {0.01, 55}, {0.005, 91}, {0.0, 149}, {-0.01, 149}};
+  for (const auto& [d, cost] : table) CHECK(PushCost(d, c) == cost);
+  CHECK(PushCost(1.0, c) == 1);
+  // In a scene: o1's pusher for the push away from o0 (+x) stands 1 cm from o0 (13 cm gap, the
+  // pusher's rear 12 cm behind o1): cost ceil(exp(4)) = 55.
+  const auto st = Compute(MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.50 + 0.04 + 0.13, 0.0, kSize)}));
+  for (const auto& p : st.FindObject("o1")->geometry.push)
+    if (p.direction_B.dot(kX) > 0.99) {
+      CHECK(p.clearance_m == Approx(0.01).margin(1e-4));
+      CHECK(p.cost == 55);
+    }
+  const auto problem = ToProblem(st);
+  CHECK(problem.push_cost.at({"o1", Dir(st, "o1", kX)}) == 55);
+}
+
+TEST_CASE("Push directions: orthonormal, deterministic for square and round tops", "[planning][predicates]") {
+  sim::SceneObject cyl;
+  cyl.id = ObjectId(2);
+  cyl.shape = sim::ShapeType::kCylinder;
+  cyl.radius_m = 0.03;
+  cyl.height_m = 0.08;
+  cyl.position_m = {0.65, -0.2, 0.04};
+  sim::SceneObject rotated = Box(3, 0.8, 0.2, {0.10, 0.04, 0.05});
+  rotated.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
+  const auto scene = MakeScene({Box(1, 0.5, 0.2, {0.05, 0.05, 0.05}), cyl, rotated});
+  const auto a = Compute(scene);
+  const auto b = Compute(scene);
+  for (const auto& o : a.objects) {
+    const auto& d = o.geometry.frame.directions_B;
+    CHECK(d[0].dot(d[2]) == Approx(0.0).margin(1e-12));
+    CHECK(d[0].norm() == Approx(1.0));
+    CHECK((d[0] + d[1]).norm() == Approx(0.0).margin(1e-12));
+    CHECK((d[2] + d[3]).norm() == Approx(0.0).margin(1e-12));
+    CHECK(std::abs(d[0].z()) < 1e-12);
+    const auto* ob = b.FindObject(o.name);
+    CHECK((ob->geometry.frame.directions_B[0] - d[0]).norm() == 0.0);
+  }
+  // The long box's dir1 is its long axis.
+  const auto& d1 = a.FindObject("o3")->geometry.frame.directions_B[0];
+  CHECK(std::abs(d1.dot(Eigen::Vector3d(std::cos(0.5), std::sin(0.5), 0))) == Approx(1.0).margin(1e-3));
+  CHECK(a.FindObject("o2")->geometry.frame.direction_rule != "");
+  CHECK(WriteProblemPddl(ToProblem(a)) == WriteProblemPddl(ToProblem(b)));
+}
