@@ -27,11 +27,7 @@ namespace declutter::planning {
 /// non-finite point.
 perception::TriangleMesh ConvexHull3d(const std::vector<Eigen::Vector3d>& points, double thicken_m = 1e-4);
 
-/// 2-D convex hull (Andrew's monotone chain), counter-clockwise, without collinear points. Returns
-/// fewer than 3 points for degenerate inputs.
-std::vector<Eigen::Vector2d> ConvexHull2d(std::vector<Eigen::Vector2d> points);
-/// Area of a simple polygon (positive for counter-clockwise order).
-double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
+// 2-D hulls and areas: perception/polygon_2d.h (ConvexHull2d, PolygonArea).
 /// Intersection of two convex counter-clockwise polygons (Sutherland-Hodgman); empty if disjoint.
 std::vector<Eigen::Vector2d> ClipConvexPolygons(const std::vector<Eigen::Vector2d>& subject,
                                                 const std::vector<Eigen::Vector2d>& clip);

@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "common/json_reader.h"
+#include "perception/polygon_2d.h"
 #include "planning/convex.h"
 
 namespace declutter::planning {
@@ -130,8 +131,8 @@ ObjectFrame ComputeObjectFrame(const perception::TabletopObject& object, const T
     }
   }
   for (const auto& p : src) f.bottom_height_m = std::min(f.bottom_height_m, table.Height(p));
-  f.footprint = ConvexHull2d(flat);
-  f.footprint_area_m2 = f.footprint.size() >= 3 ? PolygonArea(f.footprint) : 0.0;
+  f.footprint = perception::ConvexHull2d(flat);
+  f.footprint_area_m2 = f.footprint.size() >= 3 ? perception::PolygonArea(f.footprint) : 0.0;
   if (f.footprint.empty()) f.footprint = {flat.front()};
 
   // 2-D PCA of the projected points near the top.

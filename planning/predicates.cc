@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "common/json_reader.h"
+#include "perception/polygon_2d.h"
 
 namespace declutter::planning {
 namespace {
@@ -108,7 +109,7 @@ FrameGeometry BuildFrameGeometry(const perception::TabletopScene& scene, const G
   FrameGeometry f(scene.table);
   std::vector<Eigen::Vector2d> table2;
   for (const auto& p : scene.table_hull_B) table2.push_back(f.table.To2d(p));
-  f.table_polygon = ConvexHull2d(table2);
+  f.table_polygon = perception::ConvexHull2d(table2);
   if (f.table_polygon.size() < 3) f.table_polygon.clear();
   std::set<ObjectId> seen;
   for (const auto& o : scene.objects) {
@@ -141,7 +142,7 @@ Verdict OnPredicate(const FrameGeometry& f, int i, int h, const PredicateConfig&
   Verdict v;
   if (up.footprint.size() < 3 || lo.footprint.size() < 3 || up.footprint_area_m2 <= 0) return v;
   const auto overlap = ClipConvexPolygons(up.footprint, lo.footprint);
-  const double frac = overlap.size() >= 3 ? PolygonArea(overlap) / up.footprint_area_m2 : 0.0;
+  const double frac = overlap.size() >= 3 ? perception::PolygonArea(overlap) / up.footprint_area_m2 : 0.0;
   if (frac < c.on_min_overlap_fraction) return v;
   const bool rests = up.bottom_height_m >= lo.top_height_m - c.on_height_tolerance_m;
   const bool higher = up.top_height_m >= lo.top_height_m + c.on_min_height_step_m;

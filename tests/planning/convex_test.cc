@@ -4,6 +4,7 @@
 
 #include "common/error.h"
 #include "common/rng.h"
+#include "perception/polygon_2d.h"
 #include "planning/convex.h"
 #include "planning/gripper_model.h"
 
@@ -76,12 +77,12 @@ TEST_CASE("SignedDistance of FCL convex solids matches the analytic box distance
 }
 
 TEST_CASE("2-D hull, area and convex clipping", "[planning][convex]") {
-  const std::vector<Eigen::Vector2d> sq = ConvexHull2d({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}, {0.5, 0}});
+  const std::vector<Eigen::Vector2d> sq = perception::ConvexHull2d({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}, {0.5, 0}});
   REQUIRE(sq.size() == 4);
-  CHECK(PolygonArea(sq) == Approx(1.0));
-  const std::vector<Eigen::Vector2d> moved = ConvexHull2d({{0.5, 0.25}, {1.5, 0.25}, {1.5, 1.25}, {0.5, 1.25}});
-  CHECK(PolygonArea(ClipConvexPolygons(sq, moved)) == Approx(0.5 * 0.75));
-  const std::vector<Eigen::Vector2d> apart = ConvexHull2d({{2, 2}, {3, 2}, {3, 3}});
+  CHECK(perception::PolygonArea(sq) == Approx(1.0));
+  const std::vector<Eigen::Vector2d> moved = perception::ConvexHull2d({{0.5, 0.25}, {1.5, 0.25}, {1.5, 1.25}, {0.5, 1.25}});
+  CHECK(perception::PolygonArea(ClipConvexPolygons(sq, moved)) == Approx(0.5 * 0.75));
+  const std::vector<Eigen::Vector2d> apart = perception::ConvexHull2d({{2, 2}, {3, 2}, {3, 3}});
   CHECK(ClipConvexPolygons(sq, apart).size() < 3);
   CHECK(ConvexPolygonSignedDistance({0.5, 0.5}, sq) == Approx(-0.5));
   CHECK(ConvexPolygonSignedDistance({1.25, 0.5}, sq) == Approx(0.25));
