@@ -226,9 +226,26 @@ ConvexSolid MakeConvexSolid(const std::vector<Eigen::Vector3d>& points) {
 }
 
 ConvexSolid MakeBoxSolid(const Eigen::AlignedBox3d& box) {
-  std::vector<Eigen::Vector3d> corners;
-  for (int k = 0; k < 8; ++k) corners.push_back(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
-  return MakeConvexSolid(corners);
+  // Explicit corners and 12 outward triangles (no hull needed): corner k has x from bit 0, y from
+  // bit 1, z from bit 2.
+  DECLUTTER_THROW_UNLESS(!box.isEmpty() && (box.sizes().array() > 0).all(), "MakeBoxSolid: box must have volume",
+                         box.sizes().transpose());
+  auto verts = std::make_shared<std::vector<fcl::Vector3d>>();
+  for (int k = 0; k < 8; ++k)
+    verts->emplace_back(k & 1 ? box.max().x() : box.min().x(), k & 2 ? box.max().y() : box.min().y(),
+                        k & 4 ? box.max().z() : box.min().z());
+  static const int kQuads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  auto faces = std::make_shared<std::vector<int>>();
+  for (const auto& q : kQuads) faces->insert(faces->end(), {4, q[0], q[1], q[2], q[3]});
+  auto shape = std::make_shared<fcl::Convexd>(verts, 6, faces);
+  shape->computeLocalAABB();
+  ConvexSolid s;
+  s.shape = shape;
+  s.vertices.assign(verts->begin(), verts->end());
+  s.local_box = box;
+  s.face_normals = {-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(),
+                    Eigen::Vector3d::UnitY(),  -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()};
+  return s;
 }
 
 Eigen::AlignedBox3d PlacedSolid::BoxInBase() const {

@@ -72,7 +72,6 @@ ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, co
   }
   r.Optional("push_fixed_multiple", &c.push_fixed_multiple);
   r.Optional("push_table_margin_m", &c.push_table_margin_m);
-  r.Optional("pca_top_band_m", &c.pca_top_band_m);
   r.Optional("pca_min_anisotropy", &c.pca_min_anisotropy);
   r.Optional("round_fill_ratio", &c.round_fill_ratio);
   r.RejectUnknownKeys();
@@ -101,7 +100,6 @@ void Validate(const ObjectGeometryConfig& c) {
   need(c.push_limit_m / c.push_step_m <= 10000, "push_step_m", c.push_step_m, "gives more than 10000 steps");
   need(c.push_fixed_multiple > 0, "push_fixed_multiple", c.push_fixed_multiple, "must be > 0");
   need(c.push_table_margin_m >= 0, "push_table_margin_m", c.push_table_margin_m, "must be >= 0");
-  need(c.pca_top_band_m >= 0, "pca_top_band_m", c.pca_top_band_m, "must be >= 0");
   need(c.pca_min_anisotropy >= 0 && c.pca_min_anisotropy < 1, "pca_min_anisotropy", c.pca_min_anisotropy,
        "must be in [0, 1)");
   need(c.round_fill_ratio >= 0 && c.round_fill_ratio <= 1, "round_fill_ratio", c.round_fill_ratio, "must be in [0, 1]");
@@ -135,18 +133,31 @@ ObjectFrame ComputeObjectFrame(const perception::TabletopObject& object, const T
   f.footprint_area_m2 = f.footprint.size() >= 3 ? perception::PolygonArea(f.footprint) : 0.0;
   if (f.footprint.empty()) f.footprint = {flat.front()};
 
-  // 2-D PCA of the projected points near the top.
-  std::vector<Eigen::Vector3d> top_points;
-  for (const auto& p : src)
-    if (table.Height(p) >= f.top_height_m - config.pca_top_band_m) top_points.push_back(p);
-  const auto& pca_points = top_points.size() >= 10 ? top_points : src;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : pca_points) mean += table.To2d(p);
-  mean /= static_cast<double>(pca_points.size());
+  // 2-D PCA of the footprint: the second moments of the convex region the projected points cover
+  // (uniform density), so that uneven sampling (visible side faces, distance to the camera) does not
+  // tilt the axes. A footprint without area falls back to the points' moments.
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const auto& p : pca_points) {
-    const Eigen::Vector2d d = table.To2d(p) - mean;
-    cov += d * d.transpose();
+  if (f.footprint.size() >= 3 && f.footprint_area_m2 > 0) {
+    const Eigen::Vector2d o = f.footprint[0];
+    Eigen::Vector2d first = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
+    for (std::size_t i = 1; i + 1 < f.footprint.size(); ++i) {
+      const Eigen::Vector2d p1 = f.footprint[i] - o, p2 = f.footprint[i + 1] - o;
+      const double area = 0.5 * (p1.x() * p2.y() - p1.y() * p2.x());
+      const Eigen::Vector2d sum = p1 + p2;  // the fan's apex is the origin
+      first += area * sum / 3.0;
+      second += area / 12.0 * (p1 * p1.transpose() + p2 * p2.transpose() + sum * sum.transpose());
+    }
+    const Eigen::Vector2d c = first / f.footprint_area_m2;
+    cov = second / f.footprint_area_m2 - c * c.transpose();
+  } else {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& p : src) mean += table.To2d(p);
+    mean /= static_cast<double>(src.size());
+    for (const auto& p : src) {
+      const Eigen::Vector2d d = table.To2d(p) - mean;
+      cov += d * d.transpose();
+    }
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
   const double l1 = eig.eigenvalues()(1), l2 = eig.eigenvalues()(0);

@@ -39,7 +39,6 @@ struct ObjectGeometryConfig {
   PushLengthRule push_length_rule = PushLengthRule::kUntilGraspable;  ///< JSON: "until_graspable" | "fixed_multiple"
   double push_fixed_multiple = 1.0;         ///< kFixedMultiple: push length = multiple x extent along the push
   double push_table_margin_m = 0.0;         ///< the pushed object's footprint must end this far inside the table hull
-  double pca_top_band_m = 0.01;             ///< PCA on the points this close to the top (all points if fewer than 10)
   double pca_min_anisotropy = 0.1;          ///< (l1 - l2) / l1 of the 2-D PCA below this: axes from the min-area rectangle
   double round_fill_ratio = 0.9;            ///< footprint area / min-area rectangle below this (and isotropic): round top
 };
@@ -113,8 +112,8 @@ struct ObjectGeometry {
 };
 
 /// The object's push directions, extents and footprint. Directions come from the 2-D PCA of its
-/// points projected on the table (those within pca_top_band of its top, as the thesis' top-face
-/// refinement did; hull vertices if it has no points); for near-isotropic point sets
+/// points projected on the table, taken as the area moments of their convex footprint (uniform
+/// density: unevenly sampled side faces do not tilt the axes; the thesis used the top face's points); for near-isotropic point sets
 /// from the minimum-area bounding rectangle of the footprint (square tops), or the table's e1 axis
 /// (round tops). dir1 is the longer rectangle side, signed so that dir1 . e1 > 0 (dir1 . e2 > 0 on
 /// a tie): the choice is deterministic. Throws BadInput if the object has neither points nor hull.

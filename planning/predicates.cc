@@ -21,20 +21,6 @@ std::string Fmt(const char* format, double a = 0, double b = 0, double c = 0, do
 
 std::string Name(const FrameGeometry& f, int i) { return "o" + std::to_string(f.objects[i].id.value()); }
 
-std::vector<Eigen::Vector3d> PartCorners(const GripperPart& part, const Eigen::Isometry3d& X_BG) {
-  std::vector<Eigen::Vector3d> c;
-  for (int k = 0; k < 8; ++k) c.push_back(X_BG * part.box_G.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
-  return c;
-}
-
-ConvexSolid SweptPart(const GripperPart& part, const Eigen::Isometry3d& X0, const Eigen::Isometry3d& X1, QueryStats* stats) {
-  std::vector<Eigen::Vector3d> pts = PartCorners(part, X0);
-  const auto more = PartCorners(part, X1);
-  pts.insert(pts.end(), more.begin(), more.end());
-  ++stats->hulls_built;
-  return MakeConvexSolid(pts);
-}
-
 PlacedSolid At(const ConvexSolid& s, const Eigen::Isometry3d& X = Eigen::Isometry3d::Identity()) {
   PlacedSolid p;
   p.solid = &s;
@@ -111,6 +97,17 @@ FrameGeometry BuildFrameGeometry(const perception::TabletopScene& scene, const G
   for (const auto& p : scene.table_hull_B) table2.push_back(f.table.To2d(p));
   f.table_polygon = perception::ConvexHull2d(table2);
   if (f.table_polygon.size() < 3) f.table_polygon.clear();
+  // The approach and descent sweeps are boxes in the gripper frame: built once, placed per object.
+  for (const auto& part : gripper.open()) {
+    Eigen::AlignedBox3d b = part.box_G;
+    b.min().z() -= config.geometry.pregrasp_distance_m;
+    f.grasp_approach_G.push_back(MakeBoxSolid(b));
+  }
+  for (const auto& part : gripper.closed()) {
+    Eigen::AlignedBox3d b = part.box_G;
+    b.min().z() -= config.push_descent_height_m;
+    f.push_descent_G.push_back(MakeBoxSolid(b));
+  }
   std::set<ObjectId> seen;
   for (const auto& o : scene.objects) {
     DECLUTTER_THROW_UNLESS(o.id.valid(), "BuildFrameGeometry: object id must be >= 0", o.id);
@@ -128,9 +125,6 @@ FrameGeometry BuildFrameGeometry(const perception::TabletopScene& scene, const G
     }
     f.hulls.push_back(MakeConvexSolid(pts));
     ++f.stats.hulls_built;
-    std::vector<ConvexSolid> sweeps;
-    for (const auto& part : gripper.open()) sweeps.push_back(SweptPart(part, g.grasp.X_BG_pregrasp, g.grasp.X_BG, &f.stats));
-    f.grasp_sweeps.push_back(std::move(sweeps));
     f.objects.push_back(std::move(g));
   }
   return f;
@@ -162,7 +156,7 @@ Verdict BlockGraspPredicate(FrameGeometry* f, const GripperModel& gripper, int i
   double worst = std::numeric_limits<double>::infinity();
   int worst_part = -1;
   for (std::size_t p = 0; p < parts.size(); ++p) {
-    const double d = SignedDistance(At(f->grasp_sweeps[j][p]), At(f->hulls[i]), clearance, &f->stats);
+    const double d = SignedDistance(At(f->grasp_approach_G[p], f->objects[j].grasp.X_BG), At(f->hulls[i]), clearance, &f->stats);
     if (d < worst) worst = d, worst_part = static_cast<int>(p);
   }
   if (!(worst < clearance) || (support && !(worst < 0))) return v;
@@ -184,10 +178,10 @@ void ComputePushes(FrameGeometry* f, const GripperModel& gripper, int j, const P
     PushGeometry& push = g.push[k];
     const Eigen::Vector3d d = push.direction_B;
     auto grasp_clear = [&](double s) {
-      const Eigen::Isometry3d X = Shift(s * d);
+      const Eigen::Isometry3d X = Shift(s * d) * g.grasp.X_BG;
       for (int i = 0; i < n; ++i) {
         if (i == j) continue;
-        for (const auto& sweep : f->grasp_sweeps[j])
+        for (const auto& sweep : f->grasp_approach_G)
           if (SignedDistance(At(sweep, X), At(f->hulls[i]), c.grasp_clearance_m, &f->stats) < c.grasp_clearance_m) return false;
       }
       return true;
@@ -222,11 +216,11 @@ PushSweeps BuildPushSweeps(FrameGeometry* f, const GripperModel& gripper, int j,
   for (std::size_t v = 0; v < nv; ++v) pts.push_back(pts[v] + push.length_m * push.direction_B);
   s.object = MakeConvexSolid(pts);
   ++f->stats.hulls_built;
-  Eigen::Isometry3d above = push.X_BG_start;
-  above.translation() += c.push_descent_height_m * f->table.normal_B;
+  const double travel = c.geometry.push_gap_m + push.length_m;
   for (const auto& part : gripper.closed()) {
-    s.descent.push_back(SweptPart(part, above, push.X_BG_start, &f->stats));
-    s.path.push_back(SweptPart(part, push.X_BG_start, push.X_BG_end, &f->stats));
+    Eigen::AlignedBox3d b = part.box_G;
+    b.max().x() += travel;  // x_G is the push direction
+    s.path_G.push_back(MakeBoxSolid(b));
   }
   return s;
 }
@@ -245,11 +239,11 @@ Verdict BlockDirPredicate(FrameGeometry* f, const GripperModel& gripper, const P
     }
   }
   for (std::size_t p = 0; p < parts.size() && why.empty(); ++p) {
-    const double d = SignedDistance(At(s.descent[p]), At(f->hulls[i]), 0.0, &f->stats);
+    const double d = SignedDistance(At(f->push_descent_G[p], push.X_BG_start), At(f->hulls[i]), 0.0, &f->stats);
     if (d < 0) why.push_back("closed gripper " + parts[p].name + Fmt(" collides on the descent from %.2f m above", c.push_descent_height_m));
   }
   for (std::size_t p = 0; p < parts.size(); ++p) {
-    const double d = SignedDistance(At(s.path[p]), At(f->hulls[i]), 0.0, &f->stats);
+    const double d = SignedDistance(At(s.path_G[p], push.X_BG_start), At(f->hulls[i]), 0.0, &f->stats);
     if (d < 0) {
       why.push_back("closed gripper " + parts[p].name + Fmt(" collides along its %.3f m path", c.geometry.push_gap_m + push.length_m));
       break;

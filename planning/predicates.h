@@ -57,7 +57,11 @@ struct FrameGeometry {
   std::vector<Eigen::Vector2d> table_polygon;   ///< table hull in TableFrame 2-D coordinates, CCW (empty: unknown)
   std::vector<ObjectGeometry> objects;          ///< per object (scene order); push lengths set by ComputePushLengths
   std::vector<ConvexSolid> hulls;               ///< per object, in B
-  std::vector<std::vector<ConvexSolid>> grasp_sweeps;  ///< per object, per open-gripper part: pre-grasp to grasp hull, in B
+  /// Per open-gripper part, in G: the part swept along its approach from the pre-grasp (a box
+  /// extended back along -z_G); placed at an object's grasp pose it covers pose and approach.
+  std::vector<ConvexSolid> grasp_approach_G;
+  /// Per closed-gripper part, in G: the part swept down from push_descent_height above (-z_G).
+  std::vector<ConvexSolid> push_descent_G;
   QueryStats stats;                             ///< queries made so far
 };
 
@@ -85,9 +89,8 @@ void ComputePushes(FrameGeometry* frame, const GripperModel& gripper, int j, con
 
 /// Swept solids of one push, built once and shared by the checks against every other object.
 struct PushSweeps {
-  ConvexSolid object;                   ///< the pushed hull's start-to-end hull
-  std::vector<ConvexSolid> descent;     ///< per closed-gripper part: from above down to the start
-  std::vector<ConvexSolid> path;        ///< per closed-gripper part: start to end
+  ConvexSolid object;                   ///< the pushed hull's start-to-end hull, in B
+  std::vector<ConvexSolid> path_G;      ///< per closed-gripper part, in G: swept from start to end (+x_G), placed at the start
 };
 /// Builds the sweeps of push k of object j (after ComputePushes).
 PushSweeps BuildPushSweeps(FrameGeometry* frame, const GripperModel& gripper, int j, int k,
