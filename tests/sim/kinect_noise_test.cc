@@ -230,6 +230,38 @@ TEST_CASE("kinect noise: steep surfaces get Nguyen's angle term from the depth g
   CHECK(without < 0.8);  // the angle term is a large part of the spread at these angles
 }
 
+TEST_CASE("kinect noise: lateral noise moves depth edges by N(0, sigma_L^2) pixels", "[sim][noise]") {
+  // The left edge of a box top 0.9 m away lies at u = 282.51: column 283 is the box's, 282 the
+  // table's. With only lateral noise on, pixel (283, v) shows the table when its u shift is <= -1,
+  // probability Phi(-0.5 / sigma_L); pixel (284, v) when the shift is <= -2: Phi(-1.5 / sigma_L).
+  const Rendered r = Render(TableXml(1.0, 0.1));
+  const CameraIntrinsics K;
+  KinectNoiseConfig lateral_only;
+  lateral_only.axial_noise = lateral_only.quantise_disparity = lateral_only.projector_shadows = false;
+  const double theta = std::atan(std::hypot(283 - K.cx, 230 - K.cy) / K.fx);  // the box top faces the camera
+  const double sigma = LateralSigmaPx(theta);
+  const auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  REQUIRE(r.depth[230 * K.width + 283] == Approx(0.9).margin(1e-4));
+  REQUIRE(r.depth[230 * K.width + 282] == Approx(1.0).margin(1e-4));
+  Rng rng(21);
+  std::vector<float> out;
+  int samples = 0, table_at_283 = 0, table_at_284 = 0, moved_without_lateral = 0;
+  for (int f = 0; f < 30; ++f) {
+    ApplyKinectNoise(r.depth, K, lateral_only, nullptr, &rng, &out);
+    for (int v = 200; v < 260; ++v, ++samples) {
+      table_at_283 += std::abs(out[v * K.width + 283] - 1.0f) < 1e-3f;
+      table_at_284 += std::abs(out[v * K.width + 284] - 1.0f) < 1e-3f;
+    }
+  }
+  CHECK(table_at_283 / double(samples) == Approx(Phi(-0.5 / sigma)).margin(0.03));   // 0.267
+  CHECK(table_at_284 / double(samples) == Approx(Phi(-1.5 / sigma)).margin(0.012));  // 0.031
+  KinectNoiseConfig none = lateral_only;
+  none.lateral_noise = false;
+  ApplyKinectNoise(r.depth, K, none, nullptr, &rng, &out);
+  for (int v = 200; v < 260; ++v) moved_without_lateral += out[v * K.width + 283] != r.depth[v * K.width + 283];
+  CHECK(moved_without_lateral == 0);
+}
+
 TEST_CASE("kinect noise: projector shadows fall on the side away from the projector", "[sim][noise]") {
   KinectNoiseConfig only_shadows;
   only_shadows.lateral_noise = only_shadows.axial_noise = only_shadows.quantise_disparity = false;

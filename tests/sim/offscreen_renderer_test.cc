@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <tuple>
 
 #include "common/error.h"
 #include "sim/offscreen_renderer.h"
@@ -100,6 +101,31 @@ TEST_CASE("renderer: depth of a box top equals the analytic distance; edges at t
   CHECK(std::abs(depth[v_mid * K.width + static_cast<int>(std::ceil(u1))] - 1.0) < 1e-3);
   CHECK(std::abs(depth[static_cast<int>(std::floor(v0)) * K.width + u_mid] - 1.0) < 1e-3);
   CHECK(std::abs(depth[static_cast<int>(std::ceil(v1)) * K.width + u_mid] - 1.0) < 1e-3);
+}
+
+TEST_CASE("renderer: other intrinsics render where they project", "[sim][render]") {
+  // Burrus-like (square pixels, principal point right of and below the centre) and a centred one.
+  auto model = LoadInlineModel(kSceneXml);
+  auto data = MakeData(model.get());
+  OffscreenRenderer renderer(model.get());
+  const Eigen::Isometry3d X_BC = renderer.CameraPose(*data);
+  for (const auto& [f, cx, cy] : {std::tuple<double, double, double>{594.214, 339.308, 242.739}, {525.0, 319.5, 239.5}}) {
+    CAPTURE(f, cx, cy);
+    CameraIntrinsics K;
+    K.fx = K.fy = f;
+    K.cx = cx;
+    K.cy = cy;
+    std::vector<float> depth;
+    renderer.RenderDepth(data.get(), X_BC, K, &depth);
+    // The box top's left and right edges x = -0.05 and 0.15 at 0.9 m, on the middle row of the face.
+    const double u0 = f * -0.05 / 0.9 + cx, u1 = f * 0.15 / 0.9 + cx;
+    const int v = static_cast<int>(std::lround(f * -0.03 / 0.9 + cy));
+    // Pixel centres at least 1/4 px inside or outside (an edge through a pixel centre is a tie).
+    CHECK(depth[v * K.width + static_cast<int>(std::ceil(u0 + 0.25))] == Approx(0.9).margin(1e-4));
+    CHECK(depth[v * K.width + static_cast<int>(std::floor(u0 - 0.25))] == Approx(1.0).margin(1e-4));
+    CHECK(depth[v * K.width + static_cast<int>(std::floor(u1 - 0.25))] == Approx(0.9).margin(1e-4));
+    CHECK(depth[v * K.width + static_cast<int>(std::ceil(u1 + 0.25))] == Approx(1.0).margin(1e-4));
+  }
 }
 
 TEST_CASE("renderer: the label image marks each object with its id", "[sim][render]") {
