@@ -17,7 +17,7 @@
 /// and converts the depth buffer with exactly those planes: z = n / (1 - d (1 - n/f)) (the extent-scaled
 /// formula of facts/kinect.md §3.4 with n, f the planes passed to OpenGL). With a 24-bit depth buffer
 /// the depth step at distance z is dz = 2^-24 z^2 (1 - n/f) / n: with the defaults n = 0.05 m,
-/// f = 20 m that is 0.005 mm at 1 m and 0.019 mm at 4 m, over 100 times finer than the Kinect's own
+/// f = 20 m that is 0.0012 mm at 1 m and 0.019 mm at 4 m, over 100 times finer than the Kinect's own
 /// 1/8-pixel disparity step (2.9 mm at 1 m, 46 mm at 4 m). `DepthStep()` computes the bound; the tests
 /// measure the rendered error against analytic distances.
 

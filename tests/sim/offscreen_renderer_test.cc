@@ -92,8 +92,9 @@ TEST_CASE("renderer: depth of a box top equals the analytic distance; edges at t
   CHECK(outside_face == 0);
   CHECK(max_depth_error < 1e-3);
   CHECK(max_plane_error < 1e-3);
-  // Measured precision: far below the 1 mm bound and the Kinect's 2.6 mm disparity step at 0.9 m.
-  CHECK(max_depth_error < 1e-4);
+  // Measured precision (0.6 um here): far below the 1 mm bound and the Kinect's 2.6 mm disparity step
+  // at 0.9 m.
+  CHECK(max_depth_error < 1e-5);
   // The pixels just outside the face see the table 1.0 m away: the principal point is where K says
   // (a centred principal point, cx = 319.5, would shift these edges by 5 px).
   const int v_mid = Px(0.5 * (v0 + v1)), u_mid = Px(0.5 * (u0 + u1));
@@ -189,13 +190,27 @@ TEST_CASE("renderer: bad intrinsics and a missing camera are reported", "[sim][r
   CHECK_THROWS_AS(renderer.RenderDepth(data.get(), renderer.CameraPose(*data), K, &depth), BadInput);
 }
 
-TEST_CASE("renderer: depth buffer precision bound", "[sim][render]") {
+TEST_CASE("renderer: depth buffer precision bound, and measured on planes out to 3.9 m", "[sim][render]") {
   // With the default planes the 24-bit depth step stays far below the Kinect's 1/8-px disparity step
   // (z^2 / (8 f b): 2.9 mm at 1 m, 46 mm at 4 m).
   const RendererConfig c;
-  CHECK(DepthStep(1.0, c.znear_m, c.zfar_m) < 1e-5);
-  CHECK(DepthStep(4.0, c.znear_m, c.zfar_m) < 5e-5);
+  CHECK(DepthStep(1.0, c.znear_m, c.zfar_m) < 2e-6);
+  CHECK(DepthStep(4.0, c.znear_m, c.zfar_m) < 2e-5);
   CHECK(FovyDegrees(575.8157, 480) == Approx(45.25).margin(0.01));
+  // Fronto-parallel planes: every pixel's depth within two buffer steps of the analytic distance.
+  for (const double z : {1.0, 2.5, 3.9}) {
+    CAPTURE(z);
+    auto model = LoadInlineModel(std::string(R"(<mujoco><visual><global offwidth="640" offheight="480"/></visual>
+      <worldbody><geom name="table_top" type="box" pos="0 0 -0.05" size="5 5 0.05"/>
+      <camera name="kinect" pos="0 0 )") + std::to_string(z) + R"(" xyaxes="1 0 0 0 1 0"/></worldbody></mujoco>)");
+    auto data = MakeData(model.get());
+    OffscreenRenderer renderer(model.get());
+    std::vector<float> depth;
+    renderer.RenderDepth(data.get(), renderer.CameraPose(*data), CameraIntrinsics(), &depth);
+    double worst = 0;
+    for (float d : depth) worst = std::max(worst, std::abs(d - z));
+    CHECK(worst <= 2 * DepthStep(z, c.znear_m, c.zfar_m) + 1e-7);
+  }
 }
 
 }  // namespace
