@@ -129,6 +129,13 @@ ObjectFrame ComputeObjectFrame(const perception::TabletopObject& object, const T
     }
   }
   for (const auto& p : src) f.bottom_height_m = std::min(f.bottom_height_m, table.Height(p));
+  // The top for grasp and push heights: the object's bounding box top where perception (or the
+  // ground truth) gave one, which is robust to the sensor's outliers; the highest measured point
+  // can lie centimetres above the true top on a noisy Kinect frame and put the fingers above it.
+  if (object.box.extents_m.z() > 0) {
+    const Eigen::Vector3d top_B = object.box.center_B + 0.5 * object.box.extents_m.z() * object.box.axes_B.col(2);
+    f.top_height_m = std::min(f.top_height_m, table.Height(top_B));
+  }
   f.footprint = perception::ConvexHull2d(flat);
   f.footprint_area_m2 = f.footprint.size() >= 3 ? perception::PolygonArea(f.footprint) : 0.0;
   if (f.footprint.empty()) f.footprint = {flat.front()};

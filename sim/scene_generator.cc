@@ -1,5 +1,7 @@
 #include "sim/scene_generator.h"
 
+#include "common/gripper_dimensions.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -27,7 +29,10 @@ struct Slot {
   bool unreachable = false;
 };
 
-constexpr double kGripperMaxOpeningM = 0.07;  // objects wider than this both ways cannot be grasped
+// Graspable objects keep their narrow side this far below the gripper's opening (models/gripper.json):
+// the Kinect's footprints come out up to ~1.5 cm wider than the truth at 1.1 m, and the planner's
+// grasp check keeps its own margin, so a narrower side near the opening would read as too wide.
+constexpr double kGraspableClearanceM = 0.025;
 
 const Eigen::Vector4d kPalette[] = {
     {0.85, 0.20, 0.20, 1}, {0.20, 0.60, 0.90, 1}, {0.30, 0.70, 0.30, 1}, {0.90, 0.80, 0.20, 1},
@@ -49,7 +54,8 @@ Eigen::Vector3d LocalHalf(const SceneObject& o) {
 
 class Generator {
  public:
-  Generator(const GeneratorConfig& c, std::uint64_t seed, const WorldSpec& w) : c_(c), rng_(seed), world_(w) {}
+  Generator(const GeneratorConfig& c, std::uint64_t seed, const WorldSpec& w)
+      : c_(c), rng_(seed), world_(w), opening_m_(DefaultGripperDimensions().opening_width_m) {}
 
   GeneratorResult Run(std::uint64_t seed) {
     AssignSlots();
@@ -161,12 +167,13 @@ class Generator {
     SceneObject o;
     o.id = ObjectId(slot);
     const bool cylinder = rng_.Bernoulli(c_.cylinder_fraction);
-    const double wide_min = kGripperMaxOpeningM + 0.005;
+    const double wide_min = opening_m_ + 0.005;          // too wide both ways
+    const double narrow_max = opening_m_ - kGraspableClearanceM;  // graspable across this
     if (cylinder) {
       o.shape = ShapeType::kCylinder;
       double rmin = c_.cylinder_radius_min_m, rmax = c_.cylinder_radius_max_m;
       if (s.too_wide) rmin = std::max(rmin, 0.5 * wide_min);
-      else rmax = std::min(rmax, 0.5 * (kGripperMaxOpeningM - 0.006));
+      else rmax = std::min(rmax, 0.5 * narrow_max);
       rmax = std::min(rmax, 0.5 * max_side_m);
       o.radius_m = rng_.Uniform(rmin, std::max(rmin, rmax));
       o.height_m = rng_.Uniform(c_.cylinder_height_min_m, c_.cylinder_height_max_m);
@@ -177,8 +184,8 @@ class Generator {
       if (s.too_wide) {
         a = rng_.Uniform(std::max(wide_min, c_.box_side_min_m), std::max(wide_min, hi));
         b = rng_.Uniform(std::max(wide_min, c_.box_side_min_m), std::max(wide_min, hi));
-      } else if (std::min(a, b) > kGripperMaxOpeningM - 0.005) {
-        a = rng_.Uniform(c_.box_side_min_m, std::max(c_.box_side_min_m, kGripperMaxOpeningM - 0.005));
+      } else if (std::min(a, b) > narrow_max) {
+        a = rng_.Uniform(c_.box_side_min_m, std::max(c_.box_side_min_m, narrow_max));
       }
       o.size_m = Eigen::Vector3d(a, b, rng_.Uniform(c_.box_side_min_m, c_.box_side_max_m));
     }
@@ -341,6 +348,7 @@ class Generator {
   GeneratorConfig c_;
   Rng rng_;
   WorldSpec world_;
+  double opening_m_;  // the gripper's opening (models/gripper.json)
   std::vector<Slot> slots_;
   std::vector<Role> placed_role_;  // how each object was actually placed (a role may fall back to free)
   std::string last_problems_;

@@ -4,14 +4,19 @@ add_library(declutter_test_main OBJECT main.cc)
 target_link_libraries(declutter_test_main PUBLIC Catch2::Catch2)
 
 function(declutter_tests module)
+  cmake_parse_arguments(T "" "LABEL" "" ${ARGN})
   file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cc")
   if(NOT _srcs)
     return()
   endif()
   add_executable(test_${module} ${_srcs} $<TARGET_OBJECTS:declutter_test_main>)
-  target_link_libraries(test_${module} PRIVATE Catch2::Catch2 ${ARGN})
+  target_link_libraries(test_${module} PRIVATE Catch2::Catch2 ${T_UNPARSED_ARGUMENTS})
   target_compile_definitions(test_${module} PRIVATE DECLUTTER_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES TIMEOUT 900)
+  set(_props TIMEOUT 900)
+  if(T_LABEL)
+    list(APPEND _props LABELS ${T_LABEL})
+  endif()
+  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES ${_props})
 endfunction()
 
 # Every test executable links every module: end-to-end checks (a rendered frame through perception,
@@ -19,9 +24,13 @@ endfunction()
 foreach(module common perception planning control sim tools)
   declutter_tests(${module} declutter_control declutter_sim declutter_planning declutter_perception declutter_common urdfdom::urdfdom_model)
 endforeach()
-if(TARGET test_tools)
-  add_dependencies(test_tools declutter)
-endif()
+# The regression suite runs the built CLI on scenes/regression (CTest label "regression").
+declutter_tests(regression declutter_common LABEL regression)
+foreach(t test_tools test_regression)
+  if(TARGET ${t})
+    add_dependencies(${t} declutter)
+  endif()
+endforeach()
 
 # RosBackend tests (tests/ros/): only when declutter_ros is built and a rosmaster exists (each test case
 # starts its own master on a free loopback port).

@@ -1,0 +1,585 @@
+#include "control/executor.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "common/error.h"
+#include "common/gripper_dimensions.h"
+#include "common/hash.h"
+#include "common/json_reader.h"
+#include "control/episode_metrics.h"
+#include "control/object_tracker.h"
+#include "planning/backtracking.h"
+#include "planning/gripper_model.h"
+#include "planning/search_planner.h"
+
+namespace declutter::control {
+
+const char* ToString(PushMode mode) {
+  switch (mode) {
+    case PushMode::kUntilGraspable: return "until-graspable";
+    case PushMode::kFixed: return "fixed";
+    case PushMode::kOff: return "off";
+  }
+  return "?";
+}
+
+const char* ToString(PerceptionMode mode) { return mode == PerceptionMode::kDepth ? "depth" : "ground-truth"; }
+
+const char* ToString(EpisodeOutcome outcome) {
+  switch (outcome) {
+    case EpisodeOutcome::kCleared: return "cleared";
+    case EpisodeOutcome::kNoPlan: return "no_plan";
+    case EpisodeOutcome::kActionBudget: return "action_budget";
+    case EpisodeOutcome::kRepeatedState: return "repeated_state";
+    case EpisodeOutcome::kWallTimeBudget: return "wall_time_budget";
+    case EpisodeOutcome::kSimTimeBudget: return "sim_time_budget";
+    case EpisodeOutcome::kPerceptionFailed: return "perception_failed";
+    case EpisodeOutcome::kBackendFailure: return "backend_failure";
+  }
+  return "?";
+}
+
+void ExecutorConfig::Validate() const {
+  auto fail = [](const std::string& field, const std::string& what) {
+    throw BadInput("executor config: " + field + ": " + what);
+  };
+  if (planner != "builtin" && planner != "fast-downward") fail("planner", "must be builtin or fast-downward, got " + planner);
+  if (search != "astar" && search != "gbfs" && search != "anytime") fail("search", "must be astar, gbfs or anytime, got " + search);
+  if (!(planner_time_limit_s > 0)) fail("planner_time_limit_s", "must be > 0");
+  if (max_actions < 0) fail("max_actions", "must be >= 0 (0 = 3 x objects + 5)");
+  if (!(wall_time_budget_s > 0)) fail("wall_time_budget_s", "must be > 0");
+  if (!(sim_time_budget_s > 0)) fail("sim_time_budget_s", "must be > 0");
+  if (max_state_repeats < 1) fail("max_state_repeats", "must be >= 1");
+  if (!(loop_return_distance_m > 0)) fail("loop_return_distance_m", "must be > 0");
+  if (!(disturbance_translation_m > 0)) fail("disturbance_translation_m", "must be > 0");
+  if (!(disturbance_rotation_rad > 0)) fail("disturbance_rotation_rad", "must be > 0");
+  perception::ValidateSegmentationConfig(segmentation, "executor config: segmentation");
+  planning::Validate(predicates);
+  motion.Validate();
+}
+
+ExecutorConfig ExecutorConfig::FromJson(const nlohmann::json& json, const std::string& source) {
+  ExecutorConfig c;
+  c.source_json = json;
+  JsonReader r(json, source);
+  std::string s;
+  if (r.Has("perception")) {
+    r.Required("perception", &s);
+    if (s == "depth") c.perception = PerceptionMode::kDepth;
+    else if (s == "ground-truth") c.perception = PerceptionMode::kGroundTruth;
+    else r.Fail("perception", "must be \"depth\" or \"ground-truth\", got \"" + s + "\"");
+  }
+  if (r.Has("push")) {
+    r.Required("push", &s);
+    if (s == "until-graspable") c.push = PushMode::kUntilGraspable;
+    else if (s == "fixed") c.push = PushMode::kFixed;
+    else if (s == "off") c.push = PushMode::kOff;
+    else r.Fail("push", "must be \"until-graspable\", \"fixed\" or \"off\", got \"" + s + "\"");
+  }
+  r.Optional("planner", &c.planner);
+  r.Optional("search", &c.search);
+  r.Optional("planner_time_limit_s", &c.planner_time_limit_s);
+  r.Optional("fast_downward_path", &c.fast_downward_path);
+  r.Optional("max_actions", &c.max_actions);
+  r.Optional("wall_time_budget_s", &c.wall_time_budget_s);
+  r.Optional("sim_time_budget_s", &c.sim_time_budget_s);
+  r.Optional("max_state_repeats", &c.max_state_repeats);
+  r.Optional("loop_return_distance_m", &c.loop_return_distance_m);
+  r.Optional("disturbance_translation_m", &c.disturbance_translation_m);
+  r.Optional("disturbance_rotation_rad", &c.disturbance_rotation_rad);
+  if (r.Has("segmentation")) c.segmentation = perception::SegmentationConfigFromJson(json["segmentation"], source + ": $.segmentation");
+  if (r.Has("predicates")) c.predicates = planning::PredicateConfigFromJson(json["predicates"], source + ": $.predicates");
+  if (r.Has("motion")) c.motion = MotionConfig::FromJson(r.Child("motion"));
+  r.RejectUnknownKeys();
+  c.Validate();
+  return c;
+}
+
+nlohmann::json ExecutorConfig::ToJson() const {
+  nlohmann::json j = {{"perception", control::ToString(perception)},
+                      {"push", control::ToString(push)},
+                      {"planner", planner},
+                      {"search", search},
+                      {"planner_time_limit_s", planner_time_limit_s},
+                      {"fast_downward_path", fast_downward_path},
+                      {"max_actions", max_actions},
+                      {"wall_time_budget_s", wall_time_budget_s},
+                      {"sim_time_budget_s", sim_time_budget_s},
+                      {"max_state_repeats", max_state_repeats},
+                      {"loop_return_distance_m", loop_return_distance_m},
+                      {"disturbance_translation_m", disturbance_translation_m},
+                      {"disturbance_rotation_rad", disturbance_rotation_rad},
+                      {"segmentation", perception::ToJson(segmentation)}};
+  // Components without a ToJson are stored as the JSON they were read from (their defaults apply
+  // to every field not listed there).
+  for (const char* key : {"predicates", "motion"})
+    j[key] = source_json.contains(key) ? source_json[key] : nlohmann::json::object();
+  return j;
+}
+
+nlohmann::json EpisodeRecord::ToJson() const {
+  nlohmann::json j = header;
+  j["outcome"] = outcome;
+  j["metrics"] = metrics;
+  j["first_plan"] = first_plan;
+  j["executed"] = executed;
+  j["steps"] = steps;
+  return j;
+}
+
+Executor::Executor(Backend* backend, const GroundTruth* ground_truth, const Kinematics* kinematics, WorldSpec world,
+                   ExecutorConfig config)
+    : backend_(backend), ground_truth_(ground_truth), kinematics_(kinematics), world_(std::move(world)),
+      config_(std::move(config)) {
+  DECLUTTER_THROW_UNLESS(backend_ != nullptr);
+  DECLUTTER_THROW_UNLESS(kinematics_ != nullptr);
+  if (config_.perception == PerceptionMode::kGroundTruth && !ground_truth_)
+    throw BadInput("executor: perception mode ground-truth needs a backend with ground truth (the simulator)");
+  config_.Validate();
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+int DirectionIndex(const std::string& name) {
+  const auto& names = planning::DirectionNames();
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == name) return static_cast<int>(k);
+  return -1;
+}
+
+// The true object nearest to a perceived centroid, among those on the table (3-D distance, so that
+// the top and the bottom of a stack are told apart).
+ObjectId NearestTrueObject(const std::vector<TrueObject>& truth, const Eigen::Vector3d& p_B) {
+  ObjectId best;
+  double best_d = 0.10;  // farther than this: no match
+  for (const auto& t : truth) {
+    if (t.place != ObjectPlace::kOnTable) continue;
+    const double d = (t.X_BO.translation() - p_B).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = t.id;
+    }
+  }
+  return best;
+}
+
+// Adds `seconds` to the episode's total for `stage` and records it in the step as `key`.
+void AddTime(const char* stage, const char* key, double seconds, std::map<std::string, double>* totals,
+             nlohmann::json* step) {
+  (*totals)[stage] += seconds;
+  (*step)[key] = seconds;
+}
+
+double RotationAngle(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+}
+
+nlohmann::json TrueStateJson(const std::vector<TrueObject>& truth) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& t : truth) {
+    const char* place = t.place == ObjectPlace::kOnTable ? "table" : t.place == ObjectPlace::kInBin ? "bin" : "off_table";
+    a.push_back({{"id", t.id.value()}, {"position_m", ToJson(Eigen::Vector3d(t.X_BO.translation()))},
+                 {"place", place}, {"upright", t.upright}});
+  }
+  return a;
+}
+
+// A coarse signature of the object layout, for repeated-state detection (2 cm grid, sorted).
+std::string LayoutSignature(const perception::TabletopScene& scene) {
+  std::vector<std::string> cells;
+  for (const auto& o : scene.objects) {
+    std::ostringstream os;
+    os << std::lround(o.centroid_B.x() / 0.02) << "," << std::lround(o.centroid_B.y() / 0.02) << ","
+       << std::lround(o.centroid_B.z() / 0.02);
+    cells.push_back(os.str());
+  }
+  std::sort(cells.begin(), cells.end());
+  std::string s;
+  for (const auto& c : cells) s += c + ";";
+  return s;
+}
+
+}  // namespace
+
+EpisodeOutcome Executor::Run(EpisodeRecord* record) {
+  DECLUTTER_THROW_UNLESS(record != nullptr);
+  const auto t_episode = Clock::now();
+  const planning::GripperModel gripper(DefaultGripperDimensions());
+  planning::PredicateConfig predicate_config = config_.predicates;
+  if (config_.push == PushMode::kFixed) predicate_config.geometry.push_length_rule = planning::PushLengthRule::kFixedMultiple;
+  const std::string planner_name = config_.planner == "builtin" ? config_.search : "fast-downward";
+  std::unique_ptr<planning::Planner> planner = planning::MakePlanner(planner_name, config_.fast_downward_path);
+  const std::string domain = planning::TableClearingDomainPddl();
+  planning::SearchLimits limits;
+  limits.time_limit_s = config_.planner_time_limit_s;
+
+  ObjectTracker tracker;
+  std::map<std::string, int> layout_seen;
+  // Push-loop memory (issue 8, thesis §3.4): per object, where it was before each push since the
+  // last grasp, and the push directions forbidden because they would repeat a cycle.
+  struct PushMemory {
+    Eigen::Vector3d from_B;
+    Eigen::Vector3d direction_B;
+  };
+  std::map<ObjectId, std::vector<PushMemory>> push_history;
+  std::map<ObjectId, std::vector<Eigen::Vector3d>> forbidden_directions;
+
+  const std::vector<TrueObject> truth_start = ground_truth_ ? ground_truth_->Objects() : std::vector<TrueObject>{};
+  int objects_start = 0;
+  for (const auto& t : truth_start) objects_start += t.place == ObjectPlace::kOnTable;
+
+  int grasps = 0, pushes = 0, failed_grasps = 0, backtracks = 0, disturbances = 0, toppled = 0, loop_breaks = 0,
+      failed_executions = 0;
+  std::map<std::string, double> stage_time_s = {{"sense", 0},    {"segmentation", 0}, {"predicates", 0},
+                                                {"planning", 0}, {"motion", 0},       {"execution", 0}};
+  const double sim_t0 = ground_truth_ ? ground_truth_->sim_time_s() : 0.0;
+  EpisodeOutcome outcome = EpisodeOutcome::kActionBudget;
+  int budget = config_.max_actions;
+
+  auto update_metrics = [&]() {
+    nlohmann::json m = {{"objects_start", objects_start}, {"actions", grasps + pushes}, {"grasps", grasps},
+                        {"pushes", pushes},               {"failed_grasps", failed_grasps},
+                        {"backtracks", backtracks},       {"disturbances", disturbances},
+                        {"toppled", toppled},             {"loop_breaks", loop_breaks},
+                        {"failed_executions", failed_executions},
+                        {"wall_time_s", Since(t_episode)}};
+    m["sim_time_s"] = ground_truth_ ? ground_truth_->sim_time_s() - sim_t0 : 0.0;
+    m["stage_time_s"] = stage_time_s;
+    if (ground_truth_) {
+      int removed = 0, on_table = 0, dropped = 0;
+      for (const auto& t : ground_truth_->Objects()) {
+        removed += t.place == ObjectPlace::kInBin;
+        on_table += t.place == ObjectPlace::kOnTable;
+        dropped += t.place == ObjectPlace::kOffTable;
+      }
+      m["removed"] = removed;
+      m["left_on_table"] = on_table;
+      m["dropped"] = dropped;
+    }
+    m["plan_edit_distance"] = LevenshteinDistance(record->first_plan, record->executed);
+    record->metrics = m;
+  };
+
+  {
+    const ExecutionReport home = backend_->home();
+    if (!home.reached) {
+      record->outcome = ToString(EpisodeOutcome::kBackendFailure);
+      record->metrics["error"] = "could not reach home: " + home.message;
+      return EpisodeOutcome::kBackendFailure;
+    }
+  }
+
+  // Every iteration either executes one action or ends the episode; the action budget bounds it.
+  for (int step = 0;; ++step) {
+    if (Since(t_episode) > config_.wall_time_budget_s) {
+      outcome = EpisodeOutcome::kWallTimeBudget;
+      break;
+    }
+    if (ground_truth_ && ground_truth_->sim_time_s() - sim_t0 > config_.sim_time_budget_s) {
+      outcome = EpisodeOutcome::kSimTimeBudget;
+      break;
+    }
+    nlohmann::json sj = {{"index", step}};
+    StepArtifacts artifacts;
+
+    // Sense and segment.
+    perception::DepthFrame frame;
+    perception::SegmentationResult segmentation;
+    perception::TabletopScene scene;
+    auto t0 = Clock::now();
+    if (config_.perception == PerceptionMode::kDepth || on_step) {
+      frame = backend_->sense();
+      artifacts.frame = &frame;
+    }
+    AddTime("sense", "sense_s", Since(t0), &stage_time_s, &sj);
+    t0 = Clock::now();
+    if (config_.perception == PerceptionMode::kDepth) {
+      segmentation = perception::SegmentTabletop(frame, config_.segmentation);
+      if (segmentation.status != perception::PerceptionStatus::kOk) {
+        sj["perception"] = {{"status", perception::ToString(segmentation.status)}, {"message", segmentation.message}};
+        record->steps.push_back(sj);
+        outcome = EpisodeOutcome::kPerceptionFailed;
+        break;
+      }
+      scene = segmentation.scene;
+      artifacts.segmentation = &segmentation;
+      std::vector<Eigen::Vector3d> centroids;
+      for (const auto& o : scene.objects) centroids.push_back(o.centroid_B);
+      const std::vector<ObjectId> ids = tracker.Assign(centroids);
+      for (std::size_t i = 0; i < ids.size(); ++i) scene.objects[i].id = ids[i];
+      sj["perception"] = {{"status", "ok"}, {"objects", scene.objects.size()},
+                          {"dropped_segments", segmentation.dropped.size()}};
+    } else {
+      scene = ground_truth_->Tabletop();
+    }
+    AddTime("segmentation", "segmentation_s", Since(t0), &stage_time_s, &sj);
+    artifacts.scene = &scene;
+    if (budget == 0) budget = 3 * static_cast<int>(objects_start > 0 ? objects_start : scene.objects.size()) + 5;
+    nlohmann::json seen = nlohmann::json::array();
+    for (const auto& o : scene.objects)
+      seen.push_back({{"id", o.id.value()}, {"centroid_m", ToJson(o.centroid_B)}, {"points", o.points_B.size()}});
+    sj["objects"] = seen;
+    if (scene.objects.empty()) {
+      record->steps.push_back(sj);
+      outcome = EpisodeOutcome::kCleared;
+      break;
+    }
+    if (++layout_seen[LayoutSignature(scene)] > config_.max_state_repeats) {
+      record->steps.push_back(sj);
+      outcome = EpisodeOutcome::kRepeatedState;
+      break;
+    }
+
+    // Symbolic state.
+    t0 = Clock::now();
+    const planning::SymbolicState state = planning::ComputeSymbolicState(scene, gripper, predicate_config);
+    AddTime("predicates", "predicates_s", Since(t0), &stage_time_s, &sj);
+    artifacts.state = &state;
+    nlohmann::json facts = nlohmann::json::array();
+    for (const auto& f : state.facts) {
+      std::string text = "(" + f.atom.predicate;
+      for (const auto& a : f.atom.args) text += " " + a;
+      facts.push_back({{"fact", text + ")"}, {"reason", f.reason}});
+    }
+    sj["facts"] = facts;
+    nlohmann::json geometry = nlohmann::json::array();
+    for (const auto& so : state.objects) {
+      const auto& g = so.geometry;
+      const Eigen::Vector3d x_G = g.grasp.X_BG.linear().col(0);
+      nlohmann::json pushes = nlohmann::json::array();
+      for (const auto& p : g.push) pushes.push_back({{"length_m", p.length_m}, {"cost", p.cost}, {"off_table", p.off_table}});
+      geometry.push_back({{"object", so.name},
+                          {"extents_m", ToJson(g.frame.extents_m)},
+                          {"top_m", g.frame.top_height_m},
+                          {"graspable", g.grasp.graspable},
+                          {"grasp_reason", g.grasp.reason},
+                          {"grasp_position_m", ToJson(Eigen::Vector3d(g.grasp.X_BG.translation()))},
+                          {"grasp_closing_yaw_rad", std::atan2(x_G.y(), x_G.x())},
+                          {"pushes", pushes}});
+    }
+    sj["geometry"] = geometry;
+    sj["fcl_queries"] = state.stats.fcl_queries;
+
+    // Push loops (thesis §3.4): an object pushed since the last grasp that is back where an earlier
+    // push of it started has gone round a cycle. Forbid the directions it was pushed in from there
+    // (until the next grasp), so the memoryless planner cannot send it round again.
+    nlohmann::json loops = nlohmann::json::array();
+    for (const auto& o : scene.objects) {
+      auto it = push_history.find(o.id);
+      if (it == push_history.end()) continue;
+      for (auto h = it->second.begin(); h != it->second.end();) {
+        if ((h->from_B - o.centroid_B).head<2>().norm() < config_.loop_return_distance_m && it->second.size() > 1) {
+          forbidden_directions[o.id].push_back(h->direction_B);
+          loops.push_back({{"object", planning::ObjectName(o.id)}, {"direction_m", ToJson(h->direction_B)}});
+          ++loop_breaks;
+          h = it->second.erase(h);
+        } else {
+          ++h;
+        }
+      }
+    }
+    if (!loops.empty()) sj["push_loops_broken"] = loops;
+
+    planning::TableClearingProblem problem = planning::ToProblem(state, "step_" + std::to_string(step));
+    // Push-loop breaking: directions forbidden for an object become ik_unfeasible_dir facts.
+    for (const auto& so : state.objects) {
+      const auto it = forbidden_directions.find(so.id);
+      for (int k = 0; k < 4; ++k) {
+        bool forbid = config_.push == PushMode::kOff;
+        if (it != forbidden_directions.end())
+          for (const auto& d : it->second) forbid |= so.geometry.frame.directions_B[k].dot(d) > std::cos(M_PI / 6);
+        if (forbid) problem.init.push_back({"ik_unfeasible_dir", {so.name, planning::DirectionNames()[k]}});
+      }
+    }
+
+    // Plan with IK backtracking; the oracle builds (and caches) the motion of an action.
+    std::map<std::string, MotionResult> motions;
+    double motion_time_s = 0;
+    const JointVector q_now = backend_->joints();
+    auto oracle = [&](const planning::PlanStep& action) -> planning::Feasibility {
+      const auto t_oracle = Clock::now();
+      planning::Feasibility verdict;
+      const planning::SymbolicObject* object = action.args.empty() ? nullptr : state.FindObject(action.args[0]);
+      if (!object) {
+        verdict = {false, "unknown object"};
+      } else if (action.action == "grasp") {
+        const planning::GraspGeometry& g = object->geometry.grasp;
+        if (!g.graspable) {
+          verdict = {false, "not graspable: " + g.reason};
+        } else {
+          // The two fingers are interchangeable: the grasp turned by 180 deg about the approach axis
+          // is the same grasp, and the arm may reach one and not the other (wrist limits).
+          GraspTarget target;
+          target.X_BG = g.X_BG;
+          target.pregrasp_distance_m = (g.X_BG.translation() - g.X_BG_pregrasp.translation()).norm();
+          MotionResult m = PlanGrasp(*kinematics_, world_, target, q_now, config_.motion);
+          if (!m.ok()) {
+            GraspTarget turned = target;
+            turned.X_BG.linear() = g.X_BG.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+            MotionResult m2 = PlanGrasp(*kinematics_, world_, turned, q_now, config_.motion);
+            if (m2.ok()) m = std::move(m2);
+          }
+          verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
+          motions[action.Text()] = std::move(m);
+        }
+      } else if (action.action == "push" && action.args.size() == 2) {
+        const int k = DirectionIndex(action.args[1]);
+        if (k < 0 || config_.push == PushMode::kOff) {
+          verdict = {false, config_.push == PushMode::kOff ? "pushes are off" : "unknown direction"};
+        } else {
+          const planning::PushGeometry& p = object->geometry.push[k];
+          PushTarget target;
+          target.X_BG_start = p.X_BG_start;
+          target.direction_B = p.direction_B;
+          target.push_length_m = p.length_m;
+          target.gap_m = predicate_config.geometry.push_gap_m;
+          if (object->geometry.grasp.graspable) {
+            GraspTarget future;
+            Eigen::Isometry3d X = object->geometry.grasp.X_BG;
+            X.translation() += p.length_m * p.direction_B;
+            future.X_BG = X;
+            future.pregrasp_distance_m = predicate_config.geometry.pregrasp_distance_m;
+            target.future_grasp = future;
+          }
+          MotionResult m = PlanPush(*kinematics_, world_, target, q_now, config_.motion);
+          verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
+          motions[action.Text()] = std::move(m);
+        }
+      } else {
+        verdict = {false, "unknown action " + action.action};
+      }
+      motion_time_s += Since(t_oracle);
+      return verdict;
+    };
+    t0 = Clock::now();
+    const planning::BacktrackingResult plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+    const double plan_total_s = Since(t0);
+    AddTime("planning", "planning_s", plan_total_s - motion_time_s, &stage_time_s, &sj);
+    AddTime("motion", "motion_s", motion_time_s, &stage_time_s, &sj);
+    artifacts.problem_pddl = planning::WriteProblemPddl(plan.problem);
+    backtracks += static_cast<int>(plan.rejected.size());
+    nlohmann::json plan_text = nlohmann::json::array();
+    for (const auto& s : plan.plan) plan_text.push_back(s.Text());
+    sj["plan"] = plan_text;
+    sj["plan_cost"] = plan.cost;
+    sj["planner_iterations"] = plan.iterations;
+    nlohmann::json rejected = nlohmann::json::array();
+    for (const auto& r : plan.rejected) rejected.push_back({{"action", r.action.Text()}, {"reason", r.reason}});
+    sj["rejected"] = rejected;
+    sj["dropped_objects"] = plan.dropped_objects;
+    if (step == 0) {
+      record->first_plan.clear();
+      for (const auto& s : plan.plan) record->first_plan.push_back(s.Text());
+    }
+    if (plan.outcome != planning::BacktrackingOutcome::kFeasible || plan.plan.empty()) {
+      // Why the remaining objects cannot be cleared.
+      nlohmann::json reasons = nlohmann::json::array();
+      for (const auto& so : state.objects) {
+        nlohmann::json why = {{"object", so.name}};
+        if (!so.geometry.grasp.graspable) why["grasp"] = "not graspable: " + so.geometry.grasp.reason;
+        if (std::find(plan.dropped_objects.begin(), plan.dropped_objects.end(), so.name) != plan.dropped_objects.end())
+          why["unreachable"] = "every action infeasible";
+        reasons.push_back(why);
+      }
+      sj["no_plan"] = {{"outcome", planning::ToString(plan.outcome)}, {"planner", plan.planner_message}, {"objects", reasons}};
+      record->steps.push_back(sj);
+      outcome = EpisodeOutcome::kNoPlan;
+      break;
+    }
+
+    // Execute the first action.
+    const planning::PlanStep& action = plan.plan.front();
+    const planning::SymbolicObject* target = state.FindObject(action.args[0]);
+    DECLUTTER_DEMAND(target != nullptr, action.Text());
+    const perception::TabletopObject* seen_target = nullptr;
+    for (const auto& o : scene.objects)
+      if (o.id == target->id) seen_target = &o;
+    DECLUTTER_DEMAND(seen_target != nullptr, action.Text());
+    const MotionResult& motion = motions.at(action.Text());
+    artifacts.chosen_action = action.Text();
+    sj["action"] = action.Text();
+
+    const std::vector<TrueObject> before = ground_truth_ ? ground_truth_->Objects() : std::vector<TrueObject>{};
+    const ObjectId true_target = ground_truth_ ? NearestTrueObject(before, seen_target->centroid_B) : ObjectId();
+    t0 = Clock::now();
+    const MotionExecution exec = ExecuteMotion(motion.motion, backend_);
+    AddTime("execution", "execution_s", Since(t0), &stage_time_s, &sj);
+    sj["execution"] = {{"completed", exec.completed}, {"failed_segment", exec.failed_segment},
+                       {"message", exec.message}, {"duration_s", exec.duration_s},
+                       {"max_tracking_error_rad", exec.max_tracking_error_rad}, {"held_after_close", exec.held_after_close},
+                       {"opening_after_close_m", exec.opening_after_close_m}};
+    if (!exec.completed) {
+      ++failed_executions;
+      backend_->home();
+    }
+    record->executed.push_back(action.Text());
+
+    const bool is_grasp = action.action == "grasp";
+    if (is_grasp) {
+      ++grasps;
+      push_history.clear();
+      forbidden_directions.clear();
+    } else {
+      ++pushes;
+    }
+
+    // Ground-truth effects: did the grasp land in the bin, what else moved.
+    if (ground_truth_) {
+      const std::vector<TrueObject> after = ground_truth_->Objects();
+      nlohmann::json disturbed = nlohmann::json::array();
+      bool target_in_bin = false;
+      for (std::size_t i = 0; i < after.size() && i < before.size(); ++i) {
+        if (after[i].id == true_target) {
+          target_in_bin = after[i].place == ObjectPlace::kInBin;
+          continue;
+        }
+        if (before[i].place != ObjectPlace::kOnTable) continue;
+        const double moved = (after[i].X_BO.translation() - before[i].X_BO.translation()).norm();
+        const double turned = RotationAngle(before[i].X_BO, after[i].X_BO);
+        const bool topple = before[i].upright && !after[i].upright;
+        if (moved > config_.disturbance_translation_m || turned > config_.disturbance_rotation_rad || topple) {
+          ++disturbances;
+          toppled += topple;
+          disturbed.push_back({{"id", after[i].id.value()}, {"moved_m", moved}, {"turned_rad", turned}, {"toppled", topple}});
+        }
+      }
+      if (is_grasp && !target_in_bin) ++failed_grasps;
+      sj["true_target"] = true_target.value();
+      sj["grasp_succeeded"] = is_grasp ? nlohmann::json(target_in_bin) : nlohmann::json();
+      sj["disturbed"] = disturbed;
+      sj["truth_after"] = TrueStateJson(after);
+    }
+
+    // Tracking and push-loop bookkeeping.
+    if (is_grasp) {
+      if (exec.held_after_close) tracker.NoteRemoved(target->id);
+    } else {
+      const int k = DirectionIndex(action.args[1]);
+      const planning::PushGeometry& p = target->geometry.push[k];
+      tracker.NotePush(target->id, p.length_m * p.direction_B);
+      push_history[target->id].push_back({seen_target->centroid_B, p.direction_B});
+    }
+
+    record->steps.push_back(sj);
+    update_metrics();
+    if (on_step) on_step(*record, artifacts);
+    if (grasps + pushes >= budget) {
+      outcome = EpisodeOutcome::kActionBudget;
+      break;
+    }
+  }
+  update_metrics();
+  record->outcome = ToString(outcome);
+  if (on_step) on_step(*record, StepArtifacts{});
+  return outcome;
+}
+
+}  // namespace declutter::control

@@ -1,0 +1,137 @@
+// The regression suite (issue 8): scenes/regression/*.expect.json name a scene and its expected
+// outcome; each is run end to end with the built `declutter run` (synthetic Kinect with noise,
+// perception, predicates, planner, IK, MuJoCo physics) and checked, and its executed action sequence
+// is compared with the stored golden one (<name>.golden.json). To (re)write the goldens after an
+// intended change: DECLUTTER_UPDATE_GOLDEN=1 ctest --test-dir build -L regression
+
+#include <catch2/catch.hpp>
+
+#include <dirent.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/json_reader.h"
+#include "common/paths.h"
+
+using namespace declutter;
+
+namespace {
+
+std::vector<std::string> ExpectationFiles() {
+  std::vector<std::string> out;
+  const std::string dir = DataPath("scenes/regression");
+  if (DIR* d = opendir(dir.c_str())) {
+    while (dirent* e = readdir(d)) {
+      const std::string name = e->d_name;
+      const std::string suffix = ".expect.json";
+      if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        out.push_back(dir + "/" + name);
+    }
+    closedir(d);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string Explain(const std::vector<std::string>& golden, const std::vector<std::string>& got) {
+  std::ostringstream os;
+  const std::size_t n = std::max(golden.size(), got.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string a = i < golden.size() ? golden[i] : "(none)";
+    const std::string b = i < got.size() ? got[i] : "(none)";
+    os << "  action " << i << ": golden " << a << ", now " << b << (a == b ? "" : "   <-- differs") << "\n";
+  }
+  return os.str();
+}
+
+void CheckScenario(const std::string& expect_path) {
+  const nlohmann::json expect = LoadJsonFile(expect_path);
+  const std::string base = expect_path.substr(0, expect_path.size() - std::string(".expect.json").size());
+  const std::string name = base.substr(base.rfind('/') + 1);
+  const std::string scene = DataPath("scenes/regression/" + expect.at("scene").get<std::string>());
+  const std::string out = std::string(DECLUTTER_BINARY_DIR) + "/regression_episodes/" + name;
+  const std::string cmd = std::string(DECLUTTER_BINARY_DIR) + "/declutter run --scene '" + scene + "' --seed 0 --out '" +
+                          out + "' > '" + out + ".log' 2>&1";
+  std::system(("mkdir -p '" + out + "'").c_str());
+  INFO("scenario " << name << ": " << cmd);
+  const int status = std::system(cmd.c_str());
+  REQUIRE(WIFEXITED(status));
+  const nlohmann::json record = LoadJsonFile(out + "/episode.json");
+  const nlohmann::json& m = record.at("metrics");
+  std::vector<std::string> executed = record.at("executed");
+  INFO("outcome " << record.at("outcome") << ", executed " << nlohmann::json(executed).dump() << ", metrics " << m.dump());
+
+  CHECK(record.at("outcome") == expect.at("outcome"));
+  if (expect.contains("max_actions")) CHECK(m.at("actions").get<int>() <= expect.at("max_actions").get<int>());
+  if (expect.contains("max_pushes")) CHECK(m.at("pushes").get<int>() <= expect.at("max_pushes").get<int>());
+  if (expect.contains("min_pushes")) CHECK(m.at("pushes").get<int>() >= expect.at("min_pushes").get<int>());
+  if (expect.contains("min_removed")) CHECK(m.at("removed").get<int>() >= expect.at("min_removed").get<int>());
+  if (expect.value("unreachable_reported", false)) {
+    const nlohmann::json& last = record.at("steps").back();
+    REQUIRE(last.contains("no_plan"));
+    bool reported = false;
+    for (const auto& o : last["no_plan"]["objects"]) reported |= o.contains("unreachable");
+    CHECK(reported);
+  }
+  if (expect.contains("grasped_before")) {
+    // Scene ids of the grasped objects, in order, from the ground truth recorded with each step.
+    std::vector<int> grasped;
+    for (const auto& s : record.at("steps"))
+      if (s.value("grasp_succeeded", false)) grasped.push_back(s.at("true_target").get<int>());
+    for (const auto& pair : expect["grasped_before"]) {
+      const auto first = std::find(grasped.begin(), grasped.end(), pair[0].get<int>());
+      const auto second = std::find(grasped.begin(), grasped.end(), pair[1].get<int>());
+      INFO("grasp order (scene ids): " << nlohmann::json(grasped).dump());
+      CHECK(first != grasped.end());
+      CHECK(first < second);
+    }
+  }
+
+  const std::string golden_path = base + ".golden.json";
+  const char* update = std::getenv("DECLUTTER_UPDATE_GOLDEN");
+  if (update && std::string(update) == "1") {
+    WriteTextFile(golden_path, nlohmann::json({{"executed", executed}, {"outcome", record.at("outcome")}}).dump(2) + "\n");
+    WARN("wrote " << golden_path);
+    return;
+  }
+  std::ifstream golden_file(golden_path);
+  if (!golden_file) FAIL("no golden file " << golden_path << " (write it with DECLUTTER_UPDATE_GOLDEN=1)");
+  const nlohmann::json golden = LoadJsonFile(golden_path);
+  const std::vector<std::string> golden_actions = golden.at("executed");
+  INFO("action sequence against the golden one (" << golden_path << "):\n" << Explain(golden_actions, executed)
+                                                 << "If the change is intended, rewrite the goldens with "
+                                                    "DECLUTTER_UPDATE_GOLDEN=1 ctest --test-dir build -L regression");
+  CHECK(executed == golden_actions);
+}
+
+}  // namespace
+
+// One test case per scenario, so that CTest runs them in parallel.
+const char* const kScenarios[] = {"separated", "stack", "unreachable", "blocked_pair"};
+
+TEST_CASE("Every regression expectation file has a test case", "[regression]") {
+  for (const auto& f : ExpectationFiles()) {
+    const std::string name = f.substr(f.rfind('/') + 1, f.size() - f.rfind('/') - 1 - std::string(".expect.json").size());
+    INFO(f);
+    CHECK(std::find(std::begin(kScenarios), std::end(kScenarios), name) != std::end(kScenarios));
+  }
+}
+
+TEST_CASE("Regression: separated objects are grasped without pushes", "[regression]") {
+  CheckScenario(DataPath("scenes/regression/separated.expect.json"));
+}
+TEST_CASE("Regression: the stacked object is grasped before the one below it", "[regression]") {
+  CheckScenario(DataPath("scenes/regression/stack.expect.json"));
+}
+TEST_CASE("Regression: the unreachable object is reported", "[regression]") {
+  CheckScenario(DataPath("scenes/regression/unreachable.expect.json"));
+}
+TEST_CASE("Regression: mutually blocked grasps are freed by a push", "[regression]") {
+  CheckScenario(DataPath("scenes/regression/blocked_pair.expect.json"));
+}

@@ -1,0 +1,232 @@
+// `declutter run` and `declutter replay`: one full clearing episode against the simulator (or a
+// real robot), recorded in an episode directory; and its exact re-run.
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "common/error.h"
+#include "common/hash.h"
+#include "common/json_reader.h"
+#include "common/paths.h"
+#include "control/executor.h"
+#include "control/kinematics.h"
+#include "sim/kinect.h"
+#include "sim/scene_generator.h"
+#include "sim/scene_io.h"
+#include "sim/sim_backend.h"
+#include "sim/sim_ground_truth.h"
+#include "sim/world.h"
+#include "tools/cli.h"
+#include "tools/episode_output.h"
+
+namespace declutter::tools {
+namespace {
+
+constexpr const char* kRunHelp =
+    "usage: declutter run (--scene FILE | --random N --seed S) [options]\n\n"
+    "Runs one clearing episode in the simulator, headless: sense (synthetic Kinect) -> segment ->\n"
+    "predicates -> plan -> IK backtracking -> execute the first action -> sense again, until the\n"
+    "table is clear or a stop rule fires. Everything is recorded in the output directory:\n"
+    "episode.json (config and its hash, scene, seeds, build revision, every step's facts, plans,\n"
+    "chosen action, timings and outcome, the metrics), step_NNN.pddl, and with --images the\n"
+    "per-step camera and top views and contact_sheet.png.\n\n"
+    "options:\n"
+    "  --scene FILE          scene file (see scenes/)\n"
+    "  --random N            a random settled scene of N objects (1..20) ...\n"
+    "  --seed S              ... generated with seed S; S also seeds the sensor noise (default 0)\n"
+    "  --planner P           builtin (default) | fast-downward\n"
+    "  --search A            built-in search: astar (default, optimal) | gbfs | anytime\n"
+    "  --perception M        depth (default: segment the Kinect frame) | ground-truth\n"
+    "  --push M              until-graspable (default) | fixed | off (grasp only)\n"
+    "  --max-actions K       action budget (default 3 x objects + 5)\n"
+    "  --config FILE         executor config JSON (fields of control::ExecutorConfig; the options\n"
+    "                        above override it)\n"
+    "  --out DIR             output directory (default episodes/<scene name or random_N_seed_S>)\n"
+    "  --images              write per-step images and the contact sheet\n"
+    "  --video               also write episode.mp4 (needs ffmpeg and --images)\n"
+    "  --noise off           clean depth instead of the Kinect noise model\n\n"
+    "exit codes: 0 table cleared; 3 objects left (no plan, budget, repeated state); 4 time budget;\n"
+    "            5 backend failure or perception failure; 2 bad input; 1 internal error\n\n"
+    "examples:\n"
+    "  declutter run --random 6 --seed 1 --images --out episodes/demo\n"
+    "  declutter run --scene scenes/thesis_fig1_5.json --perception ground-truth\n";
+
+constexpr const char* kReplayHelp =
+    "usage: declutter replay DIR/episode.json [--out DIR]\n\n"
+    "Re-runs a recorded episode with this binary and the recorded configuration, scene and seeds,\n"
+    "and reports whether it reproduced exactly (same actions, plans, outcome and metrics) or where it\n"
+    "first diverged. The re-run is written to --out (default: a sibling directory DIR.replay).\n"
+    "exit codes: 0 reproduced, 7 diverged, 2 bad input.\n";
+
+struct EpisodeSpec {
+  sim::Scene scene;
+  nlohmann::json scene_json;  // exactly what the record stores; `scene` is read from it
+  std::uint64_t seed = 0;
+  bool noise = true;
+  control::ExecutorConfig config;
+  nlohmann::json config_json = nlohmann::json::object();  // the config file's JSON merged with the options
+};
+
+int ExitCodeFor(control::EpisodeOutcome outcome) {
+  switch (outcome) {
+    case control::EpisodeOutcome::kCleared: return static_cast<int>(ExitCode::kOk);
+    case control::EpisodeOutcome::kWallTimeBudget:
+    case control::EpisodeOutcome::kSimTimeBudget: return static_cast<int>(ExitCode::kTimeout);
+    case control::EpisodeOutcome::kBackendFailure:
+    case control::EpisodeOutcome::kPerceptionFailed: return static_cast<int>(ExitCode::kBackendFailure);
+    default: return static_cast<int>(ExitCode::kNoPlan);
+  }
+}
+
+// Runs one episode and writes its directory; returns the outcome and fills `*record`.
+control::EpisodeOutcome RunEpisode(const EpisodeSpec& spec, const EpisodeOutputOptions& output,
+                                   const std::string& command_line, control::EpisodeRecord* record) {
+  sim::SimWorld world(spec.scene);
+  sim::KinectConfig kinect_config;
+  kinect_config.noise.enabled = spec.noise;
+  sim::SyntheticKinect kinect(world.model(), kinect_config, spec.seed ^ 0x6b696e656374ull);
+  sim::SimBackend backend(&world, {}, [&](sim::SimWorld& w) { return kinect.Capture(w.data()); });
+  sim::SimGroundTruth truth(&world);
+  const control::Kinematics kinematics;
+  control::Executor executor(&backend, &truth, &kinematics, spec.scene.world, spec.config);
+
+  const std::string config_text = spec.config_json.dump();
+  record->header = {{"format", "declutter-episode-1"},
+                    {"build_revision", BuildRevision()},
+                    {"command", command_line},
+                    {"seed", spec.seed},
+                    {"noise", spec.noise},
+                    {"config", spec.config_json},
+                    {"effective_config", spec.config.ToJson()},
+                    {"config_hash", HashHex(config_text)},
+                    {"kinect", sim::ToJson(kinect_config)},
+                    {"scene", spec.scene_json},
+                    {"scene_hash", HashHex(spec.scene_json.dump())}};
+  EpisodeWriter writer(output);
+  executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) { writer.OnStep(r, a); };
+  control::EpisodeOutcome outcome;
+  try {
+    outcome = executor.Run(record);
+  } catch (...) {
+    record->outcome = "crashed";
+    writer.Finish(*record);  // keep what was recorded so far
+    throw;
+  }
+  const std::string video = writer.Finish(*record);
+  if (!video.empty()) std::fprintf(stderr, "%s\n", video.c_str());
+  return outcome;
+}
+
+// Applies the CLI options on top of a config JSON (options win).
+nlohmann::json MergeOptions(nlohmann::json config, const Args& args) {
+  for (const char* key : {"planner", "search", "perception", "push"})
+    if (args.Has(key)) config[key] = args.Str(key, "");
+  if (args.Has("max-actions")) config["max_actions"] = args.IntInRange("max-actions", 0, 1, 1000);
+  return config;
+}
+
+int RunRun(const std::vector<std::string>& tokens) {
+  Args args(tokens,
+            {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
+             {"config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"}},
+            "run");
+  args.RequirePositional(0, "no positional arguments");
+  if (args.Has("scene") == args.Has("random"))
+    throw BadInput("declutter run: give exactly one of --scene FILE and --random N (see 'declutter run --help')");
+  const std::string backend = args.Choice("backend", "sim", {"sim"});
+  EpisodeSpec spec;
+  spec.seed = args.Seed("seed", 0);
+  spec.noise = args.Choice("noise", "on", {"on", "off"}) == "on";
+  std::string name;
+  if (args.Has("scene")) {
+    spec.scene = sim::LoadScene(args.Str("scene", ""));
+    name = spec.scene.name.empty() ? "scene" : spec.scene.name;
+  } else {
+    sim::GeneratorConfig gen;
+    gen.num_objects = static_cast<int>(args.IntInRange("random", 6, 1, 20));
+    const sim::GeneratorResult generated = sim::GenerateScene(gen, spec.seed, DefaultWorldSpec());
+    if (!generated.complete) std::fprintf(stderr, "declutter run: note: %s\n", generated.message.c_str());
+    spec.scene = generated.scene;
+    name = "random_" + std::to_string(gen.num_objects) + "_seed_" + std::to_string(spec.seed);
+  }
+  // The episode starts from the scene exactly as its record stores it (text round trip), so that
+  // `declutter replay` starts from bit-identical poses.
+  spec.scene_json = ParseJson(sim::SceneToText(spec.scene), "scene");
+  spec.scene = sim::SceneFromJson(spec.scene_json, "scene", DefaultWorldSpec());
+  nlohmann::json config_json = args.Has("config") ? LoadJsonFile(args.Str("config", "")) : nlohmann::json::object();
+  spec.config_json = MergeOptions(config_json, args);
+  spec.config = control::ExecutorConfig::FromJson(spec.config_json, args.Has("config") ? args.Str("config", "") : "options");
+  EpisodeOutputOptions output;
+  output.dir = args.Str("out", "episodes/" + name);
+  output.images = args.Has("images") || args.Has("video");
+  output.video = args.Has("video");
+  std::string command_line = "declutter run";
+  for (const auto& t : tokens) command_line += " " + t;
+
+  control::EpisodeRecord record;
+  const control::EpisodeOutcome outcome = RunEpisode(spec, output, command_line, &record);
+  const auto& m = record.metrics;
+  std::printf("%s: %s after %d actions (%d grasps, %d pushes); removed %d of %d objects; %d disturbances; %.1f s\n",
+              output.dir.c_str(), record.outcome.c_str(), m.value("actions", 0), m.value("grasps", 0),
+              m.value("pushes", 0), m.value("removed", 0), m.value("objects_start", 0), m.value("disturbances", 0),
+              m.value("wall_time_s", 0.0));
+  std::printf("record: %s/episode.json%s\n", output.dir.c_str(), output.images ? " (images: contact_sheet.png)" : "");
+  return ExitCodeFor(outcome);
+}
+
+int RunReplay(const std::vector<std::string>& tokens) {
+  Args args(tokens, {{"out"}}, "replay");
+  args.RequirePositional(1, "the episode.json to replay");
+  const std::string path = args.positional()[0];
+  const nlohmann::json recorded = LoadJsonFile(path);
+  JsonReader r(recorded, path);
+  EpisodeSpec spec;
+  r.Required("seed", &spec.seed);
+  r.Required("noise", &spec.noise);
+  if (!r.Has("scene") || !r.Has("config")) r.Fail("scene", "the record has no scene or config: not an episode record");
+  spec.scene_json = recorded["scene"];
+  spec.scene = sim::SceneFromJson(spec.scene_json, path + ": $.scene", DefaultWorldSpec());
+  spec.config_json = recorded["config"];
+  spec.config = control::ExecutorConfig::FromJson(spec.config_json, path + ": $.config");
+  std::string dir = path;
+  const auto slash = dir.rfind('/');
+  dir = slash == std::string::npos ? "." : dir.substr(0, slash);
+  EpisodeOutputOptions output;
+  output.dir = args.Str("out", dir + ".replay");
+  control::EpisodeRecord record;
+  RunEpisode(spec, output, "declutter replay " + path, &record);
+  const nlohmann::json replayed = record.ToJson();
+
+  if (recorded.value("build_revision", std::string()) != BuildRevision())
+    std::printf("note: recorded with build %s, replayed with %s\n", recorded.value("build_revision", std::string("?")).c_str(),
+                BuildRevision().c_str());
+  // Compare step by step: the chosen action, the plan and the facts; then the outcome.
+  const auto& a = recorded["steps"];
+  const auto& b = replayed["steps"];
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const char* key : {"objects", "facts", "plan", "action", "truth_after"}) {
+      const nlohmann::json va = a[i].value(key, nlohmann::json()), vb = b[i].value(key, nlohmann::json());
+      if (va != vb) {
+        std::printf("diverged at step %zu: %s differs\n  recorded: %s\n  replayed: %s\n", i, key, va.dump().substr(0, 400).c_str(),
+                    vb.dump().substr(0, 400).c_str());
+        return static_cast<int>(ExitCode::kMismatch);
+      }
+    }
+  }
+  if (a.size() != b.size() || recorded.value("outcome", std::string()) != replayed["outcome"].get<std::string>()) {
+    std::printf("diverged: recorded %zu steps ending %s, replayed %zu steps ending %s\n", a.size(),
+                recorded.value("outcome", std::string("?")).c_str(), b.size(), replayed["outcome"].get<std::string>().c_str());
+    return static_cast<int>(ExitCode::kMismatch);
+  }
+  std::printf("reproduced exactly: %zu steps, outcome %s (re-run in %s)\n", a.size(),
+              replayed["outcome"].get<std::string>().c_str(), output.dir.c_str());
+  return 0;
+}
+
+const bool kRun = RegisterCommand({"run", "run one clearing episode in the simulator and record it", kRunHelp, &RunRun});
+const bool kReplay = RegisterCommand({"replay", "re-run a recorded episode and check it reproduces", kReplayHelp, &RunReplay});
+
+}  // namespace
+}  // namespace declutter::tools
