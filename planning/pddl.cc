@@ -711,7 +711,15 @@ class ExpandedWriter {
         ForEach(e.vars, 0, b, [&] { s += " " + Effect(e.children[0], b, n); });
         return s + ")";
       }
-      case EffectKind::kWhen: return "(when " + Formula(e.condition, b, n) + " " + Effect(e.children[0], b, n) + ")";
+      case EffectKind::kWhen: {
+        // (when p (not p)) is the plain delete (not p): this keeps the encoding free of conditional
+        // effects, which Fast Downward's LM-cut does not support.
+        const PddlEffect& c = e.children[0];
+        if (e.condition.kind == FormulaKind::kAtom && c.kind == EffectKind::kDelete &&
+            Atom(e.condition.atom, *b, n) == Atom(c.atom, *b, n))
+          return "(not " + Atom(c.atom, *b, n) + ")";
+        return "(when " + Formula(e.condition, b, n) + " " + Effect(c, b, n) + ")";
+      }
       case EffectKind::kIncrease: {
         if (e.cost.function < 0) return "(increase (total-cost) " + std::to_string(e.cost.constant) + ")";
         std::string s = "(increase (total-cost) (" + d_.functions[e.cost.function].name;

@@ -219,6 +219,22 @@ TEST_CASE("the expanded encoding has no quantifiers and the same optimum", "[pla
   }
 }
 
+TEST_CASE("the expanded table-clearing encoding has no quantifier and no conditional effect", "[planning][pddl]") {
+  TableClearingProblem prob;
+  prob.objects = {"o0", "o1", "o2"};
+  prob.init = {{"on", {"o1", "o0"}}, {"block_grasp", {"o2", "o1"}}, {"block_grasp", {"o1", "o2"}}};
+  prob.push_cost[{"o2", "dir3"}] = 5;
+  prob.goal_removed = prob.objects;
+  const PddlDomain d = ParseDomain(TableClearingDomainPddl(), "table_clearing.pddl");
+  const PddlProblem p = ParseProblem(WriteProblemPddl(prob), "p.pddl", d);
+  const ExpandedPddl e = WriteExpandedPddl(d, p);
+  CHECK(e.domain.find("exists") == std::string::npos);
+  CHECK(e.domain.find("forall") == std::string::npos);
+  CHECK(e.domain.find("when") == std::string::npos);
+  CHECK(e.domain.find("(:constants o0 - obj o1 - obj o2 - obj dir1 - direction") != std::string::npos);
+  CHECK(OptimalCost(e.domain, e.problem) == OptimalCost(TableClearingDomainPddl(), WriteProblemPddl(prob)));
+}
+
 TEST_CASE("malformed PDDL is reported with file, line, column and what was expected", "[planning][pddl]") {
   // Unclosed parenthesis: reported at the '(' that is never closed.
   CHECK(ErrorOf("(define (domain x)\n  (:predicates (p ?x)\n") == "d.pddl:2:3: '(' is never closed (end of file reached)");
