@@ -8,7 +8,8 @@ std::string WriteProblemPddl(const TableClearingProblem& p) {
   std::ostringstream os;
   os << "(define (problem " << p.name << ")\n  (:domain table_clearing)\n  (:objects";
   for (const auto& o : p.objects) os << " " << o;
-  os << " - obj\n   ";
+  if (!p.objects.empty()) os << " - obj";  // an empty table has no objects (and "(:objects - obj" is malformed)
+  os << "\n   ";
   for (const auto& d : DirectionNames()) os << " " << d;
   os << " - direction)\n  (:init\n";
   for (const auto& a : p.init) {

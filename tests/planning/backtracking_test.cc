@@ -117,3 +117,13 @@ TEST_CASE("backtracking stops within 5 x objects rejections or with no plan", "[
     CHECK(r.rejected.size() == static_cast<std::size_t>(r.iterations - (r.outcome == BacktrackingOutcome::kBoundReached ? 0 : 1)));
   }
 }
+
+TEST_CASE("an empty table is solved by the empty plan", "[planning][backtracking]") {
+  AstarPlanner planner;
+  TableClearingProblem empty;
+  const auto r = PlanWithBacktracking(empty, TableClearingDomainPddl(), &planner,
+                                      [](const PlanStep&) { return Feasibility{false, "never asked"}; }, SearchLimits{});
+  CHECK(r.outcome == BacktrackingOutcome::kFeasible);
+  CHECK(r.plan.empty());
+  CHECK(r.iterations == 1);
+}
