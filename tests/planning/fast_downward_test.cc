@@ -70,7 +70,7 @@ TEST_CASE("FastDownwardPlanner says clearly when Fast Downward is missing", "[pl
   CHECK(MakePlanner("fast-downward-astar")->Solve(in, SearchLimits{}).status == PlanStatus::kUnavailable);
 }
 
-TEST_CASE("Fast Downward, where installed, agrees with the built-in A* and handles its time limit",
+TEST_CASE("Fast Downward, where installed, agrees with the built-in A* and passes the validator",
           "[planning][fast_downward]") {
   const std::string fd = FindFastDownward("");
   if (fd.empty()) {
