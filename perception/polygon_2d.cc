@@ -53,4 +53,11 @@ double DistanceToBoundary(const std::vector<Eigen::Vector2d>& poly, const Eigen:
   return best;
 }
 
+bool InsideConvexPolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
+  if (poly.size() < 3) return false;
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    if (Cross(poly[i], poly[(i + 1) % poly.size()], p) < 0) return false;
+  return true;
+}
+
 }  // namespace declutter::perception

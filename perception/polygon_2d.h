@@ -19,4 +19,7 @@ double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
 /// Infinity for an empty polygon.
 double DistanceToBoundary(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
 
+/// True if `p` lies inside or on the counter-clockwise convex polygon `polygon` (at least 3 vertices).
+bool InsideConvexPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
+
 }  // namespace declutter::perception

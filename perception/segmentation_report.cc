@@ -41,6 +41,8 @@ nlohmann::json ToJson(const SegmentationResult& r) {
           {"num_above_table", r.num_above_table},
           {"num_supervoxels", r.num_supervoxels},
           {"num_lccp_segments", r.num_lccp_segments},
+          {"num_split_segments", r.num_split_segments},
+          {"num_merged_fragments", r.num_merged_fragments},
           {"num_objects", r.scene.objects.size()},
           {"times", ToJson(r.times)},
           {"objects", objects},

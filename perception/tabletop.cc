@@ -69,6 +69,10 @@ void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& 
   non_negative("smoothness_threshold", c.smoothness_threshold);
   if (c.k_factor < 0 || c.k_factor > 10) fail("k_factor", "must be in [0, 10]", c.k_factor);
   if (c.min_segment_size < 0) fail("min_segment_size", "must be >= 0", c.min_segment_size);
+  if (!(c.top_max_tilt_deg > 0 && c.top_max_tilt_deg < 90)) fail("top_max_tilt_deg", "must be in (0, 90)", c.top_max_tilt_deg);
+  positive("top_step_m", c.top_step_m);
+  if (c.top_min_points < 1) fail("top_min_points", "must be >= 1", c.top_min_points);
+  non_negative("top_height_tolerance_m", c.top_height_tolerance_m);
   positive("fragment_band_m", c.fragment_band_m);
   if (!(c.fragment_min_share > 0 && c.fragment_min_share <= 1)) fail("fragment_min_share", "must be in (0, 1]", c.fragment_min_share);
   non_negative("fragment_max_rise_m", c.fragment_max_rise_m);
@@ -101,6 +105,11 @@ SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const 
   r.Optional("sanity_check", &c.sanity_check);
   r.Optional("k_factor", &c.k_factor);
   r.Optional("min_segment_size", &c.min_segment_size);
+  r.Optional("split_multi_top", &c.split_multi_top);
+  r.Optional("top_max_tilt_deg", &c.top_max_tilt_deg);
+  r.Optional("top_step_m", &c.top_step_m);
+  r.Optional("top_min_points", &c.top_min_points);
+  r.Optional("top_height_tolerance_m", &c.top_height_tolerance_m);
   r.Optional("merge_side_fragments", &c.merge_side_fragments);
   r.Optional("fragment_band_m", &c.fragment_band_m);
   r.Optional("fragment_min_share", &c.fragment_min_share);
@@ -138,6 +147,11 @@ nlohmann::json ToJson(const SegmentationConfig& c) {
           {"sanity_check", c.sanity_check},
           {"k_factor", c.k_factor},
           {"min_segment_size", c.min_segment_size},
+          {"split_multi_top", c.split_multi_top},
+          {"top_max_tilt_deg", c.top_max_tilt_deg},
+          {"top_step_m", c.top_step_m},
+          {"top_min_points", c.top_min_points},
+          {"top_height_tolerance_m", c.top_height_tolerance_m},
           {"merge_side_fragments", c.merge_side_fragments},
           {"fragment_band_m", c.fragment_band_m},
           {"fragment_min_share", c.fragment_min_share},
@@ -226,8 +240,8 @@ void FrameToPoints(const DepthFrame& frame, const SegmentationConfig& config, st
 /// one whose points lie mostly within fragment_band_m of an earlier root's footprint outline, and whose
 /// top is not higher than that root's, joins the root. Returns the number of merged segments.
 int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& height,
-                       const std::vector<int>& above, const TablePlane& table, const SegmentationConfig& config,
-                       std::map<std::uint32_t, std::vector<int>>* segments) {
+                       const std::vector<int>& above, const std::vector<char>& flat_point, const TablePlane& table,
+                       const SegmentationConfig& config, std::map<std::uint32_t, std::vector<int>>* segments) {
   Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - table.normal_B.x() * table.normal_B;
   if (e1.norm() < 0.1) e1 = Eigen::Vector3d::UnitY() - table.normal_B.y() * table.normal_B;
   e1.normalize();
@@ -238,16 +252,18 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
     std::vector<Eigen::Vector2d> hull;
     double area;
     double top_m;
+    int flat_points;
   };
   std::vector<Footprint> prints;
   for (const auto& [label, members] : *segments) {
     if (label == 0) continue;
-    Footprint f{label, {}, {}, 0.0, -std::numeric_limits<double>::infinity()};
+    Footprint f{label, {}, {}, 0.0, -std::numeric_limits<double>::infinity(), 0};
     f.flat.reserve(members.size());
     for (int j : members) {
       const Eigen::Vector3f& p = points[above[j]];
       f.flat.emplace_back(u.dot(p), w.dot(p));
       f.top_m = std::max(f.top_m, static_cast<double>(height[above[j]]));
+      f.flat_points += flat_point.empty() ? 0 : flat_point[j];
     }
     f.hull = ConvexHull2d(f.flat);
     f.area = f.hull.size() >= 3 ? PolygonArea(f.hull) : 0.0;
@@ -259,7 +275,9 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
   for (const Footprint& f : prints) {
     const Footprint* parent = nullptr;
     double best_share = 0;
-    for (const Footprint* root : roots) {
+    // A segment with a top of its own is an object, not a side fragment.
+    const bool has_top = f.flat_points >= config.top_min_points && 2 * f.flat_points >= static_cast<int>(f.flat.size());
+    for (const Footprint* root : has_top ? std::vector<const Footprint*>{} : roots) {
       if (root->hull.size() < 3 || f.top_m > root->top_m + config.fragment_max_rise_m) continue;
       std::size_t in_band = 0;
       for (const auto& q : f.flat) in_band += DistanceToBoundary(root->hull, q) <= config.fragment_band_m;
@@ -278,6 +296,147 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
     ++merged;
   }
   return merged;
+}
+
+/// In-plane coordinates of points on the table (e1 from B's x axis where possible).
+struct PlaneBasis {
+  Eigen::Vector3f u, w;
+  explicit PlaneBasis(const TablePlane& table) {
+    Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - table.normal_B.x() * table.normal_B;
+    if (e1.norm() < 0.1) e1 = Eigen::Vector3d::UnitY() - table.normal_B.y() * table.normal_B;
+    e1.normalize();
+    u = e1.cast<float>();
+    w = table.normal_B.cross(e1).cast<float>();
+  }
+  Eigen::Vector2d Flat(const Eigen::Vector3f& p) const { return {u.dot(p), w.dot(p)}; }
+};
+
+/// A flat top: adjacent upward-facing supervoxels at similar heights.
+struct TopSurface {
+  std::vector<int> members;          // indices into `above`
+  std::vector<Eigen::Vector2d> hull; // footprint, counter-clockwise
+  double height_m = 0;               // 95th percentile of the members' heights
+};
+
+/// Finds the tops among the supervoxels (see SegmentationConfig::split_multi_top).
+std::vector<TopSurface> FindTops(const std::map<std::uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr>& supervoxels,
+                                 const std::multimap<std::uint32_t, std::uint32_t>& adjacency,
+                                 const std::vector<std::uint32_t>& sv_of_point, const std::vector<Eigen::Vector3f>& points,
+                                 const std::vector<float>& height, const std::vector<int>& above, const TablePlane& table,
+                                 const SegmentationConfig& config) {
+  const Eigen::Vector3f n = table.normal_B.cast<float>();
+  const float cos_tilt = static_cast<float>(std::cos(config.top_max_tilt_deg * M_PI / 180.0));
+  std::map<std::uint32_t, std::uint32_t> parent;  // union-find over flat supervoxels
+  std::map<std::uint32_t, float> sv_height;
+  for (const auto& [label, sv] : supervoxels) {
+    const Eigen::Vector3f normal(sv->normal_.normal_x, sv->normal_.normal_y, sv->normal_.normal_z);
+    if (!normal.allFinite() || std::abs(normal.dot(n)) < cos_tilt * normal.norm()) continue;
+    parent[label] = label;
+    sv_height[label] = n.dot(Eigen::Vector3f(sv->centroid_.x, sv->centroid_.y, sv->centroid_.z)) + static_cast<float>(table.offset_m);
+  }
+  const auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& [a, b] : adjacency) {
+    if (!parent.count(a) || !parent.count(b)) continue;
+    if (std::abs(sv_height[a] - sv_height[b]) > config.top_step_m) continue;
+    const std::uint32_t ra = find(a), rb = find(b);
+    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  std::map<std::uint32_t, TopSurface> by_root;
+  for (std::size_t j = 0; j < sv_of_point.size(); ++j)
+    if (parent.count(sv_of_point[j])) by_root[find(sv_of_point[j])].members.push_back(static_cast<int>(j));
+  const PlaneBasis basis(table);
+  std::vector<TopSurface> tops;
+  for (auto& [root, top] : by_root) {
+    if (static_cast<int>(top.members.size()) < config.top_min_points) continue;
+    std::vector<Eigen::Vector2d> flat;
+    std::vector<double> h;
+    for (int j : top.members) {
+      flat.push_back(basis.Flat(points[above[j]]));
+      h.push_back(height[above[j]]);
+    }
+    top.hull = ConvexHull2d(flat);
+    if (top.hull.size() < 3) continue;
+    const std::size_t k = std::min(h.size() - 1, static_cast<std::size_t>(0.95 * h.size()));
+    std::nth_element(h.begin(), h.begin() + k, h.end());
+    top.height_m = h[k];
+    tops.push_back(std::move(top));
+  }
+  return tops;
+}
+
+/// Splits every segment that holds two or more tops among them; returns the number of segments split.
+int SplitMultiTopSegments(const std::vector<TopSurface>& tops, const std::vector<Eigen::Vector3f>& points,
+                          const std::vector<float>& height, const std::vector<int>& above, const TablePlane& table,
+                          const SegmentationConfig& config, std::map<std::uint32_t, std::vector<int>>* segments) {
+  std::vector<int> segment_of(above.size(), -1);  // index into `keys`
+  std::vector<std::uint32_t> keys;
+  for (const auto& [key, members] : *segments) {
+    if (key == 0) continue;
+    for (int j : members) segment_of[j] = static_cast<int>(keys.size());
+    keys.push_back(key);
+  }
+  std::vector<std::vector<int>> tops_of(keys.size());  // tops with most of their points in the segment
+  for (std::size_t t = 0; t < tops.size(); ++t) {
+    std::map<int, int> count;
+    for (int j : tops[t].members)
+      if (segment_of[j] >= 0) ++count[segment_of[j]];
+    for (const auto& [s, c] : count)
+      if (2 * c > static_cast<int>(tops[t].members.size())) tops_of[s].push_back(static_cast<int>(t));
+  }
+  const PlaneBasis basis(table);
+  int split = 0;
+  for (std::size_t s = 0; s < keys.size(); ++s) {
+    if (tops_of[s].size() < 2) continue;
+    // Tops of one segment at the same height are parts of one surface (a top partly hidden by an
+    // object standing on it): join them.
+    std::vector<int> order = tops_of[s];
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return tops[a].height_m < tops[b].height_m; });
+    std::vector<TopSurface> joined;
+    for (int t : order) {
+      if (!joined.empty() && tops[t].height_m - joined.back().height_m <= config.top_step_m) {
+        TopSurface& j = joined.back();
+        std::vector<Eigen::Vector2d> corners = j.hull;
+        corners.insert(corners.end(), tops[t].hull.begin(), tops[t].hull.end());
+        j.hull = ConvexHull2d(corners);
+        j.height_m = tops[t].height_m;
+        continue;
+      }
+      joined.push_back(tops[t]);
+    }
+    if (joined.size() < 2) continue;
+    std::vector<int> members = std::move((*segments)[keys[s]]);
+    segments->erase(keys[s]);
+    std::vector<std::vector<int>> parts(joined.size());
+    for (int j : members) {
+      const Eigen::Vector2d q = basis.Flat(points[above[j]]);
+      const double h = height[above[j]];
+      int best = -1;
+      double best_height = std::numeric_limits<double>::infinity(), best_distance = best_height;
+      int nearest = 0;
+      for (std::size_t k = 0; k < joined.size(); ++k) {
+        const TopSurface& top = joined[k];
+        const bool inside = InsideConvexPolygon(top.hull, q);
+        const double distance = inside ? 0.0 : DistanceToBoundary(top.hull, q);
+        if (distance < best_distance) best_distance = distance, nearest = static_cast<int>(k);
+        if (distance <= config.fragment_band_m && top.height_m >= h - config.top_height_tolerance_m &&
+            top.height_m < best_height) {
+          best_height = top.height_m;
+          best = static_cast<int>(k);
+        }
+      }
+      parts[best >= 0 ? best : nearest].push_back(j);
+    }
+    for (auto& part : parts) {
+      if (part.empty()) continue;
+      std::sort(part.begin(), part.end());
+      (*segments)[static_cast<std::uint32_t>(part.front()) + 1] = std::move(part);
+    }
+    ++split;
+  }
+  return split;
 }
 
 /// Fails the result with `status` and `message`.
@@ -441,6 +600,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
 
   // 5. VCCS supervoxels and LCCP segments.
   std::map<std::uint32_t, std::vector<int>> segments;  // segment key -> indices into `above` (ascending)
+  std::vector<char> flat_point;  // per point of `above`: its supervoxel faces up
   if (!above.empty()) {
     t0 = Clock::now();
     pcl::PointCloud<pcl::PointXYZRGBA>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZRGBA>);
@@ -470,6 +630,8 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     std::multimap<std::uint32_t, std::uint32_t> adjacency;
     vccs.getSupervoxelAdjacency(adjacency);
     pcl::PointCloud<pcl::PointXYZL>::Ptr labeled = vccs.getLabeledCloud();
+    std::vector<std::uint32_t> sv_of_point(labeled->size());
+    for (std::size_t j = 0; j < labeled->size(); ++j) sv_of_point[j] = (*labeled)[j].label;
     r.num_supervoxels = static_cast<int>(supervoxels.size());
     r.times.supervoxels_ms = MsSince(t0);
 
@@ -493,12 +655,31 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     // vertices in pointer-ordered sets): re-key every segment by its first point, so that the same
     // frame always gives the same objects in the same order.
     for (auto& [label, members] : by_label) segments[label == 0 ? 0 : static_cast<std::uint32_t>(members.front()) + 1] = std::move(members);
+    r.num_lccp_segments = static_cast<int>(segments.size()) - (segments.count(0) ? 1 : 0);
+    {
+      const Eigen::Vector3f n = table.normal_B.cast<float>();
+      const float cos_tilt = static_cast<float>(std::cos(config.top_max_tilt_deg * M_PI / 180.0));
+      std::map<std::uint32_t, char> flat_sv;
+      for (const auto& [label, sv] : supervoxels) {
+        const Eigen::Vector3f normal(sv->normal_.normal_x, sv->normal_.normal_y, sv->normal_.normal_z);
+        flat_sv[label] = normal.allFinite() && std::abs(normal.dot(n)) >= cos_tilt * normal.norm();
+      }
+      flat_point.resize(sv_of_point.size(), 0);
+      for (std::size_t j = 0; j < sv_of_point.size(); ++j) {
+        const auto it = flat_sv.find(sv_of_point[j]);
+        flat_point[j] = it != flat_sv.end() && it->second;
+      }
+    }
+    if (config.split_multi_top && !supervoxels.empty()) {
+      const std::vector<TopSurface> tops =
+          FindTops(supervoxels, adjacency, sv_of_point, points, height, above, table, config);
+      r.num_split_segments = SplitMultiTopSegments(tops, points, height, above, table, config, &segments);
+    }
     r.times.lccp_ms = MsSince(t0);
   }
-  r.num_lccp_segments = static_cast<int>(segments.size()) - (segments.count(0) ? 1 : 0);
   if (config.merge_side_fragments) {
     t0 = Clock::now();
-    r.num_merged_fragments = MergeSideFragments(points, height, above, table, config, &segments);
+    r.num_merged_fragments = MergeSideFragments(points, height, above, flat_point, table, config, &segments);
     r.times.lccp_ms += MsSince(t0);
   }
 

@@ -49,6 +49,16 @@ struct SegmentationConfig {
   bool sanity_check = true;               ///< LCCP sanity criterion (thesis: on)
   int k_factor = 0;                       ///< LCCP extended convexity k (thesis: 0)
   int min_segment_size = 5;               ///< LCCP merges segments of fewer supervoxels (thesis: 5)
+  // Stacked and adjacent objects of different heights. Seen from above, VCCS supervoxels straddle
+  // the corner where one object's side meets another's top, and LCCP then joins them. A segment that
+  // holds two or more flat tops (groups of adjacent supervoxels facing up at similar heights) is split
+  // among them: each point goes to the lowest top whose footprint (widened by fragment_band_m) covers
+  // it and that is not lower than the point (not in the thesis).
+  bool split_multi_top = true;            ///< split segments holding several tops
+  double top_max_tilt_deg = 25.0;         ///< a supervoxel is flat if its normal is this close to the table normal
+  double top_step_m = 0.01;               ///< adjacent flat supervoxels join one top if their heights differ less
+  int top_min_points = 40;                ///< smaller tops are ignored
+  double top_height_tolerance_m = 0.01;   ///< a point may lie this much above the top it is given to
   // Side fragments. Seen from above, an object's side faces are sampled sparsely and VCCS often leaves
   // them unconnected to its top; such a segment lies in a thin band around a larger segment's footprint
   // and no higher than it, and is merged into it (not in the thesis).
@@ -115,6 +125,7 @@ struct SegmentationResult {
   int num_supervoxels = 0;                ///< supervoxels VCCS made
   int num_lccp_segments = 0;              ///< LCCP segments before the size filter (label 0 excluded)
   int num_merged_fragments = 0;           ///< LCCP segments merged into a neighbour as side fragments
+  int num_split_segments = 0;             ///< LCCP segments split among their tops
   StageTimes times;
 };
 

@@ -94,3 +94,15 @@ TEST_CASE("Rendered: the same frame gives the same segmentation", "[perception][
   const bool same_again = SegmentTabletop(again, SegmentationConfig{}).object_pixels == a.object_pixels;
   CHECK(same_again);
 }
+
+TEST_CASE("Rendered: a tall box standing on a wide box off the optical axis", "[perception][rendered]") {
+  // VCCS supervoxels straddle the corner where the upper box's side meets the lower box's top; the
+  // multi-top split separates what LCCP joins there.
+  CheckSegmentation({Box(0, 0.41, 0.31, {0.11, 0.092, 0.067}), Box(1, 0.417, 0.308, {0.047, 0.091, 0.148}, 0.0, 0.067)}, 8);
+}
+
+TEST_CASE("Rendered: adjacent boxes of different heights off the optical axis", "[perception][rendered]") {
+  CheckSegmentation({Box(0, 0.45, -0.30, {0.113, 0.093, 0.067}), Box(1, 0.45, -0.2235, {0.10, 0.06, 0.088}),
+                     Box(2, 0.80, 0.30, {0.05, 0.05, 0.12}), Box(3, 0.80, 0.3505, {0.05, 0.05, 0.06})},
+                    9);
+}
