@@ -367,7 +367,8 @@ std::vector<TopSurface> FindTops(const std::map<std::uint32_t, pcl::Supervoxel<p
   return tops;
 }
 
-/// Splits every segment that holds two or more tops among them; returns the number of segments split.
+/// Splits segments among their tops and hands points a segment's tops cannot explain (higher than all
+/// of them) to the lowest other top that covers them; returns the number of segments changed.
 int SplitMultiTopSegments(const std::vector<TopSurface>& tops, const std::vector<Eigen::Vector3f>& points,
                           const std::vector<float>& height, const std::vector<int>& above, const TablePlane& table,
                           const SegmentationConfig& config, std::map<std::uint32_t, std::vector<int>>* segments) {
@@ -378,65 +379,89 @@ int SplitMultiTopSegments(const std::vector<TopSurface>& tops, const std::vector
     for (int j : members) segment_of[j] = static_cast<int>(keys.size());
     keys.push_back(key);
   }
-  std::vector<std::vector<int>> tops_of(keys.size());  // tops with most of their points in the segment
+  // Tops per segment (a top belongs to the segment holding most of its points); tops of one segment
+  // at the same height are parts of one surface (a top partly hidden by an object on it): joined.
+  std::vector<std::vector<int>> tops_of(keys.size());
   for (std::size_t t = 0; t < tops.size(); ++t) {
     std::map<int, int> count;
     for (int j : tops[t].members)
       if (segment_of[j] >= 0) ++count[segment_of[j]];
-    for (const auto& [s, c] : count)
-      if (2 * c > static_cast<int>(tops[t].members.size())) tops_of[s].push_back(static_cast<int>(t));
+    for (const auto& [seg, c] : count)
+      if (2 * c > static_cast<int>(tops[t].members.size())) tops_of[seg].push_back(static_cast<int>(t));
   }
-  const PlaneBasis basis(table);
-  int split = 0;
-  for (std::size_t s = 0; s < keys.size(); ++s) {
-    if (tops_of[s].size() < 2) continue;
-    // Tops of one segment at the same height are parts of one surface (a top partly hidden by an
-    // object standing on it): join them.
-    std::vector<int> order = tops_of[s];
+  std::vector<TopSurface> joined;  // all segments' joined tops
+  std::vector<int> joined_segment;
+  std::vector<std::vector<int>> joined_of(keys.size());
+  for (std::size_t seg = 0; seg < keys.size(); ++seg) {
+    std::vector<int> order = tops_of[seg];
     std::sort(order.begin(), order.end(), [&](int a, int b) { return tops[a].height_m < tops[b].height_m; });
-    std::vector<TopSurface> joined;
     for (int t : order) {
-      if (!joined.empty() && tops[t].height_m - joined.back().height_m <= config.top_step_m) {
-        TopSurface& j = joined.back();
+      if (!joined_of[seg].empty() && tops[t].height_m - joined[joined_of[seg].back()].height_m <= config.top_step_m) {
+        TopSurface& j = joined[joined_of[seg].back()];
         std::vector<Eigen::Vector2d> corners = j.hull;
         corners.insert(corners.end(), tops[t].hull.begin(), tops[t].hull.end());
         j.hull = ConvexHull2d(corners);
         j.height_m = tops[t].height_m;
         continue;
       }
+      joined_of[seg].push_back(static_cast<int>(joined.size()));
       joined.push_back(tops[t]);
+      joined_segment.push_back(static_cast<int>(seg));
     }
-    if (joined.size() < 2) continue;
-    std::vector<int> members = std::move((*segments)[keys[s]]);
-    segments->erase(keys[s]);
-    std::vector<std::vector<int>> parts(joined.size());
-    for (int j : members) {
+  }
+  const PlaneBasis basis(table);
+  // The lowest top among `candidates` whose widened footprint covers q and that is not lower than h.
+  const auto lowest_cover = [&](const std::vector<int>& candidates, const Eigen::Vector2d& q, double h, int* nearest) {
+    int best = -1;
+    double best_height = std::numeric_limits<double>::infinity(), best_distance = best_height;
+    for (int k : candidates) {
+      const TopSurface& top = joined[k];
+      const double distance = InsideConvexPolygon(top.hull, q) ? 0.0 : DistanceToBoundary(top.hull, q);
+      if (distance < best_distance) best_distance = distance, *nearest = k;
+      if (distance <= config.fragment_band_m && top.height_m >= h - config.top_height_tolerance_m &&
+          top.height_m < best_height) {
+        best_height = top.height_m;
+        best = k;
+      }
+    }
+    return best;
+  };
+  std::vector<int> all(joined.size());
+  for (std::size_t k = 0; k < joined.size(); ++k) all[k] = static_cast<int>(k);
+  std::vector<std::vector<int>> parts(joined.size());
+  std::vector<char> changed(keys.size(), 0);
+  for (std::size_t seg = 0; seg < keys.size(); ++seg) {
+    if (joined_of[seg].empty()) continue;
+    if (joined_of[seg].size() > 1) changed[seg] = 1;
+    for (int j : (*segments)[keys[seg]]) {
       const Eigen::Vector2d q = basis.Flat(points[above[j]]);
       const double h = height[above[j]];
-      int best = -1;
-      double best_height = std::numeric_limits<double>::infinity(), best_distance = best_height;
-      int nearest = 0;
-      for (std::size_t k = 0; k < joined.size(); ++k) {
-        const TopSurface& top = joined[k];
-        const bool inside = InsideConvexPolygon(top.hull, q);
-        const double distance = inside ? 0.0 : DistanceToBoundary(top.hull, q);
-        if (distance < best_distance) best_distance = distance, nearest = static_cast<int>(k);
-        if (distance <= config.fragment_band_m && top.height_m >= h - config.top_height_tolerance_m &&
-            top.height_m < best_height) {
-          best_height = top.height_m;
-          best = static_cast<int>(k);
+      int nearest = joined_of[seg].front();
+      int k = lowest_cover(joined_of[seg], q, h, &nearest);
+      if (k < 0) {
+        int unused = -1;
+        const int other = lowest_cover(all, q, h, &unused);
+        if (other >= 0 && joined_segment[other] != static_cast<int>(seg)) {
+          k = other;
+          changed[seg] = changed[joined_segment[other]] = 1;
         }
       }
-      parts[best >= 0 ? best : nearest].push_back(j);
+      parts[k >= 0 ? k : nearest].push_back(j);
     }
-    for (auto& part : parts) {
-      if (part.empty()) continue;
-      std::sort(part.begin(), part.end());
-      (*segments)[static_cast<std::uint32_t>(part.front()) + 1] = std::move(part);
-    }
-    ++split;
   }
-  return split;
+  int count = 0;
+  for (std::size_t seg = 0; seg < keys.size(); ++seg) {
+    if (!changed[seg]) continue;
+    ++count;
+  }
+  for (std::size_t seg = 0; seg < keys.size(); ++seg)
+    if (!joined_of[seg].empty()) segments->erase(keys[seg]);
+  for (auto& part : parts) {
+    if (part.empty()) continue;
+    std::sort(part.begin(), part.end());
+    (*segments)[static_cast<std::uint32_t>(part.front()) + 1] = std::move(part);
+  }
+  return count;
 }
 
 /// Fails the result with `status` and `message`.
