@@ -167,8 +167,8 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
   // on every frame.
   thread_local std::vector<float> src, cos2_theta;
   thread_local std::vector<float> a, b;
-  src.assign(clean.begin(), clean.end());  // clean depth with shadowed pixels removed
-  cos2_theta.assign(n, 1.0f);
+  src.resize(n);  // clean depth with shadowed pixels removed (every element written below)
+  cos2_theta.resize(n);
   a.resize(W);  // ray slopes (u - cx) / fx and (v - cy) / fy
   b.resize(H);
   for (int u = 0; u < W; ++u) a[u] = static_cast<float>((u - K.cx) / K.fx);
@@ -186,6 +186,8 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
     for (int u = 0; u < W; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * W + u;
       const float z = clean[i];
+      src[i] = z;
+      cos2_theta[i] = 1.0f;
       if (std::isnan(z)) continue;
       // Tangents from the neighbour on the side with the smaller depth jump (keeps the surface's own
       // normal at occluding edges).
@@ -210,7 +212,7 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
       }
       if (v0 >= 0) {
         const CameraIntrinsics& P = projector->intrinsics;
-        const double up = P.fx * (a[u] - config.projector_x_m / z) + P.cx;
+        const double up = P.fx * (a[u] - static_cast<float>(config.projector_x_m) / z) + P.cx;
         if (up >= 0 && up <= P.width - 1) {
           const int u0 = std::min(static_cast<int>(up), P.width - 2);
           const float* pd = &projector->depth_m[static_cast<std::size_t>(v0) * P.width + u0];

@@ -82,8 +82,12 @@ Eigen::Isometry3d ProjectorPose(const Eigen::Isometry3d& X_BC, const KinectNoise
 
 /// Applies the noise model to the clean planar depth `clean_depth_m` (NaN where no surface) of a camera
 /// with intrinsics `K`, writing the measured depth into `*depth_m` (resized; NaN = invalid).
-/// `projector` is needed only if shadows are on (null: shadows skipped). Draws from `rng` only.
-/// Throws BadInput if the image size does not match `K` or the projector view is malformed.
+/// `projector` is needed only if shadows are on (null: shadows skipped). Draws from `rng` only, one
+/// 53-bit draw per pixel (plus rare extra draws of the ziggurat's slow path), so the same rng state and
+/// inputs give the same output bit for bit. Keeps about 3 MB of scratch buffers per calling thread
+/// between calls (fresh allocations would page-fault on every frame). About 10 ms of one core per
+/// 640 x 480 frame (`declutter bench render`). Throws BadInput if the image size does not match `K` or
+/// the projector view is malformed.
 void ApplyKinectNoise(const std::vector<float>& clean_depth_m, const perception::CameraIntrinsics& K,
                       const KinectNoiseConfig& config, const ProjectorView* projector, Rng* rng,
                       std::vector<float>* depth_m);
