@@ -215,16 +215,6 @@ void OffscreenRenderer::ReadBack(const CameraIntrinsics& K, bool rgb, bool depth
                  &gl_->context);
 }
 
-void OffscreenRenderer::RenderRaw(mjData* data, const Eigen::Isometry3d& X_BC, const CameraIntrinsics& K,
-                                  std::vector<float>* depth_buffer, std::vector<std::uint8_t>* rgb) {
-  Prepare(data, X_BC, K, /*segment=*/false);
-  const std::size_t n = static_cast<std::size_t>(K.width) * K.height;
-  if (depth_buffer) depth_buffer->resize(n);
-  if (rgb) rgb->resize(3 * n);
-  const mjrRect viewport = {0, 0, K.width, K.height};
-  mjr_readPixels(rgb ? rgb->data() : nullptr, depth_buffer ? depth_buffer->data() : nullptr, viewport, &gl_->context);
-}
-
 void OffscreenRenderer::RenderDepth(mjData* data, const Eigen::Isometry3d& X_BC, const CameraIntrinsics& K,
                                     std::vector<float>* depth_m, std::vector<std::uint8_t>* rgb) {
   DECLUTTER_THROW_UNLESS(depth_m != nullptr, "RenderDepth: null output");

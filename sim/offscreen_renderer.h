@@ -87,12 +87,6 @@ class OffscreenRenderer {
   void RenderLabels(mjData* data, const Eigen::Isometry3d& X_BC, const perception::CameraIntrinsics& K,
                     std::vector<std::int32_t>* labels);
 
-  /// Renders the plain colour and depth of the same view and hands back the raw buffers as MuJoCo reads
-  /// them (bottom row first, depth buffer values in [0, 1]): the bare `mjr_render` + `mjr_readPixels`
-  /// step, for benchmarks. `rgb` may be null.
-  void RenderRaw(mjData* data, const Eigen::Isometry3d& X_BC, const perception::CameraIntrinsics& K,
-                 std::vector<float>* depth_buffer, std::vector<std::uint8_t>* rgb);
-
   /// `glGetString(GL_RENDERER)`, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   const std::string& gl_renderer() const { return gl_renderer_; }
   /// `glGetString(GL_VERSION)`.
