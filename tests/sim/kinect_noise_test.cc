@@ -117,7 +117,7 @@ TEST_CASE("kinect noise: Nguyen coefficients as tabulated in facts/kinect.md", "
   CHECK(LateralSigmaPx(M_PI / 3) == Approx(0.87));
 }
 
-TEST_CASE("kinect noise: per-pixel std on a flat plane matches the model; depths are disparity steps", "[sim][noise]") {
+TEST_CASE("kinect noise: per-pixel std on a flat plane matches the model, depths are disparity steps", "[sim][noise]") {
   for (const double z : {1.0, 1.5}) {
     CAPTURE(z);
     const Rendered r = Render(TableXml(z, 0));
@@ -374,7 +374,7 @@ TEST_CASE("synthetic kinect: same seed same frame bit for bit, different seed di
   CHECK(!fa.metadata.at("gl_renderer").get<std::string>().empty());
 }
 
-TEST_CASE("synthetic kinect: noise off gives the clean depth; labels and rgb filled", "[sim][noise]") {
+TEST_CASE("synthetic kinect: noise off gives the clean depth, labels and rgb filled", "[sim][noise]") {
   auto model = LoadInlineModel(TableXml(1.0, 0.1));
   auto data = MakeData(model.get());
   KinectConfig config;

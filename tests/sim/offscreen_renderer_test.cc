@@ -56,7 +56,7 @@ TEST_CASE("renderer: camera pose is the optical frame of the model camera", "[si
   CHECK(!renderer.gl_version().empty());
 }
 
-TEST_CASE("renderer: depth of a box top equals the analytic distance; edges at the right pixels", "[sim][render]") {
+TEST_CASE("renderer: depth of a box top equals the analytic distance, edges at the right pixels", "[sim][render]") {
   auto model = LoadInlineModel(kSceneXml);
   auto data = MakeData(model.get());
   OffscreenRenderer renderer(model.get());
