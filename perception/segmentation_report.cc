@@ -13,7 +13,7 @@ nlohmann::json ToJson(const StageTimes& t) {
   return {{"points_ms", t.points_ms},           {"plane_ms", t.plane_ms}, {"hull_ms", t.hull_ms},
           {"prism_ms", t.prism_ms},             {"supervoxels_ms", t.supervoxels_ms},
           {"lccp_ms", t.lccp_ms},               {"objects_ms", t.objects_ms},
-          {"total_ms", t.total_ms}};
+          {"total_ms", t.total_ms},             {"wall_ms", t.wall_ms}};
 }
 
 nlohmann::json ToJson(const SegmentationResult& r) {

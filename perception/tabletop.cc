@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
 #include <limits>
 #include <map>
 #include <unordered_map>
@@ -191,9 +192,14 @@ TablePlane OrientedTablePlane(const Eigen::Vector4d& coefficients, const Eigen::
 // ---------------------------------------------------------------------------------------------------
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+/// CPU time of the calling thread [ms] (the pipeline is single-threaded): on a shared machine the
+/// wall-clock time of a stage measures the other processes as much as the stage.
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+double MsSince(double t0_ms) { return ThreadCpuMs() - t0_ms;
 }
 
 /// Points of the frame in B with their pixel indices (NaN and out-of-range depths dropped),
@@ -477,7 +483,8 @@ SegmentationResult Fail(SegmentationResult r, PerceptionStatus status, std::stri
 
 SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationConfig& config) {
   ValidateSegmentationConfig(config);
-  const Clock::time_point t_start = Clock::now();
+  const double t_start = ThreadCpuMs();
+  const auto wall_start = std::chrono::steady_clock::now();
   SegmentationResult r;
   const CameraIntrinsics& k = frame.intrinsics;
   if (k.width <= 0 || k.height <= 0 || frame.depth_m.empty())
@@ -492,7 +499,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
                     std::to_string(k.height) + " frame (fx " + std::to_string(k.fx) + ", fy " + std::to_string(k.fy) + ")");
 
   // 1. Points in B.
-  Clock::time_point t0 = Clock::now();
+  double t0 = ThreadCpuMs();
   std::vector<Eigen::Vector3f> points;
   FrameToPoints(frame, config, &points, &r.input_pixels);
   r.times.points_ms = MsSince(t0);
@@ -503,7 +510,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
   const Eigen::Vector3d p_BC = frame.X_BC.translation();
 
   // 2. Table plane: RANSAC on an even subsample, for a plane within table_max_tilt_deg of horizontal.
-  t0 = Clock::now();
+  t0 = ThreadCpuMs();
   const std::size_t stride = (points.size() + config.table_ransac_max_points - 1) / config.table_ransac_max_points;
   pcl::PointCloud<pcl::PointXYZ>::Ptr sample(new pcl::PointCloud<pcl::PointXYZ>);
   sample->reserve(points.size() / stride + 1);
@@ -550,7 +557,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
   // 3. Table outline: the plane maps image rows and columns to lines, so the convex hull of the table
   // inliers is the hull of each row's and each column's extreme inliers (a few hundred points instead of
   // a few hundred thousand).
-  t0 = Clock::now();
+  t0 = ThreadCpuMs();
   std::vector<int> row_min(k.height, -1), row_max(k.height, -1), col_min(k.width, -1), col_max(k.width, -1);
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (std::abs(height[i]) > config.table_distance_m) continue;
@@ -597,7 +604,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
 
   // 4. Points above the table, inside its outline (polygonal prism; the view point is the camera, so that
   // "above" is the camera's side of the plane: facts/mujoco-notes.md).
-  t0 = Clock::now();
+  t0 = ThreadCpuMs();
   std::vector<int> candidates;
   for (std::size_t i = 0; i < points.size(); ++i)
     if (height[i] >= config.min_object_height_m && height[i] <= config.max_object_height_m) candidates.push_back(static_cast<int>(i));
@@ -627,7 +634,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
   std::map<std::uint32_t, std::vector<int>> segments;  // segment key -> indices into `above` (ascending)
   std::vector<char> flat_point;  // per point of `above`: its supervoxel faces up
   if (!above.empty()) {
-    t0 = Clock::now();
+    t0 = ThreadCpuMs();
     pcl::PointCloud<pcl::PointXYZRGBA>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZRGBA>);
     cloud->reserve(above.size());
     const bool has_rgb = !frame.rgb.empty();
@@ -660,7 +667,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     r.num_supervoxels = static_cast<int>(supervoxels.size());
     r.times.supervoxels_ms = MsSince(t0);
 
-    t0 = Clock::now();
+    t0 = ThreadCpuMs();
     if (!supervoxels.empty()) {
       pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp;
       lccp.setConcavityToleranceThreshold(static_cast<float>(config.concavity_tolerance_deg));
@@ -703,13 +710,13 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     r.times.lccp_ms = MsSince(t0);
   }
   if (config.merge_side_fragments) {
-    t0 = Clock::now();
+    t0 = ThreadCpuMs();
     r.num_merged_fragments = MergeSideFragments(points, height, above, flat_point, table, config, &segments);
     r.times.lccp_ms += MsSince(t0);
   }
 
   // 6. Objects.
-  t0 = Clock::now();
+  t0 = ThreadCpuMs();
   for (const auto& [label, members] : segments) {
     if (label == 0 || static_cast<int>(members.size()) < config.min_points_per_object) {
       DroppedSegment s;
@@ -737,6 +744,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
   }
   r.times.objects_ms = MsSince(t0);
   r.times.total_ms = MsSince(t_start);
+  r.times.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
   return r;
 }
 

@@ -91,7 +91,8 @@ enum class PerceptionStatus {
 /// Name of a status, e.g. "no_table".
 const char* ToString(PerceptionStatus status);
 
-/// Wall-clock time of each stage [ms].
+/// Time of each stage [ms]: CPU time of the calling thread (the pipeline runs on one core), so that
+/// the numbers do not depend on what else the machine runs; `wall_ms` is the wall-clock total.
 struct StageTimes {
   double points_ms = 0;       ///< depth → points in B (NaN dropped, optional voxel grid)
   double plane_ms = 0;        ///< RANSAC table plane
@@ -101,6 +102,7 @@ struct StageTimes {
   double lccp_ms = 0;         ///< LCCP
   double objects_ms = 0;      ///< per-object rich hulls, centroids, boxes
   double total_ms = 0;        ///< everything
+  double wall_ms = 0;         ///< everything, wall clock
 };
 
 /// A segment that LCCP returned but that was too small to be an object (or VCCS' unlabelled points).

@@ -47,7 +47,7 @@ sim::GeneratorResult GenerateBenchScene(int n, std::uint64_t seed) {
 }
 
 struct StageSamples {
-  std::vector<double> points, plane, hull, prism, supervoxels, lccp, objects, total;
+  std::vector<double> points, plane, hull, prism, supervoxels, lccp, objects, total, wall;
   void Add(const perception::StageTimes& t) {
     points.push_back(t.points_ms);
     plane.push_back(t.plane_ms);
@@ -57,11 +57,12 @@ struct StageSamples {
     lccp.push_back(t.lccp_ms);
     objects.push_back(t.objects_ms);
     total.push_back(t.total_ms);
+    wall.push_back(t.wall_ms);
   }
 };
 
 void PrintTimes(const char* title, const StageSamples& s) {
-  std::printf("\n%s (%zu frames), [ms]\n", title, s.total.size());
+  std::printf("\n%s (%zu frames), CPU time of the pipeline's thread [ms]\n", title, s.total.size());
   std::printf("  %-22s %8s %8s %8s %7s\n", "stage", "median", "p10", "p90", "share");
   const double total_mean = Summarize(s.total).mean;
   const auto row = [&](const char* name, const std::vector<double>& v) {
@@ -77,6 +78,8 @@ void PrintTimes(const char* title, const StageSamples& s) {
   row("LCCP (+ fragments)", s.lccp);
   row("object geometry", s.objects);
   row("total", s.total);
+  const Summary w = Summarize(s.wall);
+  std::printf("  %-22s %8.2f %8.2f %8.2f   (wall clock on this machine, shared with other work)\n", "total, wall clock", w.median, w.p10, w.p90);
 }
 
 int RunBenchPerception(const std::vector<std::string>& tokens) {

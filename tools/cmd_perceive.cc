@@ -40,7 +40,7 @@ constexpr const char* kHelp =
     "  --no-noise       render clean depth\n"
     "\n"
     "writes into DIR:\n"
-    "  report.json               status, table plane, per-stage times [ms], objects (points, centroid,\n"
+    "  report.json               status, table plane, per-stage CPU times [ms], objects (points, centroid,\n"
     "                            box, hull size), dropped segments, and the evaluation: objects found vs\n"
     "                            true, per-object IoU, over-/under-segmentation, unmatched segments\n"
     "  segmentation_camera.png   camera view, one colour per segment (white: dropped small segments)\n"
@@ -102,10 +102,10 @@ int RunPerceive(const std::vector<std::string>& tokens) {
               e.found_objects, e.true_objects, e.matched_objects, e.mean_iou, e.over_segmented_objects,
               e.under_segmented_segments, e.unmatched_segments, r.dropped.size());
   const perception::StageTimes& t = r.times;
-  std::printf("times [ms]: points %.1f, plane %.1f, hull %.1f, prism %.1f, supervoxels %.1f, lccp %.1f, "
-              "objects %.1f, total %.1f (render %.1f)\n",
+  std::printf("CPU times [ms]: points %.1f, plane %.1f, hull %.1f, prism %.1f, supervoxels %.1f, lccp %.1f, "
+              "objects %.1f, total %.1f (wall clock %.1f; render %.1f)\n",
               t.points_ms, t.plane_ms, t.hull_ms, t.prism_ms, t.supervoxels_ms, t.lccp_ms, t.objects_ms, t.total_ms,
-              run.render_ms);
+              t.wall_ms, run.render_ms);
   std::printf("wrote %s/report.json, segmentation_camera.png, segmentation_top.png, labels_truth.png, %zu PCD files\n",
               out.c_str(), r.scene.objects.size());
   return static_cast<int>(ExitCode::kOk);
