@@ -40,7 +40,7 @@ Grounded GroundTable(const TableClearingProblem& prob) {
 
 }  // namespace
 
-TEST_CASE("A* equals exhaustive uniform-cost search on 200 random problems; every plan validates",
+TEST_CASE("A* equals exhaustive uniform-cost search on 200 random problems - every plan validates",
           "[planning][search]") {
   Rng rng(20260612);
   int solved = 0, unsolvable = 0, with_pushes = 0, gbfs_worse = 0;

@@ -14,7 +14,7 @@ using declutter::testing::Declutter;
 using declutter::testing::Slurp;
 using declutter::testing::Tmp;
 
-TEST_CASE("scene generate twice gives identical files; check summarises them", "[tools][scene]") {
+TEST_CASE("scene generate twice gives identical files - check summarises them", "[tools][scene]") {
   const std::string a = Tmp("scene_a.json"), b = Tmp("scene_b.json");
   const declutter::testing::CliRun ra = Declutter("scene generate --objects 8 --seed 1 -o " + a);
   const declutter::testing::CliRun rb = Declutter("scene generate --objects 8 --seed 1 -o " + b);
