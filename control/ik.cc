@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "common/error.h"
 #include "common/json_reader.h"
@@ -23,8 +24,8 @@ struct Attempt {
 };
 
 /// One Levenberg-Marquardt descent from `q0` (within limits).
-Attempt Descend(const Kinematics& kin, const Eigen::Isometry3d& X_BT, const JointVector& q0, const IkConfig& c) {
-  const JointLimits& lim = kin.limits();
+Attempt Descend(const Kinematics& kin, const JointLimits& lim, const Eigen::Isometry3d& X_BT, const JointVector& q0,
+                const IkConfig& c) {
   Attempt a;
   a.q = q0;
   Eigen::Isometry3d X;
@@ -130,9 +131,15 @@ const char* ToString(IkStatus status) {
 }
 
 IkResult SolveIk(const Kinematics& kin, const Eigen::Isometry3d& X_BG, const JointVector& seed, const IkConfig& config) {
+  return SolveIkWithin(kin, kin.limits(), X_BG, seed, config);
+}
+
+IkResult SolveIkWithin(const Kinematics& kin, const JointLimits& lim, const Eigen::Isometry3d& X_BG,
+                       const JointVector& seed, const IkConfig& config) {
   config.Validate();
   DECLUTTER_THROW_UNLESS(seed.allFinite(), "SolveIk: seed must be finite", seed.transpose());
-  const JointLimits& lim = kin.limits();
+  DECLUTTER_THROW_UNLESS(X_BG.matrix().allFinite(), "SolveIk: target pose must be finite");
+  DECLUTTER_THROW_UNLESS((lim.upper_rad.array() > lim.lower_rad.array()).all(), "SolveIk: empty joint limits");
   const Clock::time_point start = Clock::now();
   const bool timed = config.timeout_s > 0;
   const auto budget = std::chrono::duration<double>(config.timeout_s);
@@ -148,7 +155,7 @@ IkResult SolveIk(const Kinematics& kin, const Eigen::Isometry3d& X_BG, const Joi
     } else {
       for (int i = 0; i < kNumJoints; ++i) q0[i] = rng.Uniform(lim.lower_rad[i], lim.upper_rad[i]);
     }
-    const Attempt a = Descend(kin, X_BG, q0, config);
+    const Attempt a = Descend(kin, lim, X_BG, q0, config);
     result.attempts = k + 1;
     result.iterations += a.iterations;
     const double score = a.pos_err + a.rot_err;

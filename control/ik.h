@@ -67,4 +67,9 @@ struct IkResult {
 IkResult SolveIk(const Kinematics& kin, const Eigen::Isometry3d& X_BG, const JointVector& seed,
                  const IkConfig& config = {});
 
+/// As `SolveIk`, but within `limits` instead of `kin.limits()` (e.g. wider ones, to tell a pose that is
+/// unreachable from one that is reachable only beyond the limits). Restarts are drawn within `limits`.
+IkResult SolveIkWithin(const Kinematics& kin, const JointLimits& limits, const Eigen::Isometry3d& X_BG,
+                       const JointVector& seed, const IkConfig& config = {});
+
 }  // namespace declutter::control
