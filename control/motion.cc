@@ -233,6 +233,36 @@ TimingLimits MotionConfig::JointTiming() const {
   return t;
 }
 
+MotionExecution ExecuteMotion(const Motion& motion, Backend* backend) {
+  DECLUTTER_THROW_UNLESS(backend != nullptr, "ExecuteMotion: backend must not be null");
+  MotionExecution ex;
+  for (const MotionStep& s : motion.steps) {
+    if (s.kind == MotionStep::Kind::kGripper) {
+      const GripperReport g = backend->gripper(s.gripper);
+      if (s.gripper == GripperCommand::kClose) {
+        ex.held_after_close = g.holding;
+        ex.opening_after_close_m = g.opening_m;
+      }
+      if (!g.message.empty()) {
+        ex.failed_segment = s.segment;
+        ex.message = g.message;
+        return ex;
+      }
+      continue;
+    }
+    const ExecutionReport r = backend->execute(s.trajectory);
+    ex.duration_s += r.duration_s;
+    ex.max_tracking_error_rad = std::max(ex.max_tracking_error_rad, r.max_tracking_error_rad);
+    if (!r.reached) {
+      ex.failed_segment = s.segment;
+      ex.message = r.message;
+      return ex;
+    }
+  }
+  ex.completed = true;
+  return ex;
+}
+
 JointVector HomeJoints(const WorldSpec& world) {
   JointVector q;
   for (int i = 0; i < kNumJoints; ++i) q[i] = world.home_q_rad[i];

@@ -125,6 +125,21 @@ MotionResult PlanGrasp(const Kinematics& kin, const WorldSpec& world, const Gras
 MotionResult PlanPush(const Kinematics& kin, const WorldSpec& world, const PushTarget& push, const JointVector& q_now,
                       const MotionConfig& config = {});
 
+/// What happened when a motion was played on a backend.
+struct MotionExecution {
+  bool completed = false;                ///< every step ran and every trajectory reached its end
+  std::string failed_segment;            ///< the step that failed (empty if completed)
+  std::string message;                   ///< the backend's reason (empty if completed)
+  double duration_s = 0.0;               ///< total execution time reported by the backend
+  double max_tracking_error_rad = 0.0;   ///< largest joint tracking error over all trajectories
+  bool held_after_close = false;         ///< the last "close" step reported an object between the fingers
+  double opening_after_close_m = 0.0;    ///< finger gap reported by the last "close" step
+};
+
+/// Plays `motion` step by step on `backend` (throws only what the backend throws). Stops at the first
+/// trajectory that does not reach its end; gripper steps never stop it.
+MotionExecution ExecuteMotion(const Motion& motion, Backend* backend);
+
 /// The world's home pose as a joint vector.
 JointVector HomeJoints(const WorldSpec& world);
 

@@ -1,0 +1,161 @@
+#include "sim/sim_backend.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+
+namespace declutter::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+void SimBackendConfig::Validate() const {
+  const std::pair<const char*, double> positive[] = {{"start_tolerance_rad", start_tolerance_rad},
+                                                     {"reached_tolerance_rad", reached_tolerance_rad},
+                                                     {"gripper_time_s", gripper_time_s},
+                                                     {"holding_margin_m", holding_margin_m},
+                                                     {"home_speed_rad_per_s", home_speed_rad_per_s},
+                                                     {"home_acceleration_rad_per_s2", home_acceleration_rad_per_s2},
+                                                     {"max_trajectory_s", max_trajectory_s}};
+  for (const auto& [name, value] : positive) {
+    if (!(value > 0)) throw BadInput(std::string("SimBackendConfig.") + name + " must be > 0 (got " + std::to_string(value) + ")");
+  }
+  if (!(settle_max_s >= 0)) throw BadInput("SimBackendConfig.settle_max_s must be >= 0");
+}
+
+control::JointTrajectory MinimumJerkMove(const ArmVector& a, const ArmVector& b, double max_speed_rad_per_s,
+                                         double max_acceleration_rad_per_s2, double dt_s) {
+  DECLUTTER_THROW_UNLESS(max_speed_rad_per_s > 0 && max_acceleration_rad_per_s2 > 0 && dt_s > 0, max_speed_rad_per_s,
+                         max_acceleration_rad_per_s2, dt_s);
+  const double d = (b - a).cwiseAbs().maxCoeff();
+  // Quintic s(u) = 10u^3 - 15u^4 + 6u^5: peak ds/du 1.875, peak d2s/du2 10/sqrt(3) = 5.7735.
+  const double T = std::max({1.875 * d / max_speed_rad_per_s, std::sqrt(5.7735 * d / max_acceleration_rad_per_s2), 2 * dt_s});
+  const int n = std::max(2, static_cast<int>(std::ceil(T / dt_s)));
+  control::JointTrajectory t;
+  for (int i = 0; i <= n; ++i) {
+    const double u = static_cast<double>(i) / n;
+    const double s = u * u * u * (10 - 15 * u + 6 * u * u);
+    const double ds = 30 * u * u * (1 - u) * (1 - u) / T;
+    t.time_s.push_back(u * T);
+    t.position.push_back(a + s * (b - a));
+    t.velocity.push_back(ds * (b - a));
+  }
+  return t;
+}
+
+SimBackend::SimBackend(SimWorld* world, SimBackendConfig config, SenseFunction sense)
+    : world_(world), config_(config), sense_(std::move(sense)) {
+  DECLUTTER_THROW_UNLESS(world != nullptr, "SimBackend: world must not be null");
+  config_.Validate();
+}
+
+control::JointVector SimBackend::joints() { return world_->ArmPositions(); }
+
+control::ExecutionReport SimBackend::execute(const control::JointTrajectory& traj) {
+  control::ExecutionReport report;
+  trace_.clear();
+  DECLUTTER_THROW_UNLESS(!traj.empty() && traj.position.size() == traj.size() && traj.velocity.size() == traj.size(),
+                         "SimBackend::execute: malformed trajectory", traj.size(), traj.position.size(),
+                         traj.velocity.size());
+  if (!(traj.duration_s() <= config_.max_trajectory_s)) {
+    report.message = "trajectory longer than max_trajectory_s";
+    return report;
+  }
+  const ArmVector q0 = world_->ArmPositions();
+  const double start_err = (traj.position.front() - q0).cwiseAbs().maxCoeff();
+  if (start_err > config_.start_tolerance_rad) {
+    std::ostringstream os;
+    os << "trajectory starts " << start_err << " rad away from the current joints (tolerance "
+       << config_.start_tolerance_rad << ")";
+    report.message = os.str();
+    return report;
+  }
+  if (world_->status() != SimStatus::kOk) {
+    report.message = "simulation unstable: " + world_->status_message();
+    return report;
+  }
+  const double dt = world_->model()->opt.timestep;
+  const auto wall0 = Clock::now();
+  const double t_end = traj.duration_s();
+  const int n_traj = static_cast<int>(std::ceil(t_end / dt));
+  const int n_settle = static_cast<int>(std::ceil(config_.settle_max_s / dt));
+  control::JointVector q_ref, qd_ref;
+  double max_err = 0;
+  int steps = 0;
+  for (int k = 1; k <= n_traj + n_settle; ++k) {
+    const double t = k * dt;
+    control::SampleTrajectory(traj, t, &q_ref, &qd_ref);
+    world_->SetArmTarget(q_ref, qd_ref);
+    const SimStatus st = world_->Step(1);
+    ++steps;
+    const ArmVector q = world_->ArmPositions();
+    const double err = (q_ref - q).cwiseAbs().maxCoeff();
+    if (config_.record_trace) trace_.push_back({t, q_ref, q});
+    if (st != SimStatus::kOk) {
+      report.message = "simulation unstable: " + world_->status_message();
+      break;
+    }
+    if (k <= n_traj) {
+      max_err = std::max(max_err, err);
+    } else if (err <= config_.reached_tolerance_rad && world_->ArmVelocities().cwiseAbs().maxCoeff() < 0.05) {
+      break;  // settled at the last sample
+    }
+  }
+  simulated_s_ += steps * dt;
+  wall_s_ += std::chrono::duration<double>(Clock::now() - wall0).count();
+  const double final_err = (traj.position.back() - world_->ArmPositions()).cwiseAbs().maxCoeff();
+  report.max_tracking_error_rad = max_err;
+  report.duration_s = steps * dt;
+  report.reached = report.message.empty() && final_err <= config_.reached_tolerance_rad;
+  if (!report.reached && report.message.empty()) {
+    std::ostringstream os;
+    os << "final joint error " << final_err << " rad above the tolerance " << config_.reached_tolerance_rad;
+    report.message = os.str();
+  }
+  return report;
+}
+
+control::GripperReport SimBackend::gripper(control::GripperCommand command) {
+  control::GripperReport report;
+  if (command == control::GripperCommand::kOpen) {
+    world_->OpenGripper();
+  } else {
+    world_->CloseGripper();
+  }
+  const double dt = world_->model()->opt.timestep;
+  const int n = static_cast<int>(std::ceil(config_.gripper_time_s / dt));
+  const auto wall0 = Clock::now();
+  const SimStatus st = world_->Step(n);  // the arm holds its current reference meanwhile
+  simulated_s_ += n * dt;
+  wall_s_ += std::chrono::duration<double>(Clock::now() - wall0).count();
+  report.opening_m = world_->GripperOpening();
+  report.holding = command == control::GripperCommand::kClose &&
+                   report.opening_m > world_->gripper().closed_width_m + config_.holding_margin_m;
+  if (st != SimStatus::kOk) report.message = "simulation unstable: " + world_->status_message();
+  return report;
+}
+
+control::ExecutionReport SimBackend::home() {
+  ArmVector home;
+  for (int i = 0; i < kArmJoints; ++i) home[i] = world_->scene().world.home_q_rad[i];
+  return execute(MinimumJerkMove(world_->ArmPositions(), home, config_.home_speed_rad_per_s,
+                                 config_.home_acceleration_rad_per_s2));
+}
+
+perception::DepthFrame SimBackend::sense() {
+  if (!sense_) throw Error("SimBackend::sense: this backend was built without a renderer");
+  ArmVector home;
+  for (int i = 0; i < kArmJoints; ++i) home[i] = world_->scene().world.home_q_rad[i];
+  if ((world_->ArmPositions() - home).cwiseAbs().maxCoeff() > config_.reached_tolerance_rad) {
+    const control::ExecutionReport r = this->home();
+    if (!r.reached) throw Error("SimBackend::sense: could not bring the arm home: " + r.message);
+  }
+  return sense_(*world_);
+}
+
+}  // namespace declutter::sim

@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// `SimBackend`: the control interface (control/backend.h) over a MuJoCo `SimWorld`. Trajectories are
+/// interpolated (control::SampleTrajectory, cubic Hermite) every 2 ms physics step and tracked by the
+/// world's joint controller (PD + gravity compensation, 500 Hz); the fingers are the world's position
+/// servos, so a grasp holds an object only by contact friction. Nothing is deleted, welded or
+/// teleported. `sense()` moves the arm home (out of the camera's view) and renders the Kinect frame
+/// through the renderer given at construction.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "control/backend.h"
+#include "control/joint_trajectory.h"
+#include "sim/world.h"
+
+namespace declutter::sim {
+
+/// Options of a SimBackend.
+struct SimBackendConfig {
+  double start_tolerance_rad = 0.05;     ///< a trajectory's first sample must be this close to the joints
+  double reached_tolerance_rad = 0.02;   ///< execute(): final joint error counted as "reached"
+  double settle_max_s = 1.0;             ///< execute(): extra time holding the last sample to reach it
+  double gripper_time_s = 0.8;           ///< gripper(): time given to the fingers to move and settle
+  double holding_margin_m = 0.004;       ///< closed on an object: the gap stays this far above closed_width_m
+  double home_speed_rad_per_s = 1.0;     ///< home(): peak joint speed of the minimum-jerk move
+  double home_acceleration_rad_per_s2 = 1.0;  ///< home(): peak joint acceleration
+  double max_trajectory_s = 600.0;       ///< longer trajectories are refused (bounded loops)
+  bool record_trace = false;             ///< keep every step's reference and joints (see trace())
+
+  /// Throws BadInput naming the bad field.
+  void Validate() const;
+};
+
+/// One physics step of an execution, when SimBackendConfig::record_trace is on.
+struct TraceSample {
+  double t_s = 0;             ///< time since the start of the execution
+  ArmVector q_reference;      ///< the controller's reference
+  ArmVector q;                ///< the arm's joints after the step
+};
+
+/// Produces the Kinect frame of the world's current state (the renderer; see sim/ renderer headers).
+using SenseFunction = std::function<perception::DepthFrame(SimWorld& world)>;
+
+/// The simulator behind the control interface. Holds a non-owning pointer to the world, which must
+/// outlive it; the world's state may be read (ground truth) but not changed by others meanwhile.
+class SimBackend : public control::Backend {
+ public:
+  /// `sense` renders a frame; if empty, sense() throws Error (motion-only use, e.g. tests).
+  explicit SimBackend(SimWorld* world, SimBackendConfig config = {}, SenseFunction sense = {});
+
+  perception::DepthFrame sense() override;
+  control::JointVector joints() override;
+  control::ExecutionReport execute(const control::JointTrajectory& trajectory) override;
+  control::GripperReport gripper(control::GripperCommand command) override;
+  control::ExecutionReport home() override;
+
+  /// The world (ground truth for tests and metrics).
+  SimWorld& world() { return *world_; }
+  /// Steps of the last execute()/home() when record_trace is on.
+  const std::vector<TraceSample>& trace() const { return trace_; }
+  /// Simulated and wall-clock seconds spent stepping since construction (real-time factor = ratio).
+  double simulated_s() const { return simulated_s_; }
+  double wall_s() const { return wall_s_; }
+
+ private:
+  SimWorld* world_;
+  SimBackendConfig config_;
+  SenseFunction sense_;
+  std::vector<TraceSample> trace_;
+  double simulated_s_ = 0;
+  double wall_s_ = 0;
+};
+
+/// A minimum-jerk (quintic) joint move from a to b at rest at both ends, sampled every `dt_s`, whose
+/// duration keeps the peak speed and acceleration within the given limits.
+control::JointTrajectory MinimumJerkMove(const ArmVector& a, const ArmVector& b, double max_speed_rad_per_s,
+                                         double max_acceleration_rad_per_s2, double dt_s = 0.05);
+
+}  // namespace declutter::sim
