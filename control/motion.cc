@@ -191,6 +191,12 @@ void MotionConfig::Validate() const {
   for (const auto& [name, value] : positive) {
     if (!(value > 0)) throw BadInput(std::string("MotionConfig.") + name + " must be > 0 (got " + std::to_string(value) + ")");
   }
+  if (!(limit_nudge >= 0 && limit_nudge <= 0.2)) {
+    throw BadInput("MotionConfig.limit_nudge must be in [0, 0.2] (got " + std::to_string(limit_nudge) + ")");
+  }
+  if (max_bisections < 0 || max_bisections > 10) {
+    throw BadInput("MotionConfig.max_bisections must be in [0, 10] (got " + std::to_string(max_bisections) + ")");
+  }
   if (start_candidates < 1 || start_candidates > 100) {
     throw BadInput("MotionConfig.start_candidates must be in [1, 100] (got " + std::to_string(start_candidates) + ")");
   }
@@ -205,6 +211,8 @@ MotionConfig MotionConfig::FromJson(const JsonReader& r) {
   r.Optional("cartesian_step_m", &c.cartesian_step_m);
   r.Optional("cartesian_step_rad", &c.cartesian_step_rad);
   r.Optional("max_joint_step_rad", &c.max_joint_step_rad);
+  r.Optional("max_bisections", &c.max_bisections);
+  r.Optional("limit_nudge", &c.limit_nudge);
   r.Optional("joint_move_step_rad", &c.joint_move_step_rad);
   r.Optional("joint_velocity_rad_per_s", &c.joint_velocity_rad_per_s);
   r.Optional("joint_acceleration_rad_per_s2", &c.joint_acceleration_rad_per_s2);
@@ -269,15 +277,65 @@ JointVector HomeJoints(const WorldSpec& world) {
   return q;
 }
 
+namespace {
+
+/// Interpolated pose at fraction s of the segment.
+struct SegmentGeometry {
+  Eigen::Vector3d p0, p1;
+  Eigen::Quaterniond r0, r1;
+  double dist = 0;
+  Eigen::Isometry3d At(double s) const {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = r0.slerp(s, r1).toRotationMatrix();
+    X.translation() = p0 + s * (p1 - p0);
+    return X;
+  }
+};
+
+/// Solves the piece from fraction s_a (joints q_a) to s_b. A joint change above the continuity
+/// threshold is bisected (up to `depth` times): a fast but continuous passage (near a wrist
+/// singularity) shrinks with the step and passes; a flip to another branch does not.
+MotionStatus SolvePiece(const Kinematics& kin, const SegmentGeometry& g, double s_a, const JointVector& q_a, double s_b,
+                        const IkConfig& ik, double max_step_rad, double limit_nudge, int depth,
+                        std::vector<JointVector>* waypoints, std::vector<double>* arc_m) {
+  const Eigen::Isometry3d X = g.At(s_b);
+  // Seed: the previous waypoint nudged away from the joint limits (cubic in the normalised distance
+  // from mid-range); the minimum-norm IK step keeps most of the nudge in the null space, so the
+  // redundant joint drifts away from its limits along the path instead of running into them.
+  const JointLimits& lim = kin.limits();
+  const JointVector mid = lim.Middle(), half = 0.5 * (lim.upper_rad - lim.lower_rad);
+  const JointVector h = (q_a - mid).cwiseQuotient(half);
+  const JointVector seed = lim.Clamp(q_a - limit_nudge * (s_b - s_a) * h.cwiseProduct(h).cwiseProduct(h).cwiseProduct(half));
+  const IkResult r = SolveIk(kin, X, seed, ik);
+  if (r.solved() && (r.q - q_a).cwiseAbs().maxCoeff() <= max_step_rad) {
+    waypoints->push_back(r.q);
+    arc_m->push_back(g.dist * (s_b - s_a));
+    return MotionStatus::kOk;
+  }
+  if (depth > 0) {
+    const double s_m = 0.5 * (s_a + s_b);
+    const MotionStatus first = SolvePiece(kin, g, s_a, q_a, s_m, ik, max_step_rad, limit_nudge, depth - 1, waypoints, arc_m);
+    if (first != MotionStatus::kOk) return first;
+    return SolvePiece(kin, g, s_m, waypoints->back(), s_b, ik, max_step_rad, limit_nudge, depth - 1, waypoints, arc_m);
+  }
+  if (!r.solved()) return ClassifyIkFailure(kin, X, q_a, ik);
+  return MotionStatus::kDiscontinuity;
+}
+
+}  // namespace
+
 MotionStatus CartesianSegment(const Kinematics& kin, const JointVector& q_start, const Eigen::Isometry3d& X_end,
                               const MotionConfig& config, std::vector<JointVector>* waypoints,
                               std::vector<double>* arc_m, int* failed_waypoint) {
   const Eigen::Isometry3d X_start = kin.Tcp(q_start);
-  const Eigen::Vector3d p0 = X_start.translation(), p1 = X_end.translation();
-  const Eigen::Quaterniond r0(X_start.linear()), r1(X_end.linear());
-  const double dist = (p1 - p0).norm();
-  const double angle = r0.angularDistance(r1);
-  const int n = std::max(1, static_cast<int>(std::ceil(std::max(dist / config.cartesian_step_m,
+  SegmentGeometry g;
+  g.p0 = X_start.translation();
+  g.p1 = X_end.translation();
+  g.r0 = Eigen::Quaterniond(X_start.linear());
+  g.r1 = Eigen::Quaterniond(X_end.linear());
+  g.dist = (g.p1 - g.p0).norm();
+  const double angle = g.r0.angularDistance(g.r1);
+  const int n = std::max(1, static_cast<int>(std::ceil(std::max(g.dist / config.cartesian_step_m,
                                                                  angle / config.cartesian_step_rad))));
   IkConfig ik = config.ik;
   ik.seed_only = true;  // follow the seed's branch: restarts would jump to another configuration
@@ -285,22 +343,14 @@ MotionStatus CartesianSegment(const Kinematics& kin, const JointVector& q_start,
   ik.max_iterations = std::max(ik.max_iterations, 100);
   JointVector q = q_start;
   for (int k = 1; k <= n; ++k) {
-    const double s = static_cast<double>(k) / n;
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = r0.slerp(s, r1).toRotationMatrix();
-    X.translation() = p0 + s * (p1 - p0);
-    const IkResult r = SolveIk(kin, X, q, ik);
-    if (!r.solved()) {
+    const MotionStatus st = SolvePiece(kin, g, static_cast<double>(k - 1) / n, q, static_cast<double>(k) / n, ik,
+                                       config.max_joint_step_rad, config.limit_nudge * n, config.max_bisections,
+                                       waypoints, arc_m);
+    if (st != MotionStatus::kOk) {
       *failed_waypoint = k;
-      return ClassifyIkFailure(kin, X, q, ik);
+      return st;
     }
-    if ((r.q - q).cwiseAbs().maxCoeff() > config.max_joint_step_rad) {
-      *failed_waypoint = k;
-      return MotionStatus::kDiscontinuity;
-    }
-    waypoints->push_back(r.q);
-    arc_m->push_back(dist / n);
-    q = r.q;
+    q = waypoints->back();
   }
   return MotionStatus::kOk;
 }

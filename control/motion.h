@@ -13,7 +13,8 @@
 ///   the object's future pre-grasp and grasp (where the push leaves it) must have IK solutions.
 ///
 /// Cartesian segments are sampled every cartesian_step_m at most and solved by IK seeded with the
-/// previous waypoint; consecutive solutions must differ by at most max_joint_step_rad per joint.
+/// previous waypoint; consecutive solutions must differ by at most max_joint_step_rad per joint (a
+/// larger change is bisected up to max_bisections times before it counts as a discontinuity).
 
 #include <Eigen/Geometry>
 
@@ -57,6 +58,8 @@ struct MotionConfig {
   double cartesian_step_m = 0.01;               ///< largest TCP step between Cartesian waypoints
   double cartesian_step_rad = 0.05;             ///< largest TCP rotation between Cartesian waypoints
   double max_joint_step_rad = 0.15;             ///< largest per-joint change between Cartesian waypoints (no flips)
+  double limit_nudge = 0.03;                    ///< per Cartesian step: seed pulled from the limits by this x h^3 x half-range
+  int max_bisections = 4;                       ///< a too-large joint change is bisected up to this often
   double joint_move_step_rad = 0.05;            ///< sampling of joint-space moves
   double joint_velocity_rad_per_s = 1.0;        ///< per-joint speed limit (all joints)
   double joint_acceleration_rad_per_s2 = 1.0;   ///< per-joint acceleration limit (all joints)

@@ -1,0 +1,151 @@
+// Kinematics and motions against the MuJoCo world: FK vs the MJCF sites, and grasp and push trials
+// executed on the SimBackend with friction-only grasps (no rendering). The full 40-trial measurement
+// per case is `declutter bench motion`; these cases run fewer trials each to stay fast.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "common/error.h"
+#include "common/rng.h"
+#include "common/world_spec.h"
+#include "control/kinematics.h"
+#include "control/motion.h"
+#include "sim/sim_backend.h"
+#include "sim/world.h"
+#include "tools/motion_trials.h"
+
+using namespace declutter;
+using namespace declutter::control;
+
+namespace {
+
+sim::Scene EmptyScene() {
+  sim::Scene s;
+  s.name = "empty";
+  s.world = DefaultWorldSpec();
+  return s;
+}
+
+int CountGraspSuccesses(tools::TrialShape shape, int trials, std::uint64_t seed0) {
+  const Kinematics kin;
+  int ok = 0;
+  for (int i = 0; i < trials; ++i) {
+    const tools::TrialOutcome o = tools::RunGraspTrial(shape, seed0 + i, kin);
+    INFO("seed " << seed0 + i << ": " << o.plan_failure << o.execution_failure);
+    CHECK(o.planned);
+    ok += o.success;
+  }
+  return ok;
+}
+
+int CountPushSuccesses(int k, int trials, std::uint64_t seed0) {
+  const Kinematics kin;
+  int ok = 0;
+  for (int i = 0; i < trials; ++i) {
+    const tools::TrialOutcome o = tools::RunPushTrial(k, seed0 + i, kin);
+    INFO("seed " << seed0 + i << ": " << o.plan_failure << o.execution_failure << " displacement error "
+                 << o.displacement_error_m << " m, yaw change " << o.yaw_change_rad << " rad");
+    CHECK(o.planned);
+    CHECK(o.max_tcp_error_m < 0.01);  // the TCP tracks the Cartesian push within 1 cm
+    ok += o.success;
+  }
+  return ok;
+}
+
+}  // namespace
+
+TEST_CASE("Kinematics FK agrees with MuJoCo's gripper_tcp and tool_plate sites and link bodies", "[control][sim]") {
+  const Kinematics kin;
+  sim::SimWorld world(EmptyScene());
+  Rng rng(21);
+  const mjModel* m = world.model();
+  for (int k = 0; k < 50; ++k) {
+    JointVector q;
+    for (int i = 0; i < kNumJoints; ++i) q[i] = rng.Uniform(kin.limits().lower_rad[i], kin.limits().upper_rad[i]);
+    world.ResetArm(q);
+    world.Forward();
+    const Eigen::Isometry3d a = kin.Tcp(q), b = world.X_BTcp();
+    REQUIRE((a.translation() - b.translation()).norm() < 1e-6);
+    REQUIRE((a.linear() - b.linear()).norm() < 1e-6);
+    REQUIRE((kin.ToolPlate(q).translation() - world.X_BToolPlate().translation()).norm() < 1e-6);
+    const auto frames = kin.LinkFrames(q);
+    for (int f = 1; f <= kNumJoints; ++f) {
+      const int body = mj_name2id(m, mjOBJ_BODY, kin.frame_names()[f].c_str());
+      REQUIRE(body >= 0);
+      const Eigen::Vector3d p(world.data()->xpos[3 * body], world.data()->xpos[3 * body + 1],
+                              world.data()->xpos[3 * body + 2]);
+      REQUIRE((frames[f].translation() - p).norm() < 1e-6);
+    }
+  }
+}
+
+TEST_CASE("SimBackend refuses a trajectory that does not start at the arm, and tracks one that does", "[control][sim]") {
+  sim::SimWorld world(EmptyScene());
+  sim::SimBackend backend(&world);
+  const JointVector q0 = backend.joints();
+  JointVector far = q0;
+  far[0] += 0.5;
+  const JointTrajectory bad = sim::MinimumJerkMove(far, far, 1.0, 1.0);
+  const ExecutionReport refused = backend.execute(bad);
+  CHECK_FALSE(refused.reached);
+  CHECK(refused.message.find("away from the current joints") != std::string::npos);
+  CHECK((backend.joints() - q0).norm() < 1e-9);  // it did not move
+  const JointTrajectory good = sim::MinimumJerkMove(q0, far, 1.0, 1.0);
+  const ExecutionReport r = backend.execute(good);
+  CHECK(r.reached);
+  CHECK(r.duration_s >= good.duration_s());
+  CHECK(r.max_tracking_error_rad < 0.05);
+  CHECK((backend.joints() - far).cwiseAbs().maxCoeff() < 0.02);
+  const ExecutionReport h = backend.home();
+  CHECK(h.reached);
+  CHECK((backend.joints() - q0).cwiseAbs().maxCoeff() < 0.02);
+  const GripperReport closed = backend.gripper(GripperCommand::kClose);
+  CHECK_FALSE(closed.holding);  // nothing between the fingers
+  CHECK(closed.opening_m < world.gripper().closed_width_m + 0.002);
+  const GripperReport open = backend.gripper(GripperCommand::kOpen);
+  CHECK(open.opening_m > world.gripper().opening_width_m - 0.002);
+  CHECK_THROWS_AS(backend.sense(), Error);  // built without a renderer
+}
+
+TEST_CASE("An unreachable grasp is reported infeasible and the arm does not move", "[control][sim]") {
+  const Kinematics kin;
+  sim::Scene scene = EmptyScene();
+  sim::SceneObject o;
+  o.id = ObjectId{0};
+  o.size_m = Eigen::Vector3d(0.05, 0.05, 0.05);
+  o.position_m = Eigen::Vector3d(1.02, 0.45, 0.0255);  // far table corner, 1.1 m from the J1 axis
+  scene.objects.push_back(o);
+  sim::SimWorld world(scene);
+  sim::SimBackend backend(&world);
+  const JointVector q0 = backend.joints();
+  const GraspTarget g = tools::TopGrasp(o, world.ObjectPose(0), world.gripper());
+  const MotionResult r = PlanGrasp(kin, scene.world, g, q0);
+  CHECK(r.status == MotionStatus::kIkFailure);
+  CHECK(r.segment == "grasp");
+  CHECK_FALSE(r.reason.empty());
+  const MotionExecution ex = ExecuteMotion(r.motion, &backend);  // nothing to do
+  CHECK(ex.completed);
+  CHECK((backend.joints() - q0).norm() < 1e-9);
+}
+
+TEST_CASE("Grasp trials: isolated 5 cm box into the bin", "[control][sim]") {
+  CHECK(CountGraspSuccesses(tools::TrialShape::kCube, 10, 101) >= 10);  // >= 95%
+}
+
+TEST_CASE("Grasp trials: lying 6x15x6 cm box into the bin", "[control][sim]") {
+  CHECK(CountGraspSuccesses(tools::TrialShape::kLyingBox, 10, 201) >= 10);  // >= 95%
+}
+
+TEST_CASE("Grasp trials: cylinder into the bin", "[control][sim]") {
+  CHECK(CountGraspSuccesses(tools::TrialShape::kCylinder, 10, 301) >= 10);  // >= 95%
+}
+
+TEST_CASE("Push trials: 5 cm box 10 cm along +x and -x", "[control][sim]") {
+  CHECK(CountPushSuccesses(0, 6, 401) + CountPushSuccesses(1, 6, 411) >= 11);  // >= 90%
+}
+
+TEST_CASE("Push trials: 5 cm box 10 cm along +y and -y", "[control][sim]") {
+  CHECK(CountPushSuccesses(2, 6, 421) + CountPushSuccesses(3, 6, 431) >= 11);  // >= 90%
+}
