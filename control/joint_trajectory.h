@@ -31,7 +31,7 @@ struct JointTrajectory {
 /// between the samples' positions and velocities, the interpolation every backend tracks. Header-only
 /// so that backends outside the control library (sim/) use the same one. Requires a non-empty
 /// trajectory with as many positions and velocities as times.
-inline void SampleTrajectory(const JointTrajectory& trajectory, double t_s, JointVector* q, JointVector* dq) {
+inline void TrajectoryReference(const JointTrajectory& trajectory, double t_s, JointVector* q, JointVector* dq) {
   const std::vector<double>& T = trajectory.time_s;
   if (T.size() == 1 || t_s <= T.front()) {
     *q = trajectory.position.front();

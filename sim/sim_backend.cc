@@ -48,6 +48,14 @@ control::JointTrajectory MinimumJerkMove(const ArmVector& a, const ArmVector& b,
   return t;
 }
 
+SenseFunction KinectSense(SyntheticKinect* kinect) {
+  DECLUTTER_THROW_UNLESS(kinect != nullptr, "KinectSense: kinect must not be null");
+  return [kinect](SimWorld& world) {
+    world.Forward();
+    return kinect->Capture(world.data());
+  };
+}
+
 SimBackend::SimBackend(SimWorld* world, SimBackendConfig config, SenseFunction sense)
     : world_(world), config_(config), sense_(std::move(sense)) {
   DECLUTTER_THROW_UNLESS(world != nullptr, "SimBackend: world must not be null");
@@ -89,7 +97,7 @@ control::ExecutionReport SimBackend::execute(const control::JointTrajectory& tra
   int steps = 0;
   for (int k = 1; k <= n_traj + n_settle; ++k) {
     const double t = k * dt;
-    control::SampleTrajectory(traj, t, &q_ref, &qd_ref);
+    control::TrajectoryReference(traj, t, &q_ref, &qd_ref);
     world_->SetArmTarget(q_ref, qd_ref);
     const SimStatus st = world_->Step(1);
     ++steps;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// `SimBackend`: the control interface (control/backend.h) over a MuJoCo `SimWorld`. Trajectories are
-/// interpolated (control::SampleTrajectory, cubic Hermite) every 2 ms physics step and tracked by the
+/// interpolated (control::TrajectoryReference, cubic Hermite) every 2 ms physics step and tracked by the
 /// world's joint controller (PD + gravity compensation, 500 Hz); the fingers are the world's position
 /// servos, so a grasp holds an object only by contact friction. Nothing is deleted, welded or
 /// teleported. `sense()` moves the arm home (out of the camera's view) and renders the Kinect frame
@@ -13,6 +13,7 @@
 
 #include "control/backend.h"
 #include "control/joint_trajectory.h"
+#include "sim/kinect.h"
 #include "sim/world.h"
 
 namespace declutter::sim {
@@ -42,6 +43,10 @@ struct TraceSample {
 
 /// Produces the Kinect frame of the world's current state (the renderer; see sim/ renderer headers).
 using SenseFunction = std::function<perception::DepthFrame(SimWorld& world)>;
+
+/// A SenseFunction capturing with `kinect` (bound to the world's model; must outlive the backend):
+/// mj_forward, then SyntheticKinect::Capture.
+SenseFunction KinectSense(SyntheticKinect* kinect);
 
 /// The simulator behind the control interface. Holds a non-owning pointer to the world, which must
 /// outlive it; the world's state may be read (ground truth) but not changed by others meanwhile.

@@ -12,6 +12,8 @@
 #include "common/world_spec.h"
 #include "control/kinematics.h"
 #include "control/motion.h"
+#include "perception/depth_frame.h"
+#include "sim/kinect.h"
 #include "sim/sim_backend.h"
 #include "sim/world.h"
 #include "tools/motion_trials.h"
@@ -148,4 +150,33 @@ TEST_CASE("Push trials: 5 cm box 10 cm along +x and -x", "[control][sim]") {
 
 TEST_CASE("Push trials: 5 cm box 10 cm along +y and -y", "[control][sim]") {
   CHECK(CountPushSuccesses(2, 6, 421) + CountPushSuccesses(3, 6, 431) >= 11);  // >= 90%
+}
+
+TEST_CASE("SimBackend::sense brings the arm home and renders a Kinect frame without the arm in it", "[control][sim]") {
+  sim::Scene scene = EmptyScene();
+  sim::SceneObject o;
+  o.id = ObjectId{3};
+  o.size_m = Eigen::Vector3d(0.05, 0.05, 0.05);
+  o.position_m = Eigen::Vector3d(0.6, 0.0, 0.0255);
+  scene.objects.push_back(o);
+  sim::SimWorld world(scene);
+  sim::KinectConfig kc;
+  kc.rgb = false;
+  sim::SyntheticKinect kinect(world.model(), kc, 5);
+  sim::SimBackend backend(&world, {}, sim::KinectSense(&kinect));
+  // Move the arm away from home first: sense() must bring it back before capturing.
+  JointVector q = backend.joints();
+  JointVector away = q;
+  away << 0.0, 0.3, 0.0, 1.5, 0.0, 0.5, 0.0;
+  REQUIRE(backend.execute(sim::MinimumJerkMove(q, away, 1.0, 1.0)).reached);
+  const perception::DepthFrame f = backend.sense();
+  CHECK((backend.joints() - HomeJoints(scene.world)).cwiseAbs().maxCoeff() < 0.02);
+  REQUIRE(f.labels.size() == static_cast<std::size_t>(f.intrinsics.width * f.intrinsics.height));
+  int object_px = 0, robot_px = 0;
+  for (std::int32_t l : f.labels) {
+    object_px += l == 3;
+    robot_px += l == perception::kLabelRobot;
+  }
+  CHECK(object_px > 100);
+  CHECK(robot_px == 0);
 }

@@ -62,15 +62,15 @@ TEST_CASE("Time parameterisation respects velocity, acceleration and Cartesian l
   CHECK(vmax == Approx(1.0).epsilon(1e-6));
   // Sampled reference: positions continuous, accelerations bounded.
   JointVector q, dq, q_prev, dq_prev;
-  SampleTrajectory(t, 0.0, &q_prev, &dq_prev);
+  TrajectoryReference(t, 0.0, &q_prev, &dq_prev);
   const double h = 0.002;
   for (double s = h; s <= t.duration_s(); s += h) {
-    SampleTrajectory(t, s, &q, &dq);
+    TrajectoryReference(t, s, &q, &dq);
     CHECK((dq - dq_prev).cwiseAbs().maxCoeff() / h <= 1.0 + 1e-3);
     q_prev = q;
     dq_prev = dq;
   }
-  SampleTrajectory(t, 100.0, &q, &dq);
+  TrajectoryReference(t, 100.0, &q, &dq);
   CHECK((q - b).norm() < 1e-12);
   // Cartesian limit: 10 pieces of 1 cm at 5 cm/s take at least 2 s.
   std::vector<JointVector> wp;
