@@ -117,7 +117,7 @@ TEST_CASE("Grasp motion: straight approach and lift, over the bin, home", "[cont
   CHECK((r.motion.steps.back().trajectory.position.back() - home).norm() < 1e-9);
 }
 
-TEST_CASE("Push motion: down, straight push over length + gap, up, home; future grasp checked", "[control]") {
+TEST_CASE("Push motion: down, straight push over length + gap, up, home, and the future grasp is checked", "[control]") {
   const Kinematics kin;
   const WorldSpec world = DefaultWorldSpec();
   const MotionConfig cfg;
