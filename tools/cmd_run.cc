@@ -97,6 +97,7 @@ control::EpisodeOutcome RunEpisode(const EpisodeSpec& spec, const EpisodeOutputO
                     {"command", command_line},
                     {"seed", spec.seed},
                     {"noise", spec.noise},
+                    {"images", output.images},
                     {"config", spec.config_json},
                     {"effective_config", spec.config.ToJson()},
                     {"config_hash", HashHex(config_text)},
@@ -194,6 +195,7 @@ int RunReplay(const std::vector<std::string>& tokens) {
   dir = slash == std::string::npos ? "." : dir.substr(0, slash);
   EpisodeOutputOptions output;
   output.dir = args.Str("out", dir + ".replay");
+  output.images = recorded.value("images", false);  // the same work as the recorded run
   control::EpisodeRecord record;
   RunEpisode(spec, output, "declutter replay " + path, &record);
   const nlohmann::json replayed = record.ToJson();

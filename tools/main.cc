@@ -1,6 +1,10 @@
 // declutter: the command-line entry point. Subcommands register themselves (tools/cli.h).
 
+#include <sys/personality.h>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
@@ -74,6 +78,18 @@ int Main(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using declutter::tools::ExitCode;
+  // Determinism (DESIGN.md): PCL's supervoxel/LCCP segmentation orders its work by heap addresses,
+  // so with address-space randomisation the same frame can segment differently from one process
+  // to the next. Re-executing once without randomisation makes every run of this binary with the
+  // same inputs bit-identical (and `declutter replay` exact). DECLUTTER_KEEP_ASLR=1 skips it.
+  const int persona = personality(0xffffffff);
+  if (persona != -1 && !(persona & ADDR_NO_RANDOMIZE) && !std::getenv("DECLUTTER_KEEP_ASLR")) {
+    if (personality(static_cast<unsigned long>(persona) | ADDR_NO_RANDOMIZE) != -1) {
+      setenv("DECLUTTER_KEEP_ASLR", "1", 1);  // never loop, even where the flag does not stick
+      execv("/proc/self/exe", argv);
+      // execv failed: carry on with randomisation.
+    }
+  }
   try {
     return declutter::tools::Main(argc, argv);
   } catch (const declutter::BadInput& e) {

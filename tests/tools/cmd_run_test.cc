@@ -30,6 +30,8 @@ TEST_CASE("declutter run rejects bad input with exit code 2", "[tools]") {
 
 TEST_CASE("declutter run records an episode and replay reproduces it exactly", "[tools]") {
   const std::string out = Tmp("run_episode");
+
+
   auto r = Declutter("run --random 2 --seed 4 --images --out " + out);
   INFO(r.output);
   REQUIRE((r.exit_code == 0 || r.exit_code == 3));
