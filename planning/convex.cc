@@ -288,15 +288,15 @@ double SignedDistance(const PlacedSolid& a, const PlacedSolid& b, double cutoff_
     return box_gap;
   }
   if (stats) ++stats->fcl_queries;
-  fcl::DistanceRequestd request(false, true, 1e-6, 1e-6, 1e-7, fcl::GST_LIBCCD);
+  // GJK distance only: FCL's EPA (signed distance) asserts on overlaps with coplanar faces (a box
+  // standing on a box), so penetration depths come from the face-axis test.
+  fcl::DistanceRequestd request(false, false, 1e-6, 1e-6, 1e-7, fcl::GST_LIBCCD);
   fcl::DistanceResultd result;
   const fcl::Transform3d ta(a.X_BS.matrix()), tb(b.X_BS.matrix());
   fcl::distance(a.solid->shape.get(), ta, b.solid->shape.get(), tb, request, result);
   const double d = result.min_distance;
   if (d > 1e-9) return d;
-  const double pen = FaceAxisPenetration(a, b);
-  if (pen <= 0) return 0.0;
-  return -std::max(-d, pen);
+  return -FaceAxisPenetration(a, b);
 }
 
 }  // namespace declutter::planning

@@ -70,12 +70,12 @@ struct QueryStats {
 /// for vertical prisms (the rich hulls, boxes, upright cylinders) and an upper bound otherwise.
 double FaceAxisPenetration(const PlacedSolid& a, const PlacedSolid& b);
 
-/// Signed distance between two placed solids [m]: the Euclidean distance when apart, minus the
-/// penetration depth when they overlap (FCL + libccd GJK/EPA). When the bounding boxes are more than
-/// `cutoff_m` apart the box distance (a lower bound, >= cutoff_m) is returned without an FCL call.
-/// libccd's EPA reports a depth of 0 for some overlaps with coplanar faces (a box inside a longer
-/// box of the same cross-section): for touching or overlapping solids the depth is therefore the
-/// larger of EPA's and FaceAxisPenetration's, and a separating face axis overrides EPA.
+/// Signed distance between two placed solids [m]: the Euclidean distance when apart (FCL + libccd
+/// GJK), minus the penetration depth when they touch or overlap (FaceAxisPenetration: FCL's EPA
+/// asserts, and aborts the process, on overlaps with coplanar faces such as a box standing on a box,
+/// and reports a depth of 0 for a box inside a longer box of the same cross-section). When the
+/// bounding boxes are more than `cutoff_m` apart the box distance (a lower bound, >= cutoff_m) is
+/// returned without an FCL call.
 double SignedDistance(const PlacedSolid& a, const PlacedSolid& b, double cutoff_m, QueryStats* stats);
 
 }  // namespace declutter::planning

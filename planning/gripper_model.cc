@@ -8,6 +8,7 @@ namespace {
 std::vector<GripperPart> MakeParts(const GripperDimensions& d, double gap_m) {
   const double half_gap = 0.5 * gap_m;
   const double outer = half_gap + d.finger_thickness_m;
+  const double palm_half = 0.5 * d.open_outer_width_m();  // the palm does not move with the fingers
   const double hy = 0.5 * d.finger_depth_m;
   std::vector<GripperPart> parts;
   auto add = [&](const std::string& name, Eigen::Vector3d lo, Eigen::Vector3d hi) {
@@ -17,9 +18,9 @@ std::vector<GripperPart> MakeParts(const GripperDimensions& d, double gap_m) {
     p.solid = MakeBoxSolid(p.box_G);
     parts.push_back(std::move(p));
   };
-  add("finger_left", {-outer, -hy, -d.finger_length_m}, {-half_gap, hy, 0.0});
-  add("finger_right", {half_gap, -hy, -d.finger_length_m}, {outer, hy, 0.0});
-  add("palm", {-outer, -hy, -d.tcp_from_mount_m}, {outer, hy, -d.finger_length_m});
+  add("finger_left", {half_gap, -hy, -d.finger_length_m}, {outer, hy, 0.0});
+  add("finger_right", {-outer, -hy, -d.finger_length_m}, {-half_gap, hy, 0.0});
+  add("palm", {-palm_half, -hy, -d.tcp_from_mount_m}, {palm_half, hy, -d.finger_length_m});
   return parts;
 }
 

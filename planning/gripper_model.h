@@ -15,7 +15,7 @@ namespace declutter::planning {
 
 /// One convex part of the gripper: an axis-aligned box in the gripper frame G.
 struct GripperPart {
-  std::string name;          ///< "finger_left" (-x), "finger_right" (+x) or "palm"
+  std::string name;          ///< "finger_left" (+x), "finger_right" (-x) or "palm" (the MuJoCo geoms are "gripper_<name>")
   Eigen::AlignedBox3d box_G; ///< extent in G [m]
   ConvexSolid solid;         ///< FCL convex box, vertices in G
 };
@@ -23,8 +23,9 @@ struct GripperPart {
 /// The gripper as three convex boxes (two fingers and the palm), open or closed. Frame G: origin at
 /// the centre of the fingertip plane (the TCP), z the approach direction (palm to fingertips), x the
 /// closing axis, y the finger depth. The fingers span z in [-finger_length, 0], the palm
-/// z in [-tcp_from_mount, -finger_length]; the palm is as wide as the fingers' outer faces. The wrist
-/// and arm above the palm are not modelled. Built once, read only.
+/// z in [-tcp_from_mount, -finger_length]; the palm is as wide as the open fingers' outer faces in
+/// both shapes (it is one rigid part, as in the MuJoCo model; the thesis' model shrank it when
+/// closed). The wrist and arm above the palm are not modelled. Built once, read only.
 class GripperModel {
  public:
   /// Builds both shapes; throws BadInput if a dimension is not positive or closed >= open.

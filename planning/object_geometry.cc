@@ -203,7 +203,11 @@ ObjectFrame ComputeObjectFrame(const perception::TabletopObject& object, const T
                       (std::abs(ext.y() - ext.x()) <= 1e-3 && std::abs(Perp(axis).x()) > std::abs(axis.x()) + 1e-9);
     if (swap) axis = Perp(axis);
   }
-  if (axis.x() < -1e-9 || (std::abs(axis.x()) <= 1e-9 && axis.y() < 0)) axis = -axis;
+  // Sign: within 90 degrees of the reference 30 degrees from e1 towards e2, so that the boundary
+  // (axes at 120 degrees) is away from the axis-aligned and diagonal orientations scenes favour and
+  // a few degrees of noise do not flip dir1 and dir2.
+  const Eigen::Vector2d reference(std::cos(M_PI / 6), std::sin(M_PI / 6));
+  if (axis.dot(reference) < 0) axis = -axis;
   AxisExtents(f.footprint, axis, &lo, &hi);
   f.extents_m = hi - lo;
   const Eigen::Vector2d c_ab = 0.5 * (lo + hi);

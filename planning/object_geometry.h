@@ -115,8 +115,9 @@ struct ObjectGeometry {
 /// points projected on the table, taken as the area moments of their convex footprint (uniform
 /// density: unevenly sampled side faces do not tilt the axes; the thesis used the top face's points); for near-isotropic point sets
 /// from the minimum-area bounding rectangle of the footprint (square tops), or the table's e1 axis
-/// (round tops). dir1 is the longer rectangle side, signed so that dir1 . e1 > 0 (dir1 . e2 > 0 on
-/// a tie): the choice is deterministic. Throws BadInput if the object has neither points nor hull.
+/// (round tops). dir1 is the longer rectangle side (the one nearer e1 for squares), signed so that
+/// it lies within 90 degrees of the direction 30 degrees from e1 towards e2: the choice is
+/// deterministic and stable under small noise for axis-aligned and diagonal objects. Throws BadInput if the object has neither points nor hull.
 ObjectFrame ComputeObjectFrame(const perception::TabletopObject& object, const TableFrame& table,
                                const ObjectGeometryConfig& config);
 /// The grasp pose (TCP grasp_depth_below_top under the top, at least grasp_min_tcp_height above

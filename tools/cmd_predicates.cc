@@ -18,12 +18,14 @@
 #include "sim/ground_truth.h"
 #include "sim/scene_io.h"
 #include "tools/cli.h"
+#include "tools/perception_run.h"
 
 namespace declutter::tools {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: declutter predicates SCENE --ground-truth --out DIR [--config FILE] [--pixel-m M]\n"
+    "usage: declutter predicates SCENE [--ground-truth] --out DIR [--config FILE] [--pixel-m M]\n"
+    "                            [--seed N] [--no-noise] [--seg-config FILE] [--true-ids]\n"
     "\n"
     "Computes the symbolic state of a scene file (thesis §3.3): the facts on, block_grasp and\n"
     "block_dir with the check behind each, the push lengths and costs, and prints them.\n"
@@ -32,8 +34,14 @@ constexpr const char* kHelp =
     "\n"
     "options:\n"
     "  --ground-truth   build the tabletop scene from the scene's true shapes and poses\n"
-    "                   (sim/ground_truth.h) instead of rendering and segmenting a Kinect frame.\n"
-    "                   Required for now: the depth path needs the renderer, which is not in this build.\n"
+    "                   (sim/ground_truth.h). Without it: render the scene's synthetic Kinect frame\n"
+    "                   (arm at home) and segment it (perception/tabletop.h), as `declutter perceive`.\n"
+    "  --seed N         Kinect noise seed (depth path; default 0)\n"
+    "  --no-noise       render without the Kinect noise model (depth path)\n"
+    "  --seg-config F   segmentation parameters (JSON, perception SegmentationConfig; depth path)\n"
+    "  --true-ids       depth path: name each segment matched to a true object (IoU >= 0.7) after\n"
+    "                   that object's scene id; unmatched segments get ids from 1000 (default: the\n"
+    "                   pipeline's own ids 0..n-1)\n"
     "  --out DIR        write DIR/facts.txt (the listing), DIR/problem.pddl (the PDDL problem)\n"
     "                   and DIR/top_view.png; DIR is created if missing (required)\n"
     "  --config FILE    predicate parameters (JSON, planning/predicates.h PredicateConfig;\n"
@@ -45,13 +53,18 @@ constexpr const char* kHelp =
     "push arrows (dir1..dir4) from the pusher's start, labelled with the push length in cm; red\n"
     "when blocked, labelled with the blockers ('T' = off the table).\n"
     "\n"
-    "exit codes: 0 ok, 2 bad input (scene, config, options), 6 depth path unavailable.\n"
+    "exit codes: 0 ok, 1 perception failed (no table in the frame), 2 bad input (scene, config,\n"
+    "options).\n"
     "\n"
     "example:\n"
-    "  declutter predicates scenes/thesis_fig1_5.json --ground-truth --out /tmp/pred\n";
+    "  declutter predicates scenes/thesis_fig1_5.json --ground-truth --out /tmp/pred\n"
+    "  declutter predicates scenes/stack.json --seed 3 --true-ids --out /tmp/pred_depth\n";
 
 int RunPredicates(const std::vector<std::string>& tokens) {
-  Args args(tokens, {{"ground-truth", false}, {"out", true}, {"config", true}, {"pixel-m", true}}, "predicates");
+  Args args(tokens,
+            {{"ground-truth", false}, {"out", true}, {"config", true}, {"pixel-m", true}, {"seed", true},
+             {"no-noise", false}, {"seg-config", true}, {"true-ids", false}},
+            "predicates");
   args.RequirePositional(1, "one scene file");
   const std::string out = args.RequiredStr("out");
   const double pixel_m = args.Double("pixel-m", 0.001);
@@ -62,13 +75,33 @@ int RunPredicates(const std::vector<std::string>& tokens) {
     config = planning::PredicateConfigFromJson(LoadJsonFile(path), path);
   }
   const sim::Scene scene = sim::LoadScene(args.positional()[0]);
-  if (!args.Has("ground-truth")) {
-    std::fprintf(stderr,
-                 "declutter predicates: the depth path (render + segment) is not available in this build; "
-                 "use --ground-truth\n");
-    return static_cast<int>(ExitCode::kUnavailable);
+  perception::TabletopScene tabletop;
+  if (args.Has("ground-truth")) {
+    tabletop = sim::GroundTruthTabletopScene(scene);
+  } else {
+    sim::KinectConfig kinect;
+    if (args.Has("no-noise")) kinect.noise.enabled = false;
+    const perception::SegmentationConfig seg = args.Has("seg-config")
+                                                   ? perception::LoadSegmentationConfig(args.Str("seg-config", ""))
+                                                   : perception::SegmentationConfig{};
+    const PerceptionRun run = RunPerception(scene, args.Seed("seed", 0), kinect, seg);
+    if (run.result.status != perception::PerceptionStatus::kOk) {
+      std::fprintf(stderr, "declutter predicates: perception failed: %s: %s\n", perception::ToString(run.result.status),
+                   run.result.message.c_str());
+      return static_cast<int>(ExitCode::kInternalError);
+    }
+    tabletop = run.result.scene;
+    const auto& e = run.evaluation;
+    std::printf("perception: %d objects found, %d true, %d matched (mean IoU %.3f)\n", e.found_objects, e.true_objects,
+                e.matched_objects, e.mean_iou);
+    if (args.Has("true-ids")) {
+      for (std::size_t i = 0; i < tabletop.objects.size(); ++i) tabletop.objects[i].id = ObjectId(1000 + static_cast<int>(i));
+      std::set<int> named;  // a segment that is the best match of two objects keeps one name
+      for (const auto& m : e.objects)
+        if (m.matched && m.best_segment >= 0 && named.insert(m.best_segment).second)
+          tabletop.objects[m.best_segment].id = m.true_id;
+    }
   }
-  const perception::TabletopScene tabletop = sim::GroundTruthTabletopScene(scene);
   const planning::GripperModel gripper(DefaultGripperDimensions());
   const planning::SymbolicState st = planning::ComputeSymbolicState(tabletop, gripper, config);
   const std::string listing = planning::FormatState(st);

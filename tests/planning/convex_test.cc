@@ -94,10 +94,12 @@ TEST_CASE("GripperModel boxes follow models/gripper.json", "[planning][gripper]"
   REQUIRE(g.open().size() == 3);
   REQUIRE(g.closed().size() == 3);
   // Open: inner faces opening apart, outer width opening + 2 fingers; palm above the fingers.
-  CHECK(g.open()[1].box_G.min().x() - g.open()[0].box_G.max().x() == Approx(d.opening_width_m));
+  CHECK(g.open()[0].box_G.min().x() - g.open()[1].box_G.max().x() == Approx(d.opening_width_m));
+  CHECK(g.open()[0].box_G.max().x() - g.open()[1].box_G.min().x() == Approx(d.open_outer_width_m()));
+  CHECK(g.closed()[0].box_G.min().x() - g.closed()[1].box_G.max().x() == Approx(d.closed_width_m));
+  CHECK(g.closed()[0].box_G.max().x() - g.closed()[1].box_G.min().x() == Approx(d.closed_outer_width_m()));
   CHECK(g.open()[2].box_G.sizes().x() == Approx(d.open_outer_width_m()));
-  CHECK(g.closed()[1].box_G.min().x() - g.closed()[0].box_G.max().x() == Approx(d.closed_width_m));
-  CHECK(g.closed()[2].box_G.sizes().x() == Approx(d.closed_outer_width_m()));
+  CHECK(g.closed()[2].box_G.sizes().x() == Approx(d.open_outer_width_m()));  // one rigid palm
   for (const auto* parts : {&g.open(), &g.closed()}) {
     CHECK((*parts)[0].box_G.max().z() == Approx(0.0));  // fingertips at the TCP plane
     CHECK((*parts)[0].box_G.min().z() == Approx(-d.finger_length_m));

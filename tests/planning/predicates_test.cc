@@ -75,8 +75,9 @@ PredicateConfig FixedPushes(double multiple) {
 }  // namespace
 
 TEST_CASE("Two boxes with room for the pusher: each blocks only the other's push towards it", "[planning][predicates]") {
-  // 16 cm between the faces: more than the 12 cm the pusher needs behind an object (3 cm gap + the
-  // closed gripper's 9 cm), and pushes of 5 x 4 cm = 20 cm reach the other box.
+  // 16 cm between the faces: more than the 14 cm the pusher needs behind an object (3 cm gap + the
+  // closed fingers' 9 cm + the palm's overhang of 2 cm), and pushes of 5 x 4 cm = 20 cm reach the
+  // other box.
   const double gap = 0.16;
   const auto st = Compute(MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.50 + 0.04 + gap, 0.0, kSize)}), FixedPushes(5.0));
   std::cout << FormatState(st);
@@ -90,7 +91,7 @@ TEST_CASE("Two boxes with room for the pusher: each blocks only the other's push
 }
 
 TEST_CASE("Two boxes 10 cm apart: pushes towards each other blocked by the sweep, away by the pusher", "[planning][predicates]") {
-  // The issue's 10 cm gap is narrower than the 12 cm the closed gripper needs behind an object, so
+  // The issue's 10 cm gap is narrower than the 14 cm the closed gripper needs behind an object, so
   // the push away from the other box is blocked too, by the pusher at its start pose (B3/B4).
   const auto st = Compute(MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.64, 0.0, kSize)}), FixedPushes(3.0));
   std::cout << FormatState(st);
@@ -225,16 +226,18 @@ TEST_CASE("Push costs follow the clearance of the pusher at its start pose", "[p
                                                      {0.02, 21}, {0.015, 34}, {0.01, 55}, {0.005, 91}, {0.0, 149}, {-0.01, 149}};
   for (const auto& [d, cost] : table) CHECK(PushCost(d, c) == cost);
   CHECK(PushCost(1.0, c) == 1);
-  // In a scene: o1's pusher for the push away from o0 (+x) stands 1 cm from o0 (13 cm gap, the
-  // pusher's rear 12 cm behind o1): cost ceil(exp(4)) = 55.
-  const auto st = Compute(MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.50 + 0.04 + 0.13, 0.0, kSize)}));
+  // In a scene: o1's pusher for the push away from o0 (+x): its palm, 13 cm long along the push,
+  // reaches 14 cm behind o1's face, 1 cm short of o0 (15 cm gap); the fingertips are at the lowest
+  // push height (1.5 cm), so the palm's lower edge is 1 cm above o0's top: clearance hypot(1, 1) cm,
+  // cost ceil(exp(100 (0.05 - 0.0141))) = 37.
+  const auto st = Compute(MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.50 + 0.04 + 0.15, 0.0, kSize)}));
   for (const auto& p : st.FindObject("o1")->geometry.push)
     if (p.direction_B.dot(kX) > 0.99) {
-      CHECK(p.clearance_m == Approx(0.01).margin(1e-4));
-      CHECK(p.cost == 55);
+      CHECK(p.clearance_m == Approx(std::hypot(0.01, 0.01)).margin(1e-4));
+      CHECK(p.cost == 37);
     }
   const auto problem = ToProblem(st);
-  CHECK(problem.push_cost.at({"o1", Dir(st, "o1", kX)}) == 55);
+  CHECK(problem.push_cost.at({"o1", Dir(st, "o1", kX)}) == 37);
 }
 
 TEST_CASE("Push directions: orthonormal, deterministic for square and round tops", "[planning][predicates]") {
