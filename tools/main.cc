@@ -80,8 +80,10 @@ int main(int argc, char** argv) {
   using declutter::tools::ExitCode;
   // Determinism (DESIGN.md): PCL's supervoxel/LCCP segmentation orders its work by heap addresses,
   // so with address-space randomisation the same frame can segment differently from one process
-  // to the next. Re-executing once without randomisation makes every run of this binary with the
-  // same inputs bit-identical (and `declutter replay` exact). DECLUTTER_KEEP_ASLR=1 skips it.
+  // to the next. Re-executing once without randomisation makes runs with the same inputs repeat on
+  // a quiet machine; it does not cover everything (the renderer's worker threads can still shift
+  // heap addresses under load), so this is a mitigation, not the fix, which belongs in perception.
+  // DECLUTTER_KEEP_ASLR=1 skips it.
   const int persona = personality(0xffffffff);
   if (persona != -1 && !(persona & ADDR_NO_RANDOMIZE) && !std::getenv("DECLUTTER_KEEP_ASLR")) {
     if (personality(static_cast<unsigned long>(persona) | ADDR_NO_RANDOMIZE) != -1) {

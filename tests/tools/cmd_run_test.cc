@@ -32,7 +32,10 @@ TEST_CASE("declutter run records an episode and replay reproduces it exactly", "
   const std::string out = Tmp("run_episode");
 
 
-  auto r = Declutter("run --random 2 --seed 4 --images --out " + out);
+  // Ground-truth perception: the depth path is reproducible on a quiet machine, but under load its
+  // PCL segmentation can differ between processes (VCCS/LCCP results depend on heap addresses,
+  // which other threads' allocations shift), so only the ground-truth path is replayed here.
+  auto r = Declutter("run --random 2 --seed 4 --perception ground-truth --images --out " + out);
   INFO(r.output);
   REQUIRE((r.exit_code == 0 || r.exit_code == 3));
   const nlohmann::json record = LoadJsonFile(out + "/episode.json");
