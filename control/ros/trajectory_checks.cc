@@ -70,29 +70,11 @@ std::string CheckTrajectory(const JointTrajectory& t, const RosBackendConfig& c,
 }
 
 void SampleTrajectory(const JointTrajectory& t, double t_s, JointVector* q, JointVector* qd) {
-  DECLUTTER_DEMAND(!t.empty() && t.position.size() == t.size());
-  const std::size_t n = t.size();
-  const bool has_v = t.velocity.size() == n;
-  if (n == 1 || t_s <= 0.0 || t_s >= t.duration_s()) {
-    const std::size_t k = (n == 1 || t_s <= 0.0) ? 0 : n - 1;
-    if (q) *q = t.position[k];
-    if (qd) *qd = (has_v && n > 1) ? t.velocity[k] : JointVector::Zero();
-    return;
-  }
-  const std::size_t k = static_cast<std::size_t>(std::upper_bound(t.time_s.begin(), t.time_s.end(), t_s) - t.time_s.begin()) - 1;
-  const double h = t.time_s[k + 1] - t.time_s[k];
-  const double s = (t_s - t.time_s[k]) / h;
-  const JointVector& p0 = t.position[k];
-  const JointVector& p1 = t.position[k + 1];
-  const JointVector v0 = has_v ? t.velocity[k] : JointVector::Zero();
-  const JointVector v1 = has_v ? t.velocity[k + 1] : JointVector::Zero();
-  const double s2 = s * s, s3 = s2 * s;
-  if (q) {
-    *q = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * h * v0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * h * v1;
-  }
-  if (qd) {
-    *qd = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * h * v0 + (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * h * v1) / h;
-  }
+  DECLUTTER_DEMAND(!t.empty() && t.position.size() == t.size() && t.velocity.size() == t.size(), t.size());
+  JointVector q_out, qd_out;
+  TrajectoryReference(t, t_s, &q_out, &qd_out);  // the interpolation every backend tracks
+  if (q) *q = q_out;
+  if (qd) *qd = qd_out;
 }
 
 JointTrajectory RestToRestMove(const JointVector& q0, const JointVector& q1, double peak_speed_rad_per_s,

@@ -19,10 +19,9 @@ namespace declutter::control {
 /// above the velocity limit; a first sample farther than start_tolerance_rad from `q_now`.
 std::string CheckTrajectory(const JointTrajectory& trajectory, const RosBackendConfig& config, const JointVector& q_now);
 
-/// Reference of `trajectory` at time `t_s` [s] (clamped to [0, duration]): cubic Hermite between
-/// samples with the samples' velocities (zero velocities when `velocity` is empty). Writes the
-/// position to `*q` and the velocity to `*qd` (either may be null). Precondition: CheckTrajectory
-/// found nothing wrong with the timing and sizes.
+/// Reference of `trajectory` at time `t_s` [s]: control::TrajectoryReference (cubic Hermite, the
+/// interpolation every backend tracks), with either output optional (null). Requires a position and a
+/// velocity per sample.
 void SampleTrajectory(const JointTrajectory& trajectory, double t_s, JointVector* q, JointVector* qd);
 
 /// A two-sample rest-to-rest move from `q0` to `q1` whose peak joint speed (1.5 times the mean speed
