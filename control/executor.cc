@@ -460,7 +460,27 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
       return verdict;
     };
     t0 = Clock::now();
-    const planning::BacktrackingResult plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+    planning::BacktrackingResult plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+    if (plan.outcome == planning::BacktrackingOutcome::kNoPlan && plan.planner_status == planning::PlanStatus::kUnsolvable &&
+        problem.goal_removed.size() > 1) {
+      // Proven: not every object can be cleared, whatever the order (e.g. two too-wide objects that
+      // block each other's neighbours). Keep in the goal only the objects that can be removed on
+      // their own, and clear those; the others are reported with what blocks them.
+      std::vector<std::string> clearable, unclearable;
+      for (const auto& o : problem.goal_removed) {
+        planning::TableClearingProblem single = problem;
+        single.goal_removed = {o};
+        planning::PlanningInput input;
+        input.domain_text = domain;
+        input.problem_text = planning::WriteProblemPddl(single);
+        (planner->Solve(input, limits).status == planning::PlanStatus::kSolved ? clearable : unclearable).push_back(o);
+      }
+      sj["unclearable_objects"] = unclearable;
+      if (!clearable.empty()) {
+        problem.goal_removed = clearable;
+        plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+      }
+    }
     const double plan_total_s = Since(t0);
     AddTime("planning", "planning_s", plan_total_s - motion_time_s, &stage_time_s, &sj);
     AddTime("motion", "motion_s", motion_time_s, &stage_time_s, &sj);
@@ -487,6 +507,15 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
         if (!so.geometry.grasp.graspable) why["grasp"] = "not graspable: " + so.geometry.grasp.reason;
         if (std::find(plan.dropped_objects.begin(), plan.dropped_objects.end(), so.name) != plan.dropped_objects.end())
           why["unreachable"] = "every action infeasible";
+        // What blocks it: the facts naming it as the blocked object.
+        nlohmann::json blocked = nlohmann::json::array();
+        for (const auto& f : state.facts)
+          if (f.atom.args.size() >= 2 && f.atom.args[1] == so.name && f.atom.args[0] != so.name) {
+            std::string text = "(" + f.atom.predicate;
+            for (const auto& a : f.atom.args) text += " " + a;
+            blocked.push_back(text + ")");
+          }
+        if (!blocked.empty()) why["blocked_by"] = blocked;
         reasons.push_back(why);
       }
       sj["no_plan"] = {{"outcome", planning::ToString(plan.outcome)}, {"planner", plan.planner_message}, {"objects", reasons}};

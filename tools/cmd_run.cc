@@ -19,6 +19,9 @@
 #include "sim/world.h"
 #include "tools/cli.h"
 #include "tools/episode_output.h"
+#ifdef DECLUTTER_WITH_ROS
+#include "control/ros/ros_backend.h"
+#endif
 
 namespace declutter::tools {
 namespace {
@@ -45,7 +48,11 @@ constexpr const char* kRunHelp =
     "  --out DIR             output directory (default episodes/<scene name or random_N_seed_S>)\n"
     "  --images              write per-step images and the contact sheet\n"
     "  --video               also write episode.mp4 (needs ffmpeg and --images)\n"
-    "  --noise off           clean depth instead of the Kinect noise model\n\n"
+    "  --noise off           clean depth instead of the Kinect noise model\n"
+    "  --backend B           sim (default) | ros: the same loop on a real robot (or on `declutter\n"
+    "                        sim-bridge`) through RosBackend; needs --ros-config FILE (see\n"
+    "                        control/ros/wam_ros.json); no ground truth, so no removal metrics\n"
+    "  --ros-config FILE     RosBackend configuration (topics, joints, tolerances, camera pose)\n\n"
     "exit codes: 0 table cleared; 3 objects left (no plan, budget, repeated state); 4 time budget;\n"
     "            5 backend failure or perception failure; 2 bad input; 1 internal error\n\n"
     "examples:\n"
@@ -119,6 +126,28 @@ control::EpisodeOutcome RunEpisode(const EpisodeSpec& spec, const EpisodeOutputO
   return outcome;
 }
 
+// The same loop on a robot behind ROS (RosBackend): no ground truth, so no removal metrics.
+control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const EpisodeSpec& spec,
+                                      const EpisodeOutputOptions& output, const std::string& command_line,
+                                      control::EpisodeRecord* record) {
+#ifdef DECLUTTER_WITH_ROS
+  std::unique_ptr<control::Backend> backend = control::MakeRosBackend(ros_config);
+  const control::Kinematics kinematics;
+  control::Executor executor(backend.get(), nullptr, &kinematics, DefaultWorldSpec(), spec.config);
+  record->header = {{"format", "declutter-episode-1"}, {"build_revision", BuildRevision()}, {"command", command_line},
+                    {"backend", "ros"}, {"ros_config", ros_config}, {"config", spec.config_json},
+                    {"effective_config", spec.config.ToJson()}, {"config_hash", HashHex(spec.config_json.dump())}};
+  EpisodeWriter writer(output);
+  executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) { writer.OnStep(r, a); };
+  const control::EpisodeOutcome outcome = executor.Run(record);
+  writer.Finish(*record);
+  return outcome;
+#else
+  (void)ros_config, (void)spec, (void)output, (void)command_line, (void)record;
+  throw Error("declutter run --backend ros: built without ROS");  // RunRun checks first
+#endif
+}
+
 // Applies the CLI options on top of a config JSON (options win).
 nlohmann::json MergeOptions(nlohmann::json config, const Args& args) {
   for (const char* key : {"planner", "search", "perception", "push"})
@@ -130,17 +159,27 @@ nlohmann::json MergeOptions(nlohmann::json config, const Args& args) {
 int RunRun(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
-             {"config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"}},
+             {"config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"}, {"ros-config"}},
             "run");
   args.RequirePositional(0, "no positional arguments");
-  if (args.Has("scene") == args.Has("random"))
+  const std::string backend = args.Choice("backend", "sim", {"sim", "ros"});
+#ifndef DECLUTTER_WITH_ROS
+  if (backend == "ros") {
+    std::fprintf(stderr, "declutter run: --backend ros needs a build with ROS (tools/setup.sh installs it)\n");
+    return static_cast<int>(ExitCode::kUnavailable);
+  }
+#endif
+  if (backend == "sim" && args.Has("scene") == args.Has("random"))
     throw BadInput("declutter run: give exactly one of --scene FILE and --random N (see 'declutter run --help')");
-  const std::string backend = args.Choice("backend", "sim", {"sim"});
+  if (backend == "ros" && (args.Has("scene") || args.Has("random")))
+    throw BadInput("declutter run: --backend ros runs on the real table; --scene and --random are for the simulator");
   EpisodeSpec spec;
   spec.seed = args.Seed("seed", 0);
   spec.noise = args.Choice("noise", "on", {"on", "off"}) == "on";
-  std::string name;
-  if (args.Has("scene")) {
+  std::string name = "ros";
+  if (backend == "ros") {
+    // The real table: no scene file.
+  } else if (args.Has("scene")) {
     spec.scene = sim::LoadScene(args.Str("scene", ""));
     name = spec.scene.name.empty() ? "scene" : spec.scene.name;
   } else {
@@ -153,8 +192,10 @@ int RunRun(const std::vector<std::string>& tokens) {
   }
   // The episode starts from the scene exactly as its record stores it (text round trip), so that
   // `declutter replay` starts from bit-identical poses.
-  spec.scene_json = ParseJson(sim::SceneToText(spec.scene), "scene");
-  spec.scene = sim::SceneFromJson(spec.scene_json, "scene", DefaultWorldSpec());
+  if (backend == "sim") {
+    spec.scene_json = ParseJson(sim::SceneToText(spec.scene), "scene");
+    spec.scene = sim::SceneFromJson(spec.scene_json, "scene", DefaultWorldSpec());
+  }
   nlohmann::json config_json = args.Has("config") ? LoadJsonFile(args.Str("config", "")) : nlohmann::json::object();
   spec.config_json = MergeOptions(config_json, args);
   spec.config = control::ExecutorConfig::FromJson(spec.config_json, args.Has("config") ? args.Str("config", "") : "options");
@@ -166,7 +207,12 @@ int RunRun(const std::vector<std::string>& tokens) {
   for (const auto& t : tokens) command_line += " " + t;
 
   control::EpisodeRecord record;
-  const control::EpisodeOutcome outcome = RunEpisode(spec, output, command_line, &record);
+  control::EpisodeOutcome outcome;
+  if (backend == "ros") {
+    outcome = RunRosEpisode(args.RequiredStr("ros-config"), spec, output, command_line, &record);
+  } else {
+    outcome = RunEpisode(spec, output, command_line, &record);
+  }
   const auto& m = record.metrics;
   std::printf("%s: %s after %d actions (%d grasps, %d pushes); removed %d of %d objects; %d disturbances; %.1f s\n",
               output.dir.c_str(), record.outcome.c_str(), m.value("actions", 0), m.value("grasps", 0),
