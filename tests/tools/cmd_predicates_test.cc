@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/tools/declutter_cli.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,29 +13,10 @@
 
 namespace {
 
-struct Run {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using declutter::testing::Declutter;
+using Run = declutter::testing::CliRun;
 
-Run Declutter(const std::string& args) {
-  const std::string cmd = std::string(DECLUTTER_BINARY_DIR) + "/declutter " + args + " 2>&1";
-  Run r;
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string Slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using declutter::testing::Slurp;
 
 std::string Tmp(const std::string& name) { return std::string(DECLUTTER_BINARY_DIR) + "/test_tmp_" + name; }
 std::string Scene(const std::string& name) { return std::string(DECLUTTER_SOURCE_DIR) + "/scenes/" + name; }

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "tests/tools/declutter_cli.h"
+
 #include <sys/wait.h>
 
 #include <cmath>
@@ -18,21 +20,8 @@ using namespace declutter;
 
 namespace {
 
-struct Run {
-  int code;
-  std::string out;
-};
-
-Run Declutter(const std::string& args) {
-  const std::string cmd = std::string(DECLUTTER_BINARY_DIR) + "/declutter " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using declutter::testing::Declutter;
+using Run = declutter::testing::CliRun;
 
 std::string TempDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("declutter_cmd_render_test_" + name);
@@ -46,8 +35,8 @@ TEST_CASE("declutter render writes depth, rgb, labels, cloud and frame.json", "[
   const std::string dir = TempDir("ok");
   const std::string scene = DataPath("scenes/isolated_box.json");
   const Run run = Declutter("render " + scene + " --out " + dir + " --noise off --seed 3");
-  INFO(run.out);
-  REQUIRE(run.code == 0);
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
   for (const char* f : {"depth.png", "rgb.png", "labels.png", "cloud.pcd", "frame.json"})
     CHECK(std::filesystem::exists(dir + "/" + f));
   const perception::DepthFrame frame = perception::ReadFrame(dir + "/frame.json", dir + "/depth.png");
@@ -68,10 +57,10 @@ TEST_CASE("declutter render writes depth, rgb, labels, cloud and frame.json", "[
 TEST_CASE("declutter render: bad arguments exit with 2", "[tools][render]") {
   const std::string dir = TempDir("bad");
   const std::string scene = DataPath("scenes/isolated_box.json");
-  CHECK(Declutter("render " + scene).code == 2);                                   // no --out
-  CHECK(Declutter("render " + scene + " --out " + dir + " --noise maybe").code == 2);
-  CHECK(Declutter("render /no/such/scene.json --out " + dir).code == 2);
-  CHECK(Declutter("render " + scene + " --out " + dir + " --config /no/such.json").code == 2);
-  CHECK(Declutter("render --help").code == 0);
+  CHECK(Declutter("render " + scene).exit_code == 2);                                   // no --out
+  CHECK(Declutter("render " + scene + " --out " + dir + " --noise maybe").exit_code == 2);
+  CHECK(Declutter("render /no/such/scene.json --out " + dir).exit_code == 2);
+  CHECK(Declutter("render " + scene + " --out " + dir + " --config /no/such.json").exit_code == 2);
+  CHECK(Declutter("render --help").exit_code == 0);
   CHECK(!std::filesystem::exists(dir + "/depth.png"));
 }
