@@ -537,6 +537,18 @@ Plan EliminateActions(const GroundTask& task, const Plan& plan) {
   return best;
 }
 
+namespace {
+// A satisficing best-first search followed by action elimination (the plan stays valid, only
+// redundant actions go); the search time covers both.
+SearchResult RunSatisficing(const GroundTask& task, const BestFirstParams& p, Clock::time_point start,
+                            const SearchLimits& limits) {
+  SearchResult r = RunBestFirst(task, p, start, limits);
+  if (r.status == PlanStatus::kSolved) r.plan = EliminateActions(task, r.plan);
+  r.stats.search_time_s = Seconds(start);
+  return r;
+}
+}  // namespace
+
 SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const SearchLimits& limits) {
   ValidateSearchLimits(limits);
   const Clock::time_point start = Clock::now();
@@ -564,10 +576,7 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
       p.goal_at_generation = true;
       p.reopen = false;
       p.stubborn_sets = true;
-      SearchResult r = RunBestFirst(task, p, start, limits);
-      if (r.status == PlanStatus::kSolved) r.plan = EliminateActions(task, r.plan);
-      r.stats.search_time_s = Seconds(start);
-      return r;
+      return RunSatisficing(task, p, start, limits);
     }
     case SearchAlgorithm::kWeightedAstar: {
       BestFirstParams p;
@@ -575,10 +584,7 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
       p.h_weight = 2;
       p.reopen = false;
       p.stubborn_sets = true;
-      SearchResult r = RunBestFirst(task, p, start, limits);
-      if (r.status == PlanStatus::kSolved) r.plan = EliminateActions(task, r.plan);
-      r.stats.search_time_s = Seconds(start);
-      return r;
+      return RunSatisficing(task, p, start, limits);
     }
     case SearchAlgorithm::kAnytime: {
       BestFirstParams p;
