@@ -68,9 +68,11 @@ BacktrackingResult PlanWithBacktracking(const TableClearingProblem& problem, con
       fact = {"ik_unfeasible_dir", {o, first.args[1]}};
     }
     if (facts.insert(fact).second) r.problem.init.push_back(fact);
-    // All five actions of o infeasible: drop it from the goal.
-    int infeasible = facts.count({"ik_unfeasible_grasp", {o}}) ? 1 : 0;
-    for (const auto& d : DirectionNames()) infeasible += facts.count({"ik_unfeasible_dir", {o, d}}) ? 1 : 0;
+    // All five actions of o infeasible (rejected here, or ruled out by the state itself: o cannot
+    // be grasped at all, a push would leave the table): drop it from the goal.
+    int infeasible = facts.count({"ik_unfeasible_grasp", {o}}) || facts.count({"block_grasp", {o, o}}) ? 1 : 0;
+    for (const auto& d : DirectionNames())
+      infeasible += facts.count({"ik_unfeasible_dir", {o, d}}) || facts.count({"block_dir", {o, o, d}}) ? 1 : 0;
     auto& goal = r.problem.goal_removed;
     if (infeasible == 1 + static_cast<int>(DirectionNames().size()) && std::count(goal.begin(), goal.end(), o)) {
       goal.erase(std::remove(goal.begin(), goal.end(), o), goal.end());

@@ -3,8 +3,9 @@
 /// Plan with lazy geometric backtracking (thesis Algorithm 1): plan, check the first action with a
 /// feasibility oracle (the motion layer answers it with IK), and while it is infeasible add the matching
 /// `ik_unfeasible_grasp` / `ik_unfeasible_dir` fact and plan again. An object whose five actions (grasp
-/// and four pushes) have all been found infeasible is dropped from the goal and reported (thesis rule,
-/// facts/original-implementation.md §1.4). Bounded: at most 5 x objects rejections (each of the
+/// and four pushes) have all been found infeasible, or are ruled out by the state itself (the self-facts
+/// `(block_grasp o o)`: not graspable at all; `(block_dir o o d)`: the push leaves the table), is dropped
+/// from the goal and reported (thesis rule, facts/original-implementation.md §1.4). Bounded: at most 5 x objects rejections (each of the
 /// 5 x objects ground actions at most once), hence at most 5 x objects + 1 planning calls.
 
 #include <functional>

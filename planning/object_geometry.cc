@@ -60,6 +60,8 @@ ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, co
   r.Optional("push_cover_depth_m", &c.push_cover_depth_m);
   r.Optional("push_min_tcp_height_m", &c.push_min_tcp_height_m);
   r.Optional("push_step_m", &c.push_step_m);
+  r.Optional("push_max_offset_m", &c.push_max_offset_m);
+  r.Optional("grasp_max_slide_m", &c.grasp_max_slide_m);
   r.Optional("push_limit_m", &c.push_limit_m);
   std::string rule = c.push_length_rule == PushLengthRule::kUntilGraspable ? "until_graspable" : "fixed_multiple";
   r.Optional("push_length_rule", &rule);
@@ -96,6 +98,8 @@ void Validate(const ObjectGeometryConfig& c) {
   need(c.push_cover_depth_m >= 0, "push_cover_depth_m", c.push_cover_depth_m, "must be >= 0");
   need(c.push_min_tcp_height_m >= 0, "push_min_tcp_height_m", c.push_min_tcp_height_m, "must be >= 0");
   need(c.push_step_m >= 1e-3, "push_step_m", c.push_step_m, "must be >= 0.001");
+  need(c.push_max_offset_m >= 0 && c.push_max_offset_m <= 0.05, "push_max_offset_m", c.push_max_offset_m, "must be in [0, 0.05]");
+  need(c.grasp_max_slide_m >= 0 && c.grasp_max_slide_m <= 0.05, "grasp_max_slide_m", c.grasp_max_slide_m, "must be in [0, 0.05]");
   need(c.push_limit_m > 0 && c.push_limit_m <= 5.0, "push_limit_m", c.push_limit_m, "must be in (0, 5]");
   need(c.push_limit_m / c.push_step_m <= 10000, "push_step_m", c.push_step_m, "gives more than 10000 steps");
   need(c.push_fixed_multiple > 0, "push_fixed_multiple", c.push_fixed_multiple, "must be > 0");
@@ -218,12 +222,15 @@ ObjectFrame ComputeObjectFrame(const perception::TabletopObject& object, const T
   return f;
 }
 
-GraspGeometry ComputeGrasp(const ObjectFrame& f, const TableFrame& table, const GripperModel& gripper,
-                           const ObjectGeometryConfig& config) {
+namespace {
+
+// The grasp closing along `x` (in the table plane) across `closing_extent`, with the TCP over the
+// frame's centre moved by `slide_m` along the fingers' depth axis y_G.
+GraspGeometry GraspAlong(const ObjectFrame& f, const TableFrame& table, const GripperModel& gripper,
+                         const ObjectGeometryConfig& config, const Eigen::Vector3d& x, double closing_extent,
+                         const std::string& label, double slide_m) {
   GraspGeometry g;
-  const bool across_dir3 = f.extents_m.y() <= f.extents_m.x();
-  const Eigen::Vector3d x = across_dir3 ? f.directions_B[2] : f.directions_B[0];
-  g.closing_extent_m = across_dir3 ? f.extents_m.y() : f.extents_m.x();
+  g.closing_extent_m = closing_extent;
   double tcp_h = f.top_height_m - config.grasp_depth_below_top_m;
   std::string height_note = "";
   if (tcp_h < config.grasp_min_tcp_height_m) {
@@ -231,7 +238,7 @@ GraspGeometry ComputeGrasp(const ObjectFrame& f, const TableFrame& table, const 
     height_note = " (raised to the lowest TCP height)";
   }
   g.X_BG.linear() = VerticalGripperRotation(x, table.normal_B);
-  g.X_BG.translation() = f.center_B + tcp_h * table.normal_B;
+  g.X_BG.translation() = f.center_B + tcp_h * table.normal_B + slide_m * g.X_BG.linear().col(1);
   g.X_BG_pregrasp = g.X_BG;
   g.X_BG_pregrasp.translation() -= config.pregrasp_distance_m * g.X_BG.linear().col(2);
   const double max_width = gripper.dimensions().opening_width_m - config.grasp_width_margin_m;
@@ -246,10 +253,55 @@ GraspGeometry ComputeGrasp(const ObjectFrame& f, const TableFrame& table, const 
                    config.min_pinch_depth_m);
   } else {
     g.graspable = true;
-    g.reason = std::string("closing across ") + (across_dir3 ? "dir3" : "dir1") +
-               Fmt(" (%.3f m), TCP %.3f m above the table", g.closing_extent_m, tcp_h) + height_note;
+    g.reason = "closing across " + label + Fmt(" (%.3f m), TCP %.3f m above the table", g.closing_extent_m, tcp_h) +
+               height_note + (slide_m != 0 ? Fmt(", slid %.3f m along the fingers", slide_m) : std::string());
   }
   return g;
+}
+
+}  // namespace
+
+GraspGeometry ComputeGrasp(const ObjectFrame& f, const TableFrame& table, const GripperModel& gripper,
+                           const ObjectGeometryConfig& config) {
+  const bool across_dir3 = f.extents_m.y() <= f.extents_m.x();
+  return GraspAlong(f, table, gripper, config, across_dir3 ? f.directions_B[2] : f.directions_B[0],
+                    across_dir3 ? f.extents_m.y() : f.extents_m.x(), across_dir3 ? "dir3" : "dir1", 0.0);
+}
+
+std::vector<GraspGeometry> AlternativeGrasps(const ObjectFrame& f, const TableFrame& table, const GripperModel& gripper,
+                                             const ObjectGeometryConfig& config) {
+  std::vector<GraspGeometry> out;
+  const double max_width = gripper.dimensions().opening_width_m - config.grasp_width_margin_m;
+  const double depth = gripper.dimensions().finger_depth_m;
+  auto add = [&](const Eigen::Vector3d& x, double closing, double along_fingers, const std::string& label, bool centred) {
+    if (closing > max_width) return;
+    // Slid along the fingers by up to half the difference between finger depth and object: the
+    // fingers still cover the whole narrower of the two.
+    const double reach = std::min(0.5 * std::abs(along_fingers - depth), config.grasp_max_slide_m);
+    std::vector<double> slides;
+    if (centred) slides.push_back(0.0);
+    if (reach >= 0.002) slides.insert(slides.end(), {0.5 * reach, -0.5 * reach, reach, -reach});
+    for (double s : slides) {
+      GraspGeometry g = GraspAlong(f, table, gripper, config, x, closing, label, s);
+      if (g.graspable) out.push_back(std::move(g));
+    }
+  };
+  const bool across_dir3 = f.extents_m.y() <= f.extents_m.x();
+  const Eigen::Vector3d x_default = across_dir3 ? f.directions_B[2] : f.directions_B[0];
+  const Eigen::Vector3d x_other = across_dir3 ? f.directions_B[0] : f.directions_B[2];
+  const double closing = across_dir3 ? f.extents_m.y() : f.extents_m.x();
+  const double other = across_dir3 ? f.extents_m.x() : f.extents_m.y();
+  add(x_default, closing, other, across_dir3 ? "dir3" : "dir1", false);
+  add(x_other, other, closing, across_dir3 ? "dir1" : "dir3", true);
+  if (f.direction_rule == "round_default") {
+    // A round top is grasped alike at any yaw: four more, between the two axes.
+    for (int k = 1; k < 8; k += 2) {
+      const double a = k * M_PI / 8;
+      const Eigen::Vector3d x = std::cos(a) * x_default + std::sin(a) * x_other;
+      add(x, closing, other, Fmt("%.0f deg from ", a * 180 / M_PI) + (across_dir3 ? "dir3" : "dir1"), true);
+    }
+  }
+  return out;
 }
 
 PushGeometry ComputePushStart(const ObjectFrame& f, int k, const TableFrame& table, const GripperModel& gripper,
@@ -273,7 +325,7 @@ void SetPushLength(double length_m, const std::string& reason, const ObjectGeome
 }
 
 PushLengthChoice ChoosePushLength(const ObjectFrame& f, int k, const ObjectGeometryConfig& config,
-                                  const std::function<bool(double)>& grasp_clear_after,
+                                  const std::function<bool(double)>& clear_after,
                                   const std::function<bool(double)>& on_table_after) {
   PushLengthChoice c;
   if (config.push_length_rule == PushLengthRule::kFixedMultiple) {
@@ -284,22 +336,23 @@ PushLengthChoice ChoosePushLength(const ObjectFrame& f, int k, const ObjectGeome
     return c;
   }
   const int steps = static_cast<int>(std::ceil(config.push_limit_m / config.push_step_m - 1e-9));
-  for (int i = 0; i <= steps; ++i) {
+  // From one step on: a push that moves nothing would only repeat the state it starts from.
+  for (int i = 1; i <= steps; ++i) {
     const double s = std::min(i * config.push_limit_m / steps, config.push_limit_m);
-    if (i > 0 && !on_table_after(s)) {
+    if (!on_table_after(s)) {
       c.length_m = s;
       c.off_table = true;
       c.reason = Fmt("leaves the table after %.3f m before its grasp is clear", s);
       return c;
     }
-    if (grasp_clear_after(s)) {
+    if (clear_after(s)) {
       c.length_m = s;
-      c.reason = Fmt("until graspable: grasp clear after %.3f m", s);
+      c.reason = Fmt("until clear: its grasp and the grasps it blocked are clear after %.3f m", s);
       return c;
     }
   }
   c.length_m = config.push_limit_m;
-  c.reason = Fmt("grasp never clear within the %.3f m limit", config.push_limit_m);
+  c.reason = Fmt("never clear within the %.3f m limit", config.push_limit_m);
   return c;
 }
 

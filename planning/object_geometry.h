@@ -20,7 +20,7 @@ namespace declutter::planning {
 
 /// How the push length along a direction is chosen.
 enum class PushLengthRule {
-  kUntilGraspable,  ///< smallest step after which the translated grasp is clear (the thesis' final rule)
+  kUntilGraspable,  ///< smallest step after which the object's grasp and the grasps it blocked are clear (thesis' final rule, extended)
   kFixedMultiple,   ///< push_fixed_multiple times the object's extent along the push (thesis' Dogar mode)
 };
 
@@ -35,6 +35,8 @@ struct ObjectGeometryConfig {
   double push_cover_depth_m = 0.045;        ///< fingertips this far below the object's top when pushing
   double push_min_tcp_height_m = 0.015;     ///< lowest fingertip height above the table when pushing
   double push_step_m = 0.03;                ///< step of the push-length search (largest step)
+  double push_max_offset_m = 0.02;          ///< largest sideways offset of the pusher from the push line
+  double grasp_max_slide_m = 0.02;          ///< alternative grasps: largest slide along the fingers' depth
   double push_limit_m = 0.6;                ///< longest push
   PushLengthRule push_length_rule = PushLengthRule::kUntilGraspable;  ///< JSON: "until_graspable" | "fixed_multiple"
   double push_fixed_multiple = 1.0;         ///< kFixedMultiple: push length = multiple x extent along the push
@@ -99,6 +101,7 @@ struct PushGeometry {
   double length_m = 0;                 ///< object travel [m]
   std::string length_reason;           ///< how the length was chosen
   bool off_table = false;              ///< the object would end (partly) off the table hull
+  double lateral_offset_m = 0;         ///< pusher offset from the push line, along n x direction [m] (set by the predicates)
   double clearance_m = 0;              ///< gripper at the start to the nearest other object [m] (set by the predicates)
   int cost = 1;                        ///< the push cost (set by the predicates)
 };
@@ -130,6 +133,12 @@ GraspGeometry ComputeGrasp(const ObjectFrame& frame, const TableFrame& table, co
 /// below the top but at least push_min_tcp_height above the table. Length 0, end = start + gap.
 PushGeometry ComputePushStart(const ObjectFrame& frame, int k, const TableFrame& table, const GripperModel& gripper,
                               const ObjectGeometryConfig& config);
+/// Other graspable poses of the object than ComputeGrasp's, for when a neighbour blocks that one:
+/// closing across the other rectangle side where it fits too; four more yaws for round tops; and
+/// each slid along the fingers' depth by up to grasp_max_slide (no more than half the difference
+/// between the finger depth and the object, so the fingers still cover the whole narrower of the two).
+std::vector<GraspGeometry> AlternativeGrasps(const ObjectFrame& frame, const TableFrame& table,
+                                             const GripperModel& gripper, const ObjectGeometryConfig& config);
 /// Sets the push length (and the gripper end pose) to `length_m` with its reason.
 void SetPushLength(double length_m, const std::string& reason, const ObjectGeometryConfig& config, PushGeometry* push);
 
@@ -139,13 +148,14 @@ struct PushLengthChoice {
   bool off_table = false;  ///< the search reached a length at which the object leaves the table
   std::string reason;
 };
-/// Push length by `config.push_length_rule`. kUntilGraspable: the smallest s in steps of at most
-/// push_step up to push_limit with grasp_clear_after(s); push_limit if none. kFixedMultiple:
+/// Push length by `config.push_length_rule`. kUntilGraspable: the smallest s > 0 in steps of at most
+/// push_step up to push_limit with clear_after(s) (the predicates pass: the object's own grasp is
+/// clear, and so are the grasps it blocked); push_limit if none. kFixedMultiple:
 /// push_fixed_multiple x the extent along the push. Either way, the first step at which
 /// on_table_after(s) fails marks the push off the table. Both callbacks are called at most
-/// ceil(push_limit / push_step) + 1 times.
+/// ceil(push_limit / push_step) times.
 PushLengthChoice ChoosePushLength(const ObjectFrame& frame, int k, const ObjectGeometryConfig& config,
-                                  const std::function<bool(double)>& grasp_clear_after,
+                                  const std::function<bool(double)>& clear_after,
                                   const std::function<bool(double)>& on_table_after);
 
 }  // namespace declutter::planning

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "common/error.h"
@@ -90,6 +91,47 @@ int PushCost(double d, const PredicateConfig& c) {
   return std::max(1, static_cast<int>(std::ceil(std::exp(x) - 1e-9)));
 }
 
+namespace {
+
+// How far the open gripper's approach to grasp `g` of object j stays clear of its neighbours, less
+// the clearance block_grasp asks for: negative means a neighbour blocks it. A support of j (on(j, i))
+// counts only when it is hit, as in BlockGraspPredicate.
+double GraspMargin(FrameGeometry* f, int j, const GraspGeometry& g, const PredicateConfig& c) {
+  const double cutoff = c.grasp_clearance_m + 0.02;
+  double margin = cutoff - c.grasp_clearance_m;
+  for (int i = 0; i < static_cast<int>(f->objects.size()); ++i) {
+    if (i == j) continue;
+    const bool support = OnPredicate(*f, j, i, c).holds;
+    for (const auto& sweep : f->grasp_approach_G) {
+      const double d = SignedDistance(At(sweep, g.X_BG), At(f->hulls[i]), cutoff, &f->stats);
+      margin = std::min(margin, support ? (d < 0 ? d : margin) : d - c.grasp_clearance_m);
+    }
+  }
+  return margin;
+}
+
+}  // namespace
+
+void ChooseGrasps(FrameGeometry* f, const GripperModel& gripper, const PredicateConfig& config) {
+  for (int j = 0; j < static_cast<int>(f->objects.size()); ++j) {
+    GraspGeometry& grasp = f->objects[j].grasp;
+    if (!grasp.graspable || f->objects.size() < 2) continue;
+    const double margin = GraspMargin(f, j, grasp, config);
+    if (margin >= 0) continue;
+    double best_margin = margin;
+    std::optional<GraspGeometry> best;
+    for (GraspGeometry& alt : AlternativeGrasps(f->objects[j].frame, f->table, gripper, config.geometry)) {
+      const double m = GraspMargin(f, j, alt, config);
+      if (m > best_margin + 0.001) best_margin = m, best = std::move(alt);
+      if (best_margin >= 0) break;
+    }
+    if (best) {
+      grasp = std::move(*best);
+      grasp.reason += Fmt(" (a neighbour blocked the first choice by %.3f m; this one leaves %.3f m)", -margin, best_margin);
+    }
+  }
+}
+
 FrameGeometry BuildFrameGeometry(const perception::TabletopScene& scene, const GripperModel& gripper,
                                  const PredicateConfig& config) {
   FrameGeometry f(scene.table);
@@ -127,6 +169,7 @@ FrameGeometry BuildFrameGeometry(const perception::TabletopScene& scene, const G
     ++f.stats.hulls_built;
     f.objects.push_back(std::move(g));
   }
+  ChooseGrasps(&f, gripper, config);
   return f;
 }
 
@@ -171,18 +214,93 @@ Verdict BlockGraspPredicate(FrameGeometry* f, const GripperModel& gripper, int i
   return v;
 }
 
+namespace {
+
+// Where the closed gripper's contact face (its depth along y_G) is wider or narrower than the
+// object's side, the pusher may stand off the push line by up to half the difference and still
+// press the whole narrower face through the object's centre line. A neighbour close to the object's
+// side then need not block the push: of a few offsets, the one whose start, descent and path keep
+// the largest clearance to the other objects is taken (the centred one unless another gains 1 mm).
+void ChoosePusherOffset(FrameGeometry* f, const GripperModel& gripper, int j, int k, const PredicateConfig& c,
+                        PushGeometry* push) {
+  const ObjectGeometry& g = f->objects[j];
+  const int n = static_cast<int>(f->objects.size());
+  double band_m = 0;
+  for (const auto& part : gripper.closed()) band_m = std::max(band_m, part.box_G.sizes().y());
+  const double side_m = g.frame.ExtentAlong(k < 2 ? 2 : 0);
+  const double reach_m = std::min(0.5 * std::abs(band_m - side_m), c.geometry.push_max_offset_m);
+  if (n < 2 || reach_m < 0.002) return;
+  const Eigen::Vector3d lateral = f->table.normal_B.cross(push->direction_B).normalized();
+  const double travel = c.geometry.push_gap_m + push->length_m;
+  std::vector<ConvexSolid> path;
+  for (const auto& part : gripper.closed()) {
+    Eigen::AlignedBox3d b = part.box_G;
+    b.max().x() += travel;  // x_G is the push direction
+    path.push_back(MakeBoxSolid(b));
+  }
+  const double cutoff = 0.05;
+  auto clearance = [&](const Eigen::Isometry3d& X) {
+    double worst = cutoff;
+    for (int i = 0; i < n; ++i) {
+      if (i == j) continue;
+      for (std::size_t p = 0; p < path.size(); ++p) {
+        worst = std::min(worst, SignedDistance(At(path[p], X), At(f->hulls[i]), worst, &f->stats));
+        worst = std::min(worst, SignedDistance(At(f->push_descent_G[p], X), At(f->hulls[i]), worst, &f->stats));
+      }
+    }
+    return worst;
+  };
+  const Eigen::Isometry3d X0 = push->X_BG_start;
+  double best_offset = 0, best = clearance(X0);
+  for (const double o : {0.5 * reach_m, -0.5 * reach_m, reach_m, -reach_m}) {
+    const double d = clearance(Shift(o * lateral) * X0);
+    if (d > best + 0.001) best = d, best_offset = o;
+  }
+  if (best_offset == 0) return;
+  push->X_BG_start = Shift(best_offset * lateral) * X0;
+  push->lateral_offset_m = best_offset;
+  SetPushLength(push->length_m, push->length_reason + Fmt("; pusher %.3f m off the push line", best_offset), c.geometry, push);
+}
+
+}  // namespace
+
 void ComputePushes(FrameGeometry* f, const GripperModel& gripper, int j, const PredicateConfig& c) {
   ObjectGeometry& g = f->objects[j];
   const int n = static_cast<int>(f->objects.size());
+  // The graspable neighbours whose grasp approach object j's hull blocks now.
+  std::vector<int> blocks_grasp_of;
+  for (int i = 0; i < n; ++i) {
+    if (i == j || !f->objects[i].grasp.graspable) continue;
+    for (const auto& sweep : f->grasp_approach_G) {
+      if (SignedDistance(At(sweep, f->objects[i].grasp.X_BG), At(f->hulls[j]), c.grasp_clearance_m, &f->stats) <
+          c.grasp_clearance_m) {
+        blocks_grasp_of.push_back(i);
+        break;
+      }
+    }
+  }
   for (int k = 0; k < 4; ++k) {
     PushGeometry& push = g.push[k];
     const Eigen::Vector3d d = push.direction_B;
-    auto grasp_clear = [&](double s) {
-      const Eigen::Isometry3d X = Shift(s * d) * g.grasp.X_BG;
-      for (int i = 0; i < n; ++i) {
-        if (i == j) continue;
+    // The push isolates the object (the domain's push effect drops every block fact involving it):
+    // after s its own grasp (if it has one) is clear of the others, and its hull is clear of the
+    // grasps of the others that it blocks now. A pushed object that is too wide to be grasped
+    // itself is pushed until it frees its neighbours' grasps.
+    auto clear_after = [&](double s) {
+      if (g.grasp.graspable) {
+        const Eigen::Isometry3d X = Shift(s * d) * g.grasp.X_BG;
+        for (int i = 0; i < n; ++i) {
+          if (i == j) continue;
+          for (const auto& sweep : f->grasp_approach_G)
+            if (SignedDistance(At(sweep, X), At(f->hulls[i]), c.grasp_clearance_m, &f->stats) < c.grasp_clearance_m)
+              return false;
+        }
+      }
+      for (int i : blocks_grasp_of) {
         for (const auto& sweep : f->grasp_approach_G)
-          if (SignedDistance(At(sweep, X), At(f->hulls[i]), c.grasp_clearance_m, &f->stats) < c.grasp_clearance_m) return false;
+          if (SignedDistance(At(sweep, f->objects[i].grasp.X_BG), At(f->hulls[j], Shift(s * d)), c.grasp_clearance_m,
+                             &f->stats) < c.grasp_clearance_m)
+            return false;
       }
       return true;
     };
@@ -192,9 +310,10 @@ void ComputePushes(FrameGeometry* f, const GripperModel& gripper, int j, const P
       if (f->table_polygon.empty()) return true;
       return TableViolation(*f, j, k, s, margin) <= start_violation + 1e-9;
     };
-    const PushLengthChoice choice = ChoosePushLength(g.frame, k, c.geometry, grasp_clear, on_table);
+    const PushLengthChoice choice = ChoosePushLength(g.frame, k, c.geometry, clear_after, on_table);
     SetPushLength(choice.length_m, choice.reason, c.geometry, &push);
     push.off_table = choice.off_table;
+    ChoosePusherOffset(f, gripper, j, k, c, &push);
     // Cost: clearance of the closed gripper at the push start to the nearest other object.
     double clearance = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {

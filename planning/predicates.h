@@ -83,6 +83,9 @@ Verdict OnPredicate(const FrameGeometry& frame, int upper, int lower, const Pred
 /// down towards the supporting object by design, so the clearance does not apply to it.
 Verdict BlockGraspPredicate(FrameGeometry* frame, const GripperModel& gripper, int blocker, int target,
                             bool blocker_supports_target, const PredicateConfig& config);
+/// Where a neighbour blocks an object's grasp, takes the first of its AlternativeGrasps that a
+/// neighbour does not block, else the one that comes closest to free (called by BuildFrameGeometry).
+void ChooseGrasps(FrameGeometry* frame, const GripperModel& gripper, const PredicateConfig& config);
 /// Sets the push length (config rule), the off-table flag, the clearance and the cost of each push of
 /// object j.
 void ComputePushes(FrameGeometry* frame, const GripperModel& gripper, int j, const PredicateConfig& config);

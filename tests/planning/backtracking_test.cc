@@ -127,3 +127,23 @@ TEST_CASE("an empty table is solved by the empty plan", "[planning][backtracking
   CHECK(r.plan.empty());
   CHECK(r.iterations == 1);
 }
+
+TEST_CASE("actions the state itself rules out count as infeasible when an object is dropped", "[planning][backtracking]") {
+  // o1 at the table edge: pushes dir1 and dir2 would leave the table (the self-facts the
+  // predicates write). Once its grasp and its two other pushes are rejected, it is dropped: the
+  // planner never proposes the two ruled-out pushes, so waiting for their rejection would end in
+  // "no plan" instead of reporting o1 as out of reach.
+  TableClearingProblem one;
+  one.objects = {"o1"};
+  one.goal_removed = one.objects;
+  one.init = {{"block_dir", {"o1", "o1", "dir1"}}, {"block_dir", {"o1", "o1", "dir2"}}};
+  AstarPlanner planner;
+  const auto r = PlanWithBacktracking(one, TableClearingDomainPddl(), &planner,
+                                      [&](const PlanStep&) { return Feasibility{false, "out of reach"}; }, SearchLimits{});
+  CHECK(r.dropped_objects == std::vector<std::string>{"o1"});
+  std::set<std::string> tried;
+  for (const auto& x : r.rejected) tried.insert(x.action.Text());
+  CHECK(tried == std::set<std::string>{"(grasp o1)", "(push o1 dir3)", "(push o1 dir4)"});
+  CHECK(r.outcome == BacktrackingOutcome::kFeasible);
+  CHECK(r.plan.empty());
+}

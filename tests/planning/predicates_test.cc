@@ -268,3 +268,66 @@ TEST_CASE("Push directions: orthonormal, deterministic for square and round tops
   CHECK(a.FindObject("o2")->geometry.frame.direction_rule != "");
   CHECK(WriteProblemPddl(ToProblem(a)) == WriteProblemPddl(ToProblem(b)));
 }
+
+TEST_CASE("A blocker too wide to be grasped is pushed until its neighbour's grasp is clear", "[planning][predicates]") {
+  // o0: 10 x 10 cm, wider than the opening both ways. o1: a 4 x 9 cm box whose only grasp closes
+  // across its 4 cm side, towards o0, 2 cm away.
+  const auto st = Compute(MakeScene({Box(0, 0.60, 0.0, {0.10, 0.10, 0.06}), Box(1, 0.60, 0.07, {0.09, 0.04, 0.06})}));
+  std::cout << FormatState(st);
+  REQUIRE(st.Holds({"block_grasp", {"o0", "o0"}}));
+  REQUIRE(st.Holds({"block_grasp", {"o0", "o1"}}));
+  // Pushed away from o1 (-y), o0 must travel until its hull clears o1's open fingers and their
+  // 2 cm clearance: never a zero-length push.
+  const auto& push = st.FindObject("o0")->geometry.push;
+  for (const auto& p : push) CHECK(p.length_m > 0);
+  const PushGeometry* away = nullptr;
+  for (const auto& p : push)
+    if (p.direction_B.dot(-kY) > 0.99) away = &p;
+  REQUIRE(away != nullptr);
+  // The fingers reach 3.5 + 3 cm from o1's centre line (y = 0.07) towards o0 and ask 2 cm more:
+  // o0's face (y = 0.05) has to move to y <= 0.07 - 0.085 = -0.015, that is by 6.5 cm or more.
+  CHECK(away->length_m >= 0.065 - 1e-9);
+  CHECK(away->length_m <= 0.065 + 0.03 + 1e-9);
+  CHECK(away->length_reason.find("until clear") != std::string::npos);
+}
+
+TEST_CASE("A neighbour that blocks the first grasp turns it: a small box is grasped across its other side", "[planning][predicates]") {
+  // o0: 4.0 x 4.5 cm, first choice closing across its 4 cm side (along y); o1 2 cm away along y
+  // blocks that; closing across the 4.5 cm side (along x) fits the opening and is clear.
+  const auto st = Compute(MakeScene({Box(0, 0.60, 0.0, {0.045, 0.04, 0.06}), Box(1, 0.60, 0.06, {0.045, 0.04, 0.06})}));
+  std::cout << FormatState(st);
+  for (const char* o : {"o0", "o1"}) {
+    INFO(o);
+    const GraspGeometry& g = st.FindObject(o)->geometry.grasp;
+    REQUIRE(g.graspable);
+    CHECK(std::abs(g.X_BG.linear().col(0).dot(kX)) > 0.99);  // closing along x now
+    CHECK(g.reason.find("blocked the first choice") != std::string::npos);
+  }
+  CHECK_FALSE(st.Holds({"block_grasp", {"o0", "o1"}}));
+  CHECK_FALSE(st.Holds({"block_grasp", {"o1", "o0"}}));
+}
+
+TEST_CASE("Only boxes the gripper fits both ways get the turned grasp", "[planning][predicates]") {
+  // The same pair with 9 cm long sides: no other grasp fits, the block stays.
+  const auto st = Compute(MakeScene({Box(0, 0.60, 0.0, {0.09, 0.04, 0.06}), Box(1, 0.60, 0.06, {0.09, 0.04, 0.06})}));
+  CHECK(st.Holds({"block_grasp", {"o0", "o1"}}));
+  CHECK(st.Holds({"block_grasp", {"o1", "o0"}}));
+  CHECK(std::abs(st.FindObject("o0")->geometry.grasp.X_BG.linear().col(0).dot(kY)) > 0.99);
+}
+
+TEST_CASE("A pusher wider than a narrow box stands off the push line to pass a neighbour at its side", "[planning][predicates]") {
+  // o0: 4 cm wide (y), pushed along -x; o1 0.5 cm beside its +x end (y), where the pusher starts
+  // and passes. Centred, the pusher's 6 cm contact face overhangs o0 by 1 cm on o1's side.
+  const auto st = Compute(MakeScene({Box(0, 0.60, 0.0, {0.09, 0.04, 0.06}), Box(1, 0.66, 0.045, {0.04, 0.04, 0.06})}));
+  std::cout << FormatState(st);
+  const std::string back = Dir(st, "o0", -kX);
+  int k = 0;
+  while (DirectionNames()[k] != back) ++k;
+  const PushGeometry& p = st.FindObject("o0")->geometry.push[k];
+  INFO("push " << back << ": " << p.length_reason);
+  // Away from o1 (which is at +y), by at most half the 2 cm overhang.
+  CHECK(p.X_BG_start.translation().y() < -0.002);
+  CHECK(p.X_BG_start.translation().y() >= -0.01 - 1e-9);
+  CHECK(std::abs(p.lateral_offset_m) == Approx(std::abs(p.X_BG_start.translation().y())));
+  CHECK_FALSE(st.Holds(BlockDir("o1", "o0", back)));
+}
