@@ -13,9 +13,16 @@ bool TableSpec::Contains(double x, double y, double margin_m) const {
 }
 
 bool BinSpec::Contains(const Eigen::Vector3d& p) const {
-  return std::abs(p.x() - center_m.x()) <= 0.5 * outer_size_m.x() &&
-         std::abs(p.y() - center_m.y()) <= 0.5 * outer_size_m.y() && p.z() >= floor_z_m - 0.02 &&
-         p.z() <= floor_z_m + wall_height_m;
+  return std::abs(p.x() - center_m.x()) <= 0.5 * outer_size_m.x() - wall_thickness_m &&
+         std::abs(p.y() - center_m.y()) <= 0.5 * outer_size_m.y() - wall_thickness_m && p.z() >= floor_z_m - 0.02 &&
+         p.z() <= floor_z_m + wall_height_m + heap_above_rim_m;
+}
+
+Eigen::Vector2d BinSpec::DropOffset(int k) const {
+  const Eigen::Vector2d quarter = 0.25 * (outer_size_m - Eigen::Vector2d::Constant(2 * wall_thickness_m));
+  static const int kSigns[4][2] = {{1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
+  const int i = ((k % 4) + 4) % 4;
+  return {kSigns[i][0] * quarter.x(), kSigns[i][1] * quarter.y()};
 }
 
 WorldSpec LoadWorldSpec(const std::string& path) {

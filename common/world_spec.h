@@ -24,15 +24,22 @@ struct TableSpec {
 
 /// The bin objects are dropped into: an open box standing on the floor beside the table.
 struct BinSpec {
-  Eigen::Vector2d center_m{0.05, -0.62};   ///< centre, x-y in B
-  double floor_z_m = -0.25;                ///< height of the bin's inner floor in B
-  Eigen::Vector2d outer_size_m{0.30, 0.30};///< outer extent along x and y of B
-  double wall_height_m = 0.20;             ///< wall height above the bin floor
-  double wall_thickness_m = 0.01;          ///< wall thickness
+  Eigen::Vector2d center_m{0.02, -0.64};   ///< centre, x-y in B
+  double floor_z_m = -0.30;                ///< height of the bin's inner floor in B
+  Eigen::Vector2d outer_size_m{0.40, 0.40};///< outer extent along x and y of B
+  double wall_height_m = 0.25;             ///< wall height above the bin floor
+  double wall_thickness_m = 0.02;          ///< wall thickness
   double drop_height_m = 0.20;             ///< TCP height in B where a grasped object is released
 
-  /// True if the point lies inside the bin's walls (below the rim, above the floor minus a margin).
+  /// True if the point lies within the bin's walls (x-y), above the floor minus a margin and at most
+  /// heap_above_rim_m above the rim: an object resting on the heap of earlier ones is in the bin.
   bool Contains(const Eigen::Vector3d& p_B) const;
+  /// Height above the rim up to which Contains counts a heap as in the bin [m].
+  static constexpr double heap_above_rim_m = 0.15;
+  /// The k-th release point (k >= 0), as an x-y offset from the centre: the centres of the four
+  /// quadrants of the inner floor in turn, so that dropped objects spread over the bin instead of
+  /// piling up under its centre.
+  Eigen::Vector2d DropOffset(int k) const;
 };
 
 /// The Kinect's mount: where it is and where it looks.

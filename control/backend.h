@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "common/error.h"
 #include "control/joint_trajectory.h"
 #include "perception/depth_frame.h"
 
@@ -28,8 +29,15 @@ struct GripperReport {
   std::string message;     ///< why it failed, empty on success
 };
 
+/// Thrown by a backend that cannot go on: a broken connection, a physics blow-up. The executor ends
+/// the episode with outcome backend_failure and keeps its record.
+class BackendFailure : public Error {
+ public:
+  using Error::Error;
+};
+
 /// A robot with a depth camera. Calls block until done. Implementations report failures in the
-/// returned reports; they throw only on a broken connection or misuse (`declutter::Error`).
+/// returned reports; they throw `BackendFailure` when they cannot go on, `declutter::Error` on misuse.
 class Backend {
  public:
   virtual ~Backend() = default;

@@ -186,8 +186,9 @@ nlohmann::json TrueStateJson(const std::vector<TrueObject>& truth) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& t : truth) {
     const char* place = t.place == ObjectPlace::kOnTable ? "table" : t.place == ObjectPlace::kInBin ? "bin" : "off_table";
+    const Eigen::Quaterniond q(t.X_BO.linear());
     a.push_back({{"id", t.id.value()}, {"position_m", ToJson(Eigen::Vector3d(t.X_BO.translation()))},
-                 {"place", place}, {"upright", t.upright}});
+                 {"orientation_wxyz", {q.w(), q.x(), q.y(), q.z()}}, {"place", place}, {"upright", t.upright}});
   }
   return a;
 }
@@ -278,332 +279,345 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
   }
 
   // Every iteration either executes one action or ends the episode; the action budget bounds it.
-  for (int step = 0;; ++step) {
-    if (Since(t_episode) > config_.wall_time_budget_s) {
-      outcome = EpisodeOutcome::kWallTimeBudget;
-      break;
-    }
-    if (ground_truth_ && ground_truth_->sim_time_s() - sim_t0 > config_.sim_time_budget_s) {
-      outcome = EpisodeOutcome::kSimTimeBudget;
-      break;
-    }
-    nlohmann::json sj = {{"index", step}};
-    StepArtifacts artifacts;
-
-    // Sense and segment.
-    perception::DepthFrame frame;
-    perception::SegmentationResult segmentation;
-    perception::TabletopScene scene;
-    auto t0 = Clock::now();
-    if (config_.perception == PerceptionMode::kDepth || on_step) {
-      frame = backend_->sense();
-      artifacts.frame = &frame;
-    }
-    AddTime("sense", "sense_s", Since(t0), &stage_time_s, &sj);
-    t0 = Clock::now();
-    if (config_.perception == PerceptionMode::kDepth) {
-      segmentation = perception::SegmentTabletop(frame, config_.segmentation);
-      if (segmentation.status != perception::PerceptionStatus::kOk) {
-        sj["perception"] = {{"status", perception::ToString(segmentation.status)}, {"message", segmentation.message}};
-        record->steps.push_back(sj);
-        outcome = EpisodeOutcome::kPerceptionFailed;
+  try {
+    for (int step = 0;; ++step) {
+      if (Since(t_episode) > config_.wall_time_budget_s) {
+        outcome = EpisodeOutcome::kWallTimeBudget;
         break;
       }
-      scene = segmentation.scene;
-      artifacts.segmentation = &segmentation;
-      std::vector<Eigen::Vector3d> centroids;
-      for (const auto& o : scene.objects) centroids.push_back(o.centroid_B);
-      const std::vector<ObjectId> ids = tracker.Assign(centroids);
-      for (std::size_t i = 0; i < ids.size(); ++i) scene.objects[i].id = ids[i];
-      sj["perception"] = {{"status", "ok"}, {"objects", scene.objects.size()},
-                          {"dropped_segments", segmentation.dropped.size()}};
-    } else {
-      scene = ground_truth_->Tabletop();
-    }
-    AddTime("segmentation", "segmentation_s", Since(t0), &stage_time_s, &sj);
-    artifacts.scene = &scene;
-    if (budget == 0) budget = 3 * static_cast<int>(objects_start > 0 ? objects_start : scene.objects.size()) + 5;
-    nlohmann::json seen = nlohmann::json::array();
-    for (const auto& o : scene.objects)
-      seen.push_back({{"id", o.id.value()}, {"centroid_m", ToJson(o.centroid_B)}, {"points", o.points_B.size()}});
-    sj["objects"] = seen;
-    if (scene.objects.empty()) {
-      record->steps.push_back(sj);
-      outcome = EpisodeOutcome::kCleared;
-      break;
-    }
-    if (++layout_seen[LayoutSignature(scene)] > config_.max_state_repeats) {
-      record->steps.push_back(sj);
-      outcome = EpisodeOutcome::kRepeatedState;
-      break;
-    }
-
-    // Symbolic state.
-    t0 = Clock::now();
-    const planning::SymbolicState state = planning::ComputeSymbolicState(scene, gripper, predicate_config);
-    AddTime("predicates", "predicates_s", Since(t0), &stage_time_s, &sj);
-    artifacts.state = &state;
-    nlohmann::json facts = nlohmann::json::array();
-    for (const auto& f : state.facts) {
-      std::string text = "(" + f.atom.predicate;
-      for (const auto& a : f.atom.args) text += " " + a;
-      facts.push_back({{"fact", text + ")"}, {"reason", f.reason}});
-    }
-    sj["facts"] = facts;
-    nlohmann::json geometry = nlohmann::json::array();
-    for (const auto& so : state.objects) {
-      const auto& g = so.geometry;
-      const Eigen::Vector3d x_G = g.grasp.X_BG.linear().col(0);
-      nlohmann::json pushes = nlohmann::json::array();
-      for (const auto& p : g.push) pushes.push_back({{"length_m", p.length_m}, {"cost", p.cost}, {"off_table", p.off_table}});
-      geometry.push_back({{"object", so.name},
-                          {"extents_m", ToJson(g.frame.extents_m)},
-                          {"top_m", g.frame.top_height_m},
-                          {"graspable", g.grasp.graspable},
-                          {"grasp_reason", g.grasp.reason},
-                          {"grasp_position_m", ToJson(Eigen::Vector3d(g.grasp.X_BG.translation()))},
-                          {"grasp_closing_yaw_rad", std::atan2(x_G.y(), x_G.x())},
-                          {"pushes", pushes}});
-    }
-    sj["geometry"] = geometry;
-    sj["fcl_queries"] = state.stats.fcl_queries;
-
-    // Push loops (thesis §3.4): an object pushed since the last grasp that is back where an earlier
-    // push of it started has gone round a cycle. Forbid the directions it was pushed in from there
-    // (until the next grasp), so the memoryless planner cannot send it round again.
-    nlohmann::json loops = nlohmann::json::array();
-    for (const auto& o : scene.objects) {
-      auto it = push_history.find(o.id);
-      if (it == push_history.end()) continue;
-      for (auto h = it->second.begin(); h != it->second.end();) {
-        if ((h->from_B - o.centroid_B).head<2>().norm() < config_.loop_return_distance_m && it->second.size() > 1) {
-          forbidden_directions[o.id].push_back(h->direction_B);
-          loops.push_back({{"object", planning::ObjectName(o.id)}, {"direction_m", ToJson(h->direction_B)}});
-          ++loop_breaks;
-          h = it->second.erase(h);
-        } else {
-          ++h;
-        }
+      if (ground_truth_ && ground_truth_->sim_time_s() - sim_t0 > config_.sim_time_budget_s) {
+        outcome = EpisodeOutcome::kSimTimeBudget;
+        break;
       }
-    }
-    if (!loops.empty()) sj["push_loops_broken"] = loops;
+      nlohmann::json sj = {{"index", step}};
+      StepArtifacts artifacts;
 
-    planning::TableClearingProblem problem = planning::ToProblem(state, "step_" + std::to_string(step));
-    // Push-loop breaking: directions forbidden for an object become ik_unfeasible_dir facts.
-    for (const auto& so : state.objects) {
-      const auto it = forbidden_directions.find(so.id);
-      for (int k = 0; k < 4; ++k) {
-        bool forbid = config_.push == PushMode::kOff;
-        if (it != forbidden_directions.end())
-          for (const auto& d : it->second) forbid |= so.geometry.frame.directions_B[k].dot(d) > std::cos(M_PI / 6);
-        if (forbid) problem.init.push_back({"ik_unfeasible_dir", {so.name, planning::DirectionNames()[k]}});
+      // Sense and segment.
+      perception::DepthFrame frame;
+      perception::SegmentationResult segmentation;
+      perception::TabletopScene scene;
+      auto t0 = Clock::now();
+      if (config_.perception == PerceptionMode::kDepth || on_step) {
+        frame = backend_->sense();
+        artifacts.frame = &frame;
       }
-    }
-
-    // Plan with IK backtracking; the oracle builds (and caches) the motion of an action.
-    std::map<std::string, MotionResult> motions;
-    double motion_time_s = 0;
-    const JointVector q_now = backend_->joints();
-    auto oracle = [&](const planning::PlanStep& action) -> planning::Feasibility {
-      const auto t_oracle = Clock::now();
-      planning::Feasibility verdict;
-      const planning::SymbolicObject* object = action.args.empty() ? nullptr : state.FindObject(action.args[0]);
-      if (!object) {
-        verdict = {false, "unknown object"};
-      } else if (action.action == "grasp") {
-        const planning::GraspGeometry& g = object->geometry.grasp;
-        if (!g.graspable) {
-          verdict = {false, "not graspable: " + g.reason};
-        } else {
-          // The two fingers are interchangeable: the grasp turned by 180 deg about the approach axis
-          // is the same grasp, and the arm may reach one and not the other (wrist limits).
-          GraspTarget target;
-          target.X_BG = g.X_BG;
-          target.pregrasp_distance_m = (g.X_BG.translation() - g.X_BG_pregrasp.translation()).norm();
-          MotionResult m = PlanGrasp(*kinematics_, world_, target, q_now, config_.motion);
-          if (!m.ok()) {
-            GraspTarget turned = target;
-            turned.X_BG.linear() = g.X_BG.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-            MotionResult m2 = PlanGrasp(*kinematics_, world_, turned, q_now, config_.motion);
-            if (m2.ok()) m = std::move(m2);
-          }
-          verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
-          motions[action.Text()] = std::move(m);
+      AddTime("sense", "sense_s", Since(t0), &stage_time_s, &sj);
+      t0 = Clock::now();
+      if (config_.perception == PerceptionMode::kDepth) {
+        segmentation = perception::SegmentTabletop(frame, config_.segmentation);
+        if (segmentation.status != perception::PerceptionStatus::kOk) {
+          sj["perception"] = {{"status", perception::ToString(segmentation.status)}, {"message", segmentation.message}};
+          record->steps.push_back(sj);
+          outcome = EpisodeOutcome::kPerceptionFailed;
+          break;
         }
-      } else if (action.action == "push" && action.args.size() == 2) {
-        const int k = DirectionIndex(action.args[1]);
-        if (k < 0 || config_.push == PushMode::kOff) {
-          verdict = {false, config_.push == PushMode::kOff ? "pushes are off" : "unknown direction"};
-        } else {
-          const planning::PushGeometry& p = object->geometry.push[k];
-          PushTarget target;
-          target.X_BG_start = p.X_BG_start;
-          target.direction_B = p.direction_B;
-          target.push_length_m = p.length_m;
-          target.gap_m = predicate_config.geometry.push_gap_m;
-          if (object->geometry.grasp.graspable) {
-            GraspTarget future;
-            Eigen::Isometry3d X = object->geometry.grasp.X_BG;
-            X.translation() += p.length_m * p.direction_B;
-            future.X_BG = X;
-            future.pregrasp_distance_m = predicate_config.geometry.pregrasp_distance_m;
-            target.future_grasp = future;
-          }
-          MotionResult m = PlanPush(*kinematics_, world_, target, q_now, config_.motion);
-          verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
-          motions[action.Text()] = std::move(m);
-        }
+        scene = segmentation.scene;
+        artifacts.segmentation = &segmentation;
+        std::vector<Eigen::Vector3d> centroids;
+        for (const auto& o : scene.objects) centroids.push_back(o.centroid_B);
+        const std::vector<ObjectId> ids = tracker.Assign(centroids);
+        for (std::size_t i = 0; i < ids.size(); ++i) scene.objects[i].id = ids[i];
+        sj["perception"] = {{"status", "ok"}, {"objects", scene.objects.size()},
+                            {"dropped_segments", segmentation.dropped.size()}};
       } else {
-        verdict = {false, "unknown action " + action.action};
+        scene = ground_truth_->Tabletop();
       }
-      motion_time_s += Since(t_oracle);
-      return verdict;
-    };
-    t0 = Clock::now();
-    planning::BacktrackingResult plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
-    if (plan.outcome == planning::BacktrackingOutcome::kNoPlan && plan.planner_status == planning::PlanStatus::kUnsolvable &&
-        problem.goal_removed.size() > 1) {
-      // Proven: not every object can be cleared, whatever the order (e.g. two too-wide objects that
-      // block each other's neighbours). Keep in the goal only the objects that can be removed on
-      // their own, and clear those; the others are reported with what blocks them.
-      std::vector<std::string> clearable, unclearable;
-      for (const auto& o : problem.goal_removed) {
-        planning::TableClearingProblem single = problem;
-        single.goal_removed = {o};
-        planning::PlanningInput input;
-        input.domain_text = domain;
-        input.problem_text = planning::WriteProblemPddl(single);
-        (planner->Solve(input, limits).status == planning::PlanStatus::kSolved ? clearable : unclearable).push_back(o);
+      AddTime("segmentation", "segmentation_s", Since(t0), &stage_time_s, &sj);
+      artifacts.scene = &scene;
+      if (budget == 0) budget = 3 * static_cast<int>(objects_start > 0 ? objects_start : scene.objects.size()) + 5;
+      nlohmann::json seen = nlohmann::json::array();
+      for (const auto& o : scene.objects)
+        seen.push_back({{"id", o.id.value()}, {"centroid_m", ToJson(o.centroid_B)}, {"points", o.points_B.size()}});
+      sj["objects"] = seen;
+      if (scene.objects.empty()) {
+        record->steps.push_back(sj);
+        outcome = EpisodeOutcome::kCleared;
+        break;
       }
-      sj["unclearable_objects"] = unclearable;
-      if (!clearable.empty()) {
-        problem.goal_removed = clearable;
-        plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+      if (++layout_seen[LayoutSignature(scene)] > config_.max_state_repeats) {
+        record->steps.push_back(sj);
+        outcome = EpisodeOutcome::kRepeatedState;
+        break;
       }
-    }
-    const double plan_total_s = Since(t0);
-    AddTime("planning", "planning_s", plan_total_s - motion_time_s, &stage_time_s, &sj);
-    AddTime("motion", "motion_s", motion_time_s, &stage_time_s, &sj);
-    artifacts.problem_pddl = planning::WriteProblemPddl(plan.problem);
-    backtracks += static_cast<int>(plan.rejected.size());
-    nlohmann::json plan_text = nlohmann::json::array();
-    for (const auto& s : plan.plan) plan_text.push_back(s.Text());
-    sj["plan"] = plan_text;
-    sj["plan_cost"] = plan.cost;
-    sj["planner_iterations"] = plan.iterations;
-    nlohmann::json rejected = nlohmann::json::array();
-    for (const auto& r : plan.rejected) rejected.push_back({{"action", r.action.Text()}, {"reason", r.reason}});
-    sj["rejected"] = rejected;
-    sj["dropped_objects"] = plan.dropped_objects;
-    if (step == 0) {
-      record->first_plan.clear();
-      for (const auto& s : plan.plan) record->first_plan.push_back(s.Text());
-    }
-    if (plan.outcome != planning::BacktrackingOutcome::kFeasible || plan.plan.empty()) {
-      // Why the remaining objects cannot be cleared.
-      nlohmann::json reasons = nlohmann::json::array();
+
+      // Symbolic state.
+      t0 = Clock::now();
+      const planning::SymbolicState state = planning::ComputeSymbolicState(scene, gripper, predicate_config);
+      AddTime("predicates", "predicates_s", Since(t0), &stage_time_s, &sj);
+      artifacts.state = &state;
+      nlohmann::json facts = nlohmann::json::array();
+      for (const auto& f : state.facts) {
+        std::string text = "(" + f.atom.predicate;
+        for (const auto& a : f.atom.args) text += " " + a;
+        facts.push_back({{"fact", text + ")"}, {"reason", f.reason}});
+      }
+      sj["facts"] = facts;
+      nlohmann::json geometry = nlohmann::json::array();
       for (const auto& so : state.objects) {
-        nlohmann::json why = {{"object", so.name}};
-        if (!so.geometry.grasp.graspable) why["grasp"] = "not graspable: " + so.geometry.grasp.reason;
-        if (std::find(plan.dropped_objects.begin(), plan.dropped_objects.end(), so.name) != plan.dropped_objects.end())
-          why["unreachable"] = "every action infeasible";
-        // What blocks it: the facts naming it as the blocked object.
-        nlohmann::json blocked = nlohmann::json::array();
-        for (const auto& f : state.facts)
-          if (f.atom.args.size() >= 2 && f.atom.args[1] == so.name && f.atom.args[0] != so.name) {
-            std::string text = "(" + f.atom.predicate;
-            for (const auto& a : f.atom.args) text += " " + a;
-            blocked.push_back(text + ")");
+        const auto& g = so.geometry;
+        const Eigen::Vector3d x_G = g.grasp.X_BG.linear().col(0);
+        nlohmann::json pushes = nlohmann::json::array();
+        for (const auto& p : g.push) pushes.push_back({{"length_m", p.length_m}, {"cost", p.cost}, {"off_table", p.off_table}});
+        geometry.push_back({{"object", so.name},
+                            {"extents_m", ToJson(g.frame.extents_m)},
+                            {"top_m", g.frame.top_height_m},
+                            {"graspable", g.grasp.graspable},
+                            {"grasp_reason", g.grasp.reason},
+                            {"grasp_position_m", ToJson(Eigen::Vector3d(g.grasp.X_BG.translation()))},
+                            {"grasp_closing_yaw_rad", std::atan2(x_G.y(), x_G.x())},
+                            {"pushes", pushes}});
+      }
+      sj["geometry"] = geometry;
+      sj["fcl_queries"] = state.stats.fcl_queries;
+
+      // Push loops (thesis §3.4): an object pushed since the last grasp that is back where an earlier
+      // push of it started has gone round a cycle. Forbid the directions it was pushed in from there
+      // (until the next grasp), so the memoryless planner cannot send it round again.
+      nlohmann::json loops = nlohmann::json::array();
+      for (const auto& o : scene.objects) {
+        auto it = push_history.find(o.id);
+        if (it == push_history.end()) continue;
+        for (auto h = it->second.begin(); h != it->second.end();) {
+          if ((h->from_B - o.centroid_B).head<2>().norm() < config_.loop_return_distance_m && it->second.size() > 1) {
+            forbidden_directions[o.id].push_back(h->direction_B);
+            loops.push_back({{"object", planning::ObjectName(o.id)}, {"direction_m", ToJson(h->direction_B)}});
+            ++loop_breaks;
+            h = it->second.erase(h);
+          } else {
+            ++h;
           }
-        if (!blocked.empty()) why["blocked_by"] = blocked;
-        reasons.push_back(why);
+        }
       }
-      sj["no_plan"] = {{"outcome", planning::ToString(plan.outcome)}, {"planner", plan.planner_message}, {"objects", reasons}};
+      if (!loops.empty()) sj["push_loops_broken"] = loops;
+
+      planning::TableClearingProblem problem = planning::ToProblem(state, "step_" + std::to_string(step));
+      // Push-loop breaking: directions forbidden for an object become ik_unfeasible_dir facts.
+      for (const auto& so : state.objects) {
+        const auto it = forbidden_directions.find(so.id);
+        for (int k = 0; k < 4; ++k) {
+          bool forbid = config_.push == PushMode::kOff;
+          if (it != forbidden_directions.end())
+            for (const auto& d : it->second) forbid |= so.geometry.frame.directions_B[k].dot(d) > std::cos(M_PI / 6);
+          if (forbid) problem.init.push_back({"ik_unfeasible_dir", {so.name, planning::DirectionNames()[k]}});
+        }
+      }
+
+      // Plan with IK backtracking; the oracle builds (and caches) the motion of an action.
+      std::map<std::string, MotionResult> motions;
+      double motion_time_s = 0;
+      const JointVector q_now = backend_->joints();
+      auto oracle = [&](const planning::PlanStep& action) -> planning::Feasibility {
+        const auto t_oracle = Clock::now();
+        planning::Feasibility verdict;
+        const planning::SymbolicObject* object = action.args.empty() ? nullptr : state.FindObject(action.args[0]);
+        if (!object) {
+          verdict = {false, "unknown object"};
+        } else if (action.action == "grasp") {
+          const planning::GraspGeometry& g = object->geometry.grasp;
+          if (!g.graspable) {
+            verdict = {false, "not graspable: " + g.reason};
+          } else {
+            // The two fingers are interchangeable: the grasp turned by 180 deg about the approach axis
+            // is the same grasp, and the arm may reach one and not the other (wrist limits).
+            GraspTarget target;
+            target.X_BG = g.X_BG;
+            target.pregrasp_distance_m = (g.X_BG.translation() - g.X_BG_pregrasp.translation()).norm();
+            target.drop_offset_m = world_.bin.DropOffset(grasps);
+            MotionResult m = PlanGrasp(*kinematics_, world_, target, q_now, config_.motion);
+            if (!m.ok()) {
+              GraspTarget turned = target;
+              turned.X_BG.linear() = g.X_BG.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+              MotionResult m2 = PlanGrasp(*kinematics_, world_, turned, q_now, config_.motion);
+              if (m2.ok()) m = std::move(m2);
+            }
+            verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
+            motions[action.Text()] = std::move(m);
+          }
+        } else if (action.action == "push" && action.args.size() == 2) {
+          const int k = DirectionIndex(action.args[1]);
+          if (k < 0 || config_.push == PushMode::kOff) {
+            verdict = {false, config_.push == PushMode::kOff ? "pushes are off" : "unknown direction"};
+          } else {
+            const planning::PushGeometry& p = object->geometry.push[k];
+            PushTarget target;
+            target.X_BG_start = p.X_BG_start;
+            target.direction_B = p.direction_B;
+            target.push_length_m = p.length_m;
+            target.gap_m = predicate_config.geometry.push_gap_m;
+            if (object->geometry.grasp.graspable) {
+              GraspTarget future;
+              Eigen::Isometry3d X = object->geometry.grasp.X_BG;
+              X.translation() += p.length_m * p.direction_B;
+              future.X_BG = X;
+              future.pregrasp_distance_m = predicate_config.geometry.pregrasp_distance_m;
+              target.future_grasp = future;
+            }
+            MotionResult m = PlanPush(*kinematics_, world_, target, q_now, config_.motion);
+            verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
+            motions[action.Text()] = std::move(m);
+          }
+        } else {
+          verdict = {false, "unknown action " + action.action};
+        }
+        motion_time_s += Since(t_oracle);
+        return verdict;
+      };
+      t0 = Clock::now();
+      planning::BacktrackingResult plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+      if (plan.outcome == planning::BacktrackingOutcome::kNoPlan && plan.planner_status == planning::PlanStatus::kUnsolvable &&
+          problem.goal_removed.size() > 1) {
+        // Proven: not every object can be cleared, whatever the order (e.g. two too-wide objects that
+        // block each other's neighbours). Keep in the goal only the objects that can be removed on
+        // their own, and clear those; the others are reported with what blocks them.
+        std::vector<std::string> clearable, unclearable;
+        for (const auto& o : problem.goal_removed) {
+          planning::TableClearingProblem single = problem;
+          single.goal_removed = {o};
+          planning::PlanningInput input;
+          input.domain_text = domain;
+          input.problem_text = planning::WriteProblemPddl(single);
+          (planner->Solve(input, limits).status == planning::PlanStatus::kSolved ? clearable : unclearable).push_back(o);
+        }
+        sj["unclearable_objects"] = unclearable;
+        if (!clearable.empty()) {
+          problem.goal_removed = clearable;
+          plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+        }
+      }
+      const double plan_total_s = Since(t0);
+      AddTime("planning", "planning_s", plan_total_s - motion_time_s, &stage_time_s, &sj);
+      AddTime("motion", "motion_s", motion_time_s, &stage_time_s, &sj);
+      artifacts.problem_pddl = planning::WriteProblemPddl(plan.problem);
+      backtracks += static_cast<int>(plan.rejected.size());
+      nlohmann::json plan_text = nlohmann::json::array();
+      for (const auto& s : plan.plan) plan_text.push_back(s.Text());
+      sj["plan"] = plan_text;
+      sj["plan_cost"] = plan.cost;
+      sj["planner_iterations"] = plan.iterations;
+      nlohmann::json rejected = nlohmann::json::array();
+      for (const auto& r : plan.rejected) rejected.push_back({{"action", r.action.Text()}, {"reason", r.reason}});
+      sj["rejected"] = rejected;
+      sj["dropped_objects"] = plan.dropped_objects;
+      if (step == 0) {
+        record->first_plan.clear();
+        for (const auto& s : plan.plan) record->first_plan.push_back(s.Text());
+      }
+      if (plan.outcome != planning::BacktrackingOutcome::kFeasible || plan.plan.empty()) {
+        // Why the remaining objects cannot be cleared.
+        nlohmann::json reasons = nlohmann::json::array();
+        for (const auto& so : state.objects) {
+          nlohmann::json why = {{"object", so.name}};
+          if (!so.geometry.grasp.graspable) why["grasp"] = "not graspable: " + so.geometry.grasp.reason;
+          if (std::find(plan.dropped_objects.begin(), plan.dropped_objects.end(), so.name) != plan.dropped_objects.end())
+            why["unreachable"] = "every action infeasible";
+          // What blocks it: the facts naming it as the blocked object.
+          nlohmann::json blocked = nlohmann::json::array();
+          for (const auto& f : state.facts)
+            if (f.atom.args.size() >= 2 && f.atom.args[1] == so.name && f.atom.args[0] != so.name) {
+              std::string text = "(" + f.atom.predicate;
+              for (const auto& a : f.atom.args) text += " " + a;
+              blocked.push_back(text + ")");
+            }
+          if (!blocked.empty()) why["blocked_by"] = blocked;
+          reasons.push_back(why);
+        }
+        sj["no_plan"] = {{"outcome", planning::ToString(plan.outcome)}, {"planner", plan.planner_message}, {"objects", reasons}};
+        record->steps.push_back(sj);
+        outcome = EpisodeOutcome::kNoPlan;
+        artifacts.chosen_action = "no plan";  // the last images show what is left and what blocks it
+        if (on_step) on_step(*record, artifacts);
+        break;
+      }
+
+      // Execute the first action.
+      const planning::PlanStep& action = plan.plan.front();
+      const planning::SymbolicObject* target = state.FindObject(action.args[0]);
+      DECLUTTER_DEMAND(target != nullptr, action.Text());
+      const perception::TabletopObject* seen_target = nullptr;
+      for (const auto& o : scene.objects)
+        if (o.id == target->id) seen_target = &o;
+      DECLUTTER_DEMAND(seen_target != nullptr, action.Text());
+      const MotionResult& motion = motions.at(action.Text());
+      artifacts.chosen_action = action.Text();
+      sj["action"] = action.Text();
+
+      const std::vector<TrueObject> before = ground_truth_ ? ground_truth_->Objects() : std::vector<TrueObject>{};
+      const ObjectId true_target = ground_truth_ ? NearestTrueObject(before, seen_target->centroid_B) : ObjectId();
+      t0 = Clock::now();
+      const MotionExecution exec = ExecuteMotion(motion.motion, backend_);
+      AddTime("execution", "execution_s", Since(t0), &stage_time_s, &sj);
+      sj["execution"] = {{"completed", exec.completed}, {"failed_segment", exec.failed_segment},
+                         {"message", exec.message}, {"duration_s", exec.duration_s},
+                         {"max_tracking_error_rad", exec.max_tracking_error_rad}, {"held_after_close", exec.held_after_close},
+                         {"opening_after_close_m", exec.opening_after_close_m}};
+      if (!exec.completed) {
+        ++failed_executions;
+        backend_->home();
+      }
+      record->executed.push_back(action.Text());
+
+      const bool is_grasp = action.action == "grasp";
+      if (is_grasp) {
+        ++grasps;
+        push_history.clear();
+        forbidden_directions.clear();
+      } else {
+        ++pushes;
+      }
+
+      // Ground-truth effects: did the grasp land in the bin, what else moved.
+      if (ground_truth_) {
+        const std::vector<TrueObject> after = ground_truth_->Objects();
+        nlohmann::json disturbed = nlohmann::json::array();
+        bool target_in_bin = false;
+        for (std::size_t i = 0; i < after.size() && i < before.size(); ++i) {
+          if (after[i].id == true_target) {
+            target_in_bin = after[i].place == ObjectPlace::kInBin;
+            continue;
+          }
+          if (before[i].place != ObjectPlace::kOnTable) continue;
+          const double moved = (after[i].X_BO.translation() - before[i].X_BO.translation()).norm();
+          const double turned = RotationAngle(before[i].X_BO, after[i].X_BO);
+          const bool topple = before[i].upright && !after[i].upright;
+          if (moved > config_.disturbance_translation_m || turned > config_.disturbance_rotation_rad || topple) {
+            ++disturbances;
+            toppled += topple;
+            disturbed.push_back({{"id", after[i].id.value()}, {"moved_m", moved}, {"turned_rad", turned}, {"toppled", topple}});
+          }
+        }
+        if (is_grasp && !target_in_bin) ++failed_grasps;
+        sj["true_target"] = true_target.value();
+        sj["grasp_succeeded"] = is_grasp ? nlohmann::json(target_in_bin) : nlohmann::json();
+        sj["disturbed"] = disturbed;
+        sj["truth_after"] = TrueStateJson(after);
+      }
+
+      // Tracking and push-loop bookkeeping.
+      if (is_grasp) {
+        if (exec.held_after_close) tracker.NoteRemoved(target->id);
+      } else {
+        const int k = DirectionIndex(action.args[1]);
+        const planning::PushGeometry& p = target->geometry.push[k];
+        tracker.NotePush(target->id, p.length_m * p.direction_B);
+        push_history[target->id].push_back({seen_target->centroid_B, p.direction_B});
+      }
+
       record->steps.push_back(sj);
-      outcome = EpisodeOutcome::kNoPlan;
-      break;
-    }
-
-    // Execute the first action.
-    const planning::PlanStep& action = plan.plan.front();
-    const planning::SymbolicObject* target = state.FindObject(action.args[0]);
-    DECLUTTER_DEMAND(target != nullptr, action.Text());
-    const perception::TabletopObject* seen_target = nullptr;
-    for (const auto& o : scene.objects)
-      if (o.id == target->id) seen_target = &o;
-    DECLUTTER_DEMAND(seen_target != nullptr, action.Text());
-    const MotionResult& motion = motions.at(action.Text());
-    artifacts.chosen_action = action.Text();
-    sj["action"] = action.Text();
-
-    const std::vector<TrueObject> before = ground_truth_ ? ground_truth_->Objects() : std::vector<TrueObject>{};
-    const ObjectId true_target = ground_truth_ ? NearestTrueObject(before, seen_target->centroid_B) : ObjectId();
-    t0 = Clock::now();
-    const MotionExecution exec = ExecuteMotion(motion.motion, backend_);
-    AddTime("execution", "execution_s", Since(t0), &stage_time_s, &sj);
-    sj["execution"] = {{"completed", exec.completed}, {"failed_segment", exec.failed_segment},
-                       {"message", exec.message}, {"duration_s", exec.duration_s},
-                       {"max_tracking_error_rad", exec.max_tracking_error_rad}, {"held_after_close", exec.held_after_close},
-                       {"opening_after_close_m", exec.opening_after_close_m}};
-    if (!exec.completed) {
-      ++failed_executions;
-      backend_->home();
-    }
-    record->executed.push_back(action.Text());
-
-    const bool is_grasp = action.action == "grasp";
-    if (is_grasp) {
-      ++grasps;
-      push_history.clear();
-      forbidden_directions.clear();
-    } else {
-      ++pushes;
-    }
-
-    // Ground-truth effects: did the grasp land in the bin, what else moved.
-    if (ground_truth_) {
-      const std::vector<TrueObject> after = ground_truth_->Objects();
-      nlohmann::json disturbed = nlohmann::json::array();
-      bool target_in_bin = false;
-      for (std::size_t i = 0; i < after.size() && i < before.size(); ++i) {
-        if (after[i].id == true_target) {
-          target_in_bin = after[i].place == ObjectPlace::kInBin;
-          continue;
-        }
-        if (before[i].place != ObjectPlace::kOnTable) continue;
-        const double moved = (after[i].X_BO.translation() - before[i].X_BO.translation()).norm();
-        const double turned = RotationAngle(before[i].X_BO, after[i].X_BO);
-        const bool topple = before[i].upright && !after[i].upright;
-        if (moved > config_.disturbance_translation_m || turned > config_.disturbance_rotation_rad || topple) {
-          ++disturbances;
-          toppled += topple;
-          disturbed.push_back({{"id", after[i].id.value()}, {"moved_m", moved}, {"turned_rad", turned}, {"toppled", topple}});
-        }
+      update_metrics();
+      if (on_step) on_step(*record, artifacts);
+      if (grasps + pushes >= budget) {
+        outcome = EpisodeOutcome::kActionBudget;
+        break;
       }
-      if (is_grasp && !target_in_bin) ++failed_grasps;
-      sj["true_target"] = true_target.value();
-      sj["grasp_succeeded"] = is_grasp ? nlohmann::json(target_in_bin) : nlohmann::json();
-      sj["disturbed"] = disturbed;
-      sj["truth_after"] = TrueStateJson(after);
     }
-
-    // Tracking and push-loop bookkeeping.
-    if (is_grasp) {
-      if (exec.held_after_close) tracker.NoteRemoved(target->id);
-    } else {
-      const int k = DirectionIndex(action.args[1]);
-      const planning::PushGeometry& p = target->geometry.push[k];
-      tracker.NotePush(target->id, p.length_m * p.direction_B);
-      push_history[target->id].push_back({seen_target->centroid_B, p.direction_B});
-    }
-
-    record->steps.push_back(sj);
+  } catch (const BackendFailure& e) {
+    // The robot (or the simulation) cannot go on: the record so far stands, with the reason.
+    outcome = EpisodeOutcome::kBackendFailure;
     update_metrics();
-    if (on_step) on_step(*record, artifacts);
-    if (grasps + pushes >= budget) {
-      outcome = EpisodeOutcome::kActionBudget;
-      break;
-    }
+    record->metrics["error"] = e.what();
+    record->outcome = ToString(outcome);
+    if (on_step) on_step(*record, StepArtifacts{});
+    return outcome;
   }
   update_metrics();
   record->outcome = ToString(outcome);

@@ -404,7 +404,7 @@ MotionResult PlanGrasp(const Kinematics& kin, const WorldSpec& world, const Gras
           X_bin.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                             Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
                                .toRotationMatrix();
-          X_bin.translation() = Eigen::Vector3d(world.bin.center_m.x(), world.bin.center_m.y(), world.bin.drop_height_m);
+          X_bin.translation() << world.bin.center_m + grasp.drop_offset_m, world.bin.drop_height_m;
           const IkResult r = SolveIk(kin, X_bin, b.q, config.ik);
           if (!r.solved()) continue;
           const double d = (r.q - b.q).cwiseAbs().maxCoeff();

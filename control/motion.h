@@ -39,6 +39,7 @@ namespace declutter::control {
 struct GraspTarget {
   Eigen::Isometry3d X_BG = Eigen::Isometry3d::Identity();  ///< TCP pose at the grasp (z = approach)
   double pregrasp_distance_m = 0.10;                        ///< pre-grasp: this far back along the approach
+  Eigen::Vector2d drop_offset_m = Eigen::Vector2d::Zero();  ///< release point over the bin: x-y offset from its centre
 
   /// The pre-grasp pose: X_BG moved back by pregrasp_distance_m along its own z.
   Eigen::Isometry3d X_BP() const;

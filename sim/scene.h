@@ -14,7 +14,7 @@
 ///         {"id": 1, "shape": "cylinder", "radius_m": 0.03, "height_m": 0.10, ...}
 ///       ],
 ///       "table": {"center_m": [0.65, 0.0], "top_z_m": 0.0},   (optional override)
-///       "bin": {"center_m": [0.05, -0.62]},                    (optional override)
+///       "bin": {"center_m": [0.02, -0.64]},                    (optional override)
 ///       "generator": {"seed": 1, "objects": 6}                 (optional, written by the generator)
 ///     }
 

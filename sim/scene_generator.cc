@@ -137,8 +137,8 @@ class Generator {
     Shuffle(&order);
     int next = 0;
     for (int k = 0; k < c_.num_unreachable; ++k) slots_[order[next++]].unreachable = true;
-    const int stacked = n >= 3 ? std::max(1, static_cast<int>(std::lround(c_.stacked_fraction * n))) : 0;
-    const int wide = n >= 3 ? std::max(1, static_cast<int>(std::lround(c_.too_wide_fraction * n))) : 0;
+    const int stacked = n >= 3 && c_.stacked_fraction > 0 ? std::max(1, static_cast<int>(std::lround(c_.stacked_fraction * n))) : 0;
+    const int wide = n >= 3 && c_.too_wide_fraction > 0 ? std::max(1, static_cast<int>(std::lround(c_.too_wide_fraction * n))) : 0;
     // Stacked objects need an earlier object to stand on: never slot 0; reachable ones only.
     std::vector<int> candidates;
     for (int i = 1; i < n; ++i) {
@@ -245,7 +245,9 @@ class Generator {
         std::vector<int> supports;
         for (int k : ground) {
           const SceneObject& g = objects[k];
-          if (g.shape == ShapeType::kBox && std::min(g.size_m.x(), g.size_m.y()) >= c_.box_side_min_m + 0.01) supports.push_back(k);
+          // A box a little wider than the smallest object (graspable boxes, 4-4.5 cm across, too):
+          // what it carries is drawn no wider than its narrow side; unstable stacks are re-placed.
+          if (g.shape == ShapeType::kBox && std::min(g.size_m.x(), g.size_m.y()) >= c_.box_side_min_m + 0.002) supports.push_back(k);
         }
         if (supports.empty()) continue;
         const int k = supports[rng_.UniformInt(0, static_cast<int>(supports.size()) - 1)];

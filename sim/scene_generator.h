@@ -30,8 +30,8 @@ struct GeneratorConfig {
   double cylinder_height_min_m = 0.04; ///< cylinder height range
   double cylinder_height_max_m = 0.12;
   double cylinder_fraction = 0.3;      ///< probability that an object is a cylinder
-  double too_wide_fraction = 0.2;      ///< share of objects wider than the gripper opening both ways (at least 1 if N >= 3)
-  double stacked_fraction = 0.2;       ///< share of objects placed on another (at least 1 if N >= 3)
+  double too_wide_fraction = 0.2;      ///< share of objects wider than the gripper opening both ways (at least 1 if N >= 3 and > 0)
+  double stacked_fraction = 0.2;       ///< share of objects placed on another (at least 1 if N >= 3 and > 0)
   double adjacent_probability = 0.8;   ///< probability that a table-standing object is placed next to an earlier one
   double adjacent_gap_max_m = 0.03;    ///< gap to that neighbour drawn from [0, max]
   double reach_min_m = 0.30;           ///< reachable band: horizontal distance of the centre from the J1 axis

@@ -161,7 +161,7 @@ perception::DepthFrame SimBackend::sense() {
   for (int i = 0; i < kArmJoints; ++i) home[i] = world_->scene().world.home_q_rad[i];
   if ((world_->ArmPositions() - home).cwiseAbs().maxCoeff() > config_.reached_tolerance_rad) {
     const control::ExecutionReport r = this->home();
-    if (!r.reached) throw Error("SimBackend::sense: could not bring the arm home: " + r.message);
+    if (!r.reached) throw control::BackendFailure("SimBackend::sense: could not bring the arm home: " + r.message);
   }
   return sense_(*world_);
 }

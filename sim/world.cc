@@ -99,7 +99,7 @@ std::string GripperXml(const GripperDimensions& g, const char* pos, const char* 
       << "<geom name=\"gripper_finger_" << names[side] << "\" type=\"box\" size=\""
       << Vec({0.5 * g.finger_thickness_m, 0.5 * g.finger_depth_m, 0.5 * g.finger_length_m}) << "\" mass=\""
       << Num(g.finger_mass_kg) << "\" friction=\"" << Num(g.finger_friction)
-      << " 0.005 0.0001\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.2 0.2 0.22 1\"/>"
+      << " 0.02 0.0001\" condim=\"4\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.2 0.2 0.22 1\"/>"
       << "</body>";
   }
   x << "</body>";
@@ -131,13 +131,17 @@ std::string EnvironmentXml(const WorldSpec& w) {
     << Num(t.friction) << " 0.005 0.0001\" rgba=\"0.62 0.5 0.36 1\"" << env << "/>";
   const BinSpec& b = w.bin;
   const double th = b.wall_thickness_m;
-  const double bottom = b.floor_z_m - th;  // underside of the bin's floor slab
+  // Dropped objects hit the bin at 2-3 m/s: a stiffer contact than MuJoCo's default (time constant
+  // 5 ms instead of 20 ms, still above 2 time steps) and a 5 cm floor slab keep them from sinking
+  // through it and out under the walls.
+  const double slab = std::max(th, 0.05);
+  const double bottom = b.floor_z_m - slab;  // underside of the bin's floor slab
   const double hx = 0.5 * b.outer_size_m.x(), hy = 0.5 * b.outer_size_m.y();
-  const double wall_z = b.floor_z_m + 0.5 * (b.wall_height_m - th);  // walls from the slab's underside to the rim
-  const double wall_hz = 0.5 * (b.wall_height_m + th);
-  const char* bin_rgba = " rgba=\"0.2 0.35 0.6 1\"";
-  x << "<geom name=\"bin_floor\" type=\"box\" pos=\"" << Vec({b.center_m.x(), b.center_m.y(), b.floor_z_m - 0.5 * th})
-    << "\" size=\"" << Vec({hx, hy, 0.5 * th}) << "\"" << bin_rgba << env << "/>";
+  const double wall_z = b.floor_z_m + 0.5 * (b.wall_height_m - slab);  // walls from the slab's underside to the rim
+  const double wall_hz = 0.5 * (b.wall_height_m + slab);
+  const char* bin_rgba = " rgba=\"0.2 0.35 0.6 1\" solref=\"0.005 1\"";
+  x << "<geom name=\"bin_floor\" type=\"box\" pos=\"" << Vec({b.center_m.x(), b.center_m.y(), b.floor_z_m - 0.5 * slab})
+    << "\" size=\"" << Vec({hx, hy, 0.5 * slab}) << "\"" << bin_rgba << env << "/>";
   x << "<geom name=\"bin_wall_xneg\" type=\"box\" pos=\"" << Vec({b.center_m.x() - hx + 0.5 * th, b.center_m.y(), wall_z})
     << "\" size=\"" << Vec({0.5 * th, hy, wall_hz}) << "\"" << bin_rgba << env << "/>";
   x << "<geom name=\"bin_wall_xpos\" type=\"box\" pos=\"" << Vec({b.center_m.x() + hx - 0.5 * th, b.center_m.y(), wall_z})

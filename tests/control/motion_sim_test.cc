@@ -180,3 +180,46 @@ TEST_CASE("SimBackend::sense brings the arm home and renders a Kinect frame with
   CHECK(object_px > 100);
   CHECK(robot_px == 0);
 }
+
+TEST_CASE("A light, narrow cylinder released at each of the bin's four drop points stays in the bin", "[control][sim]") {
+  // The lightest, narrowest cylinder the generator makes (r 2.1 cm, 50 g): it bounces and rolls
+  // after the drop, and must neither sink through the bin floor nor roll out under the walls.
+  const Kinematics kin;
+  for (int k = 0; k < 4; ++k) {
+    sim::Scene scene = EmptyScene();
+    sim::SceneObject o;
+    o.id = ObjectId(0);
+    o.shape = sim::ShapeType::kCylinder;
+    o.radius_m = 0.021;
+    o.height_m = 0.08;
+    o.mass_kg = 0.05;
+    o.friction = 0.6;
+    o.position_m = Eigen::Vector3d(0.45, -0.05 + 0.05 * k, 0.5 * o.height_m);
+    scene.objects.push_back(o);
+    sim::SimWorld world(scene);
+    world.Settle(1.0, 0.01);
+    sim::SimBackend backend(&world);
+    GraspTarget g = tools::TopGrasp(o, world.ObjectPose(0), world.gripper());
+    g.drop_offset_m = scene.world.bin.DropOffset(k);
+    const MotionResult m = PlanGrasp(kin, scene.world, g, backend.joints());
+    REQUIRE(m.ok());
+    const MotionExecution ex = ExecuteMotion(m.motion, &backend);
+    INFO("drop point " << k << " (" << g.drop_offset_m.transpose() << ")");
+    CHECK(ex.completed);
+    CHECK(ex.held_after_close);
+    world.Settle(2.0, 0.01);
+    CHECK(scene.world.bin.Contains(world.ObjectPose(0).translation()));
+  }
+}
+
+TEST_CASE("The bin's drop points spread over its floor, inside the walls", "[control]") {
+  const BinSpec bin = DefaultWorldSpec().bin;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector2d d = bin.DropOffset(k);
+    CHECK(d == bin.DropOffset(k + 4));
+    CHECK(std::abs(d.x()) == Approx(0.25 * (bin.outer_size_m.x() - 2 * bin.wall_thickness_m)));
+    CHECK(std::abs(d.y()) == Approx(0.25 * (bin.outer_size_m.y() - 2 * bin.wall_thickness_m)));
+    if (k < 4)
+      for (int j = 0; j < k; ++j) CHECK((bin.DropOffset(j) - d).norm() > 0.05);
+  }
+}

@@ -108,3 +108,19 @@ TEST_CASE("Generator config is validated naming the field", "[sim][generator]") 
                     Catch::Contains("generator.box_side_min_m"));
   CHECK(GeneratorConfig::FromJson(ParseJson(R"({"num_objects": 3, "cylinder_fraction": 0})", "g.json"), "g.json").num_objects == 3);
 }
+
+TEST_CASE("Generator: a too-wide share of 0 makes every object fit the gripper one way", "[sim][generator]") {
+  GeneratorConfig c;
+  c.num_objects = 8;
+  c.too_wide_fraction = 0.0;
+  for (std::uint64_t seed : {1, 2}) {
+    INFO("seed " << seed);
+    const GeneratorResult r = GenerateScene(c, seed, DefaultWorldSpec());
+    REQUIRE(r.complete);
+    for (const SceneObject& o : r.scene.objects) CHECK_FALSE(TooWide(o));
+    // The rest of the clutter stays: something is still stacked.
+    const SimWorld world(r.scene);
+    const std::vector<Support> supports = FindSupports(world);
+    CHECK(std::any_of(supports.begin(), supports.end(), [](const Support& s) { return !s.on_objects.empty(); }));
+  }
+}
