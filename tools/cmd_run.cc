@@ -38,6 +38,8 @@ constexpr const char* kRunHelp =
     "  --scene FILE          scene file (see scenes/)\n"
     "  --random N            a random settled scene of N objects (1..20) ...\n"
     "  --seed S              ... generated with seed S; S also seeds the sensor noise (default 0)\n"
+    "  --too-wide F          with --random: share of objects wider than the gripper both ways, which\n"
+    "                        no action can remove (0..1, default 0.2 = the generator's default)\n"
     "  --planner P           builtin (default) | fast-downward\n"
     "  --search A            built-in search: astar (default, optimal) | gbfs | anytime\n"
     "  --perception M        depth (default: segment the Kinect frame) | ground-truth\n"
@@ -159,7 +161,8 @@ nlohmann::json MergeOptions(nlohmann::json config, const Args& args) {
 int RunRun(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
-             {"config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"}, {"ros-config"}},
+             {"config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"}, {"ros-config"},
+             {"too-wide"}},
             "run");
   args.RequirePositional(0, "no positional arguments");
   const std::string backend = args.Choice("backend", "sim", {"sim", "ros"});
@@ -171,6 +174,8 @@ int RunRun(const std::vector<std::string>& tokens) {
 #endif
   if (backend == "sim" && args.Has("scene") == args.Has("random"))
     throw BadInput("declutter run: give exactly one of --scene FILE and --random N (see 'declutter run --help')");
+  if (args.Has("too-wide") && !args.Has("random"))
+    throw BadInput("declutter run: --too-wide shapes a --random scene; give --random N with it");
   if (backend == "ros" && (args.Has("scene") || args.Has("random")))
     throw BadInput("declutter run: --backend ros runs on the real table; --scene and --random are for the simulator");
   EpisodeSpec spec;
@@ -185,10 +190,14 @@ int RunRun(const std::vector<std::string>& tokens) {
   } else {
     sim::GeneratorConfig gen;
     gen.num_objects = static_cast<int>(args.IntInRange("random", 6, 1, 20));
+    gen.too_wide_fraction = args.Double("too-wide", gen.too_wide_fraction);
+    if (!(gen.too_wide_fraction >= 0 && gen.too_wide_fraction <= 1))
+      throw BadInput("declutter run: --too-wide must be in [0, 1] (got " + args.Str("too-wide", "") + ")");
     const sim::GeneratorResult generated = sim::GenerateScene(gen, spec.seed, DefaultWorldSpec());
     if (!generated.complete) std::fprintf(stderr, "declutter run: note: %s\n", generated.message.c_str());
     spec.scene = generated.scene;
     name = "random_" + std::to_string(gen.num_objects) + "_seed_" + std::to_string(spec.seed);
+    if (args.Has("too-wide")) name += "_too_wide_" + args.Str("too-wide", "");
   }
   // The episode starts from the scene exactly as its record stores it (text round trip), so that
   // `declutter replay` starts from bit-identical poses.
