@@ -15,7 +15,8 @@ GripperDimensions LoadGripperDimensions(const std::string& path) {
       {"finger_thickness_m", &g.finger_thickness_m}, {"finger_depth_m", &g.finger_depth_m},
       {"finger_length_m", &g.finger_length_m},       {"tcp_from_mount_m", &g.tcp_from_mount_m},
       {"palm_mass_kg", &g.palm_mass_kg},             {"finger_mass_kg", &g.finger_mass_kg},
-      {"finger_friction", &g.finger_friction},       {"finger_kp_n_per_m", &g.finger_kp_n_per_m},
+      {"finger_friction", &g.finger_friction},       {"finger_torsional_friction_m", &g.finger_torsional_friction_m},
+      {"finger_kp_n_per_m", &g.finger_kp_n_per_m},
       {"finger_force_limit_n", &g.finger_force_limit_n}};
   for (const auto& [key, value] : fields) {
     r.Required(key, value);

@@ -19,6 +19,7 @@ struct GripperDimensions {
   double palm_mass_kg = 0.40;        ///< palm (and servo) mass
   double finger_mass_kg = 0.05;      ///< mass of each finger
   double finger_friction = 1.0;      ///< sliding friction coefficient of the finger pads
+  double finger_torsional_friction_m = 0.02;  ///< torsional friction of the pads (MuJoCo condim 4): holds a cylinder's single contact against swinging
   double finger_kp_n_per_m = 2000.0; ///< finger position-servo stiffness
   double finger_force_limit_n = 20.0;///< finger servo force limit (grip force per finger)
 

@@ -99,7 +99,7 @@ std::string GripperXml(const GripperDimensions& g, const char* pos, const char* 
       << "<geom name=\"gripper_finger_" << names[side] << "\" type=\"box\" size=\""
       << Vec({0.5 * g.finger_thickness_m, 0.5 * g.finger_depth_m, 0.5 * g.finger_length_m}) << "\" mass=\""
       << Num(g.finger_mass_kg) << "\" friction=\"" << Num(g.finger_friction)
-      << " 0.02 0.0001\" condim=\"4\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.2 0.2 0.22 1\"/>"
+      << " " << Num(g.finger_torsional_friction_m) << " 0.0001\" condim=\"4\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.2 0.2 0.22 1\"/>"
       << "</body>";
   }
   x << "</body>";

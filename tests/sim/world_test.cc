@@ -99,6 +99,8 @@ TEST_CASE("Gripper boxes in the MJCF equal gripper.json", "[sim][world]") {
     CHECK(2 * m->geom_size[3 * f + 1] == Approx(g.finger_depth_m));
     CHECK(2 * m->geom_size[3 * f + 2] == Approx(g.finger_length_m));
     CHECK(m->geom_friction[3 * f] == Approx(g.finger_friction));
+    CHECK(m->geom_friction[3 * f + 1] == Approx(g.finger_torsional_friction_m));
+    CHECK(m->geom_condim[f] == 4);
     CHECK(m->body_mass[m->geom_bodyid[f]] == Approx(g.finger_mass_kg));
   }
   CHECK(m->body_mass[m->geom_bodyid[palm]] == Approx(g.palm_mass_kg));
