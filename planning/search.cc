@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <climits>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <queue>
@@ -43,16 +44,22 @@ SearchLimits LoadSearchLimits(const JsonReader& json) {
   json.Optional("time_limit_s", &l.time_limit_s);
   std::int64_t mb = static_cast<std::int64_t>(l.memory_limit_mb);
   json.Optional("memory_limit_mb", &mb);
+  json.Optional("improve_evaluations_x", &l.improve_evaluations_x);
   json.RejectUnknownKeys();
   if (mb <= 0) json.Fail("memory_limit_mb", "must be > 0");
   l.memory_limit_mb = static_cast<std::size_t>(mb);
   if (!(l.time_limit_s > 0)) json.Fail("time_limit_s", "must be > 0");
+  if (!(l.improve_evaluations_x >= 0) || !std::isfinite(l.improve_evaluations_x))
+    json.Fail("improve_evaluations_x", "must be finite and >= 0");
   return l;
 }
 
 void ValidateSearchLimits(const SearchLimits& l) {
   if (!(l.time_limit_s > 0)) throw BadInput("SearchLimits.time_limit_s must be > 0, got " + std::to_string(l.time_limit_s));
   if (l.memory_limit_mb == 0) throw BadInput("SearchLimits.memory_limit_mb must be > 0");
+  if (!(l.improve_evaluations_x >= 0) || !std::isfinite(l.improve_evaluations_x))
+    throw BadInput("SearchLimits.improve_evaluations_x must be finite and >= 0, got " +
+                   std::to_string(l.improve_evaluations_x));
 }
 
 namespace {
@@ -274,6 +281,8 @@ struct BestFirstParams {
   // so that, among equal keys, the first operators of the domain (grasps) are tried first.
   bool lazy = false;
   bool stubborn_sets = false;  // partial-order reduction (optimality-preserving)
+  // Stop (as kTimeout) once this many heuristic evaluations are spent: a load-independent budget.
+  long long max_evaluations = LLONG_MAX;
 };
 
 struct OpenEntry {
@@ -334,6 +343,7 @@ class BestFirstSearch {
         if (Seconds(start_) > limits_.time_limit_s) return Finish(&r, PlanStatus::kTimeout, -1);
         if (Bytes() > memory_limit) return Finish(&r, PlanStatus::kOutOfMemory, -1);
       }
+      if (r.stats.evaluations >= p_.max_evaluations) return Finish(&r, PlanStatus::kTimeout, -1);
       const int parent_h = h_value_[e.id];
       if (p_.stubborn_sets) {
         stubborn_.Compute(reg_.Get(e.id), &ops_);
@@ -547,6 +557,62 @@ SearchResult RunSatisficing(const GroundTask& task, const BestFirstParams& p, Cl
   r.stats.search_time_s = Seconds(start);
   return r;
 }
+
+// GBFS with h^FF (+ action elimination): the first plan of the satisficing searches.
+SearchResult RunGbfsFirstPlan(const GroundTask& task, Clock::time_point start, const SearchLimits& limits) {
+  BestFirstParams p;
+  p.heuristic = HeuristicKind::kFF;
+  p.g_weight = 0;
+  p.goal_at_generation = true;
+  p.reopen = false;
+  p.stubborn_sets = true;
+  SearchResult r = RunSatisficing(task, p, start, limits);
+  if (r.status == PlanStatus::kSolved) r.improvements.push_back({Seconds(start), r.plan.cost});
+  return r;
+}
+
+// Restarting weighted A* (Richter, Thayer & Ruml, "The joy of forgetting: faster anytime search via
+// restarting", ICAPS 2010; the anytime phase of LAMA, Richter & Westphal, JAIR 2010): rounds of weighted
+// A* with LM-cut, w = 3, 2, 1.5, 1, each from scratch and pruned by the cost of the best plan so far
+// (g + h >= bound, admissible h), so that a round only returns a strictly cheaper plan. GBFS minimises
+// the remaining cost estimate and ignores the cost paid, so its first plan can buy the removal of a
+// blocker with an expensive push where a cheap one would do; these rounds repair that. The rounds
+// share `max_evaluations` heuristic evaluations (and the time limit); if the last round (w = 1) ends
+// within them, the plan is proven optimal. `best` must hold a solved result.
+void ImproveByRestartingWeightedAstar(const GroundTask& task, Clock::time_point start, const SearchLimits& limits,
+                                      long long max_evaluations, SearchResult* best) {
+  const std::pair<long long, long long> weights[] = {{3, 1}, {2, 1}, {3, 2}, {1, 1}};  // (h weight, g weight)
+  SearchStatistics total = best->stats;
+  long long evaluations_left = max_evaluations;
+  for (const auto& [hw, gw] : weights) {
+    if (evaluations_left <= 0) break;
+    BestFirstParams q;
+    q.heuristic = HeuristicKind::kLmCut;
+    q.h_weight = hw;
+    q.g_weight = gw;
+    q.bound = best->plan.cost;
+    q.lazy = true;
+    q.stubborn_sets = true;
+    q.max_evaluations = evaluations_left;
+    SearchResult r = RunBestFirst(task, q, start, limits);
+    total.expansions += r.stats.expansions;
+    total.evaluations += r.stats.evaluations;
+    total.generated += r.stats.generated;
+    total.peak_memory_bytes = std::max(total.peak_memory_bytes, r.stats.peak_memory_bytes);
+    evaluations_left = max_evaluations == LLONG_MAX ? LLONG_MAX : evaluations_left - r.stats.evaluations;
+    if (r.status == PlanStatus::kSolved && r.plan.cost < best->plan.cost) {
+      best->plan = EliminateActions(task, r.plan);
+      best->improvements.push_back({Seconds(start), best->plan.cost});
+    }
+    // kTimeout: the time limit or the evaluation budget ran out within the round.
+    if (r.status == PlanStatus::kTimeout || r.status == PlanStatus::kOutOfMemory) break;
+    // The last round (w = 1) proves optimality: it found the optimum below the bound or none.
+    if (hw == gw) best->proven_optimal = true;
+  }
+  total.search_time_s = Seconds(start);
+  best->stats = total;
+  best->status = PlanStatus::kSolved;
+}
 }  // namespace
 
 SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const SearchLimits& limits) {
@@ -570,13 +636,13 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
       return r;
     }
     case SearchAlgorithm::kGbfs: {
-      BestFirstParams p;
-      p.heuristic = HeuristicKind::kFF;
-      p.g_weight = 0;
-      p.goal_at_generation = true;
-      p.reopen = false;
-      p.stubborn_sets = true;
-      return RunSatisficing(task, p, start, limits);
+      SearchResult best = RunGbfsFirstPlan(task, start, limits);
+      if (best.status != PlanStatus::kSolved) return best;
+      const double budget = std::ceil(limits.improve_evaluations_x * static_cast<double>(best.stats.evaluations));
+      if (budget >= 1)
+        ImproveByRestartingWeightedAstar(task, start, limits, budget < 9e18 ? static_cast<long long>(budget) : LLONG_MAX,
+                                         &best);
+      return best;
     }
     case SearchAlgorithm::kWeightedAstar: {
       BestFirstParams p;
@@ -587,43 +653,9 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
       return RunSatisficing(task, p, start, limits);
     }
     case SearchAlgorithm::kAnytime: {
-      BestFirstParams p;
-      p.heuristic = HeuristicKind::kFF;
-      p.g_weight = 0;
-      p.goal_at_generation = true;
-      p.reopen = false;
-      p.stubborn_sets = true;
-      SearchResult best = RunBestFirst(task, p, start, limits);
+      SearchResult best = RunGbfsFirstPlan(task, start, limits);
       if (best.status != PlanStatus::kSolved) return best;
-      best.plan = EliminateActions(task, best.plan);
-      best.improvements.push_back({Seconds(start), best.plan.cost});
-      // Weighted A* with LM-cut, w = g_weight/h_weight... as (h_weight, g_weight) pairs.
-      const std::pair<long long, long long> weights[] = {{3, 1}, {2, 1}, {3, 2}, {1, 1}};
-      SearchStatistics total = best.stats;
-      for (const auto& [hw, gw] : weights) {
-        BestFirstParams q;
-        q.heuristic = HeuristicKind::kLmCut;
-        q.h_weight = hw;
-        q.g_weight = gw;
-        q.bound = best.plan.cost;
-        q.lazy = true;
-        q.stubborn_sets = true;
-        SearchResult r = RunBestFirst(task, q, start, limits);
-        total.expansions += r.stats.expansions;
-        total.evaluations += r.stats.evaluations;
-        total.generated += r.stats.generated;
-        total.peak_memory_bytes = std::max(total.peak_memory_bytes, r.stats.peak_memory_bytes);
-        if (r.status == PlanStatus::kSolved && r.plan.cost < best.plan.cost) {
-          best.plan = r.plan;
-          best.improvements.push_back({Seconds(start), best.plan.cost});
-        }
-        if (r.status == PlanStatus::kTimeout || r.status == PlanStatus::kOutOfMemory) break;
-        // The last round (w = 1) proves optimality: it found the optimum below the bound or none.
-        if (hw == gw) best.proven_optimal = true;
-      }
-      total.search_time_s = Seconds(start);
-      best.stats = total;
-      best.status = PlanStatus::kSolved;
+      ImproveByRestartingWeightedAstar(task, start, limits, LLONG_MAX, &best);
       return best;
     }
   }

@@ -38,8 +38,13 @@ const char* ToString(PlanStatus status);
 struct SearchLimits {
   double time_limit_s = 60.0;       ///< wall-clock limit of the whole call (s), > 0
   std::size_t memory_limit_mb = 2048;  ///< limit on the search's own data structures (MiB), > 0
+  /// gbfs: heuristic evaluations the improvement phase after the first plan may spend, as a multiple
+  /// of the first search's evaluations (>= 0; 0 = the first plan only). A count, not a time, so that
+  /// the plan does not depend on the machine's load.
+  double improve_evaluations_x = 4.0;
 };
-/// Reads SearchLimits fields "time_limit_s", "memory_limit_mb" (unknown keys rejected).
+/// Reads SearchLimits fields "time_limit_s", "memory_limit_mb", "improve_evaluations_x" (unknown keys
+/// rejected).
 SearchLimits LoadSearchLimits(const JsonReader& json);
 /// Throws BadInput naming the first bad field.
 void ValidateSearchLimits(const SearchLimits& limits);
@@ -48,7 +53,9 @@ void ValidateSearchLimits(const SearchLimits& limits);
 enum class SearchAlgorithm {
   kAstar,        ///< A* with LM-cut: optimal
   kAstarHmax,    ///< A* with h^max: optimal, weaker heuristic
-  kGbfs,         ///< greedy best-first search with h^FF (+ action elimination): fast, satisficing
+  /// The default satisficing search: greedy best-first search with h^FF for a first plan (+ action
+  /// elimination), then restarting weighted A* (as kAnytime) within SearchLimits::improve_evaluations_x.
+  kGbfs,
   kWeightedAstar,  ///< weighted A* with h^FF, f = g + 2 h (+ action elimination): satisficing, cost-aware
   kAnytime,      ///< GBFS, then weighted A* (w = 3, 2, 1.5, 1) bounded by the best cost: ends optimal
   kUniformCost,  ///< exhaustive uniform-cost (Dijkstra) search without heuristic: optimal, slow
@@ -89,7 +96,7 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
 /// Greedy action elimination (Nakhost & Müller, "Action elimination and plan neighborhood graph
 /// search", ICAPS 2010): drops a step together with every later step that thereby becomes inapplicable,
 /// whenever the rest still reaches the goal at a lower cost (or the same cost in fewer steps). `plan`
-/// must be valid for `task`; the result is valid and never costs more. GBFS and anytime apply it.
+/// must be valid for `task`; the result is valid and never costs more. The satisficing searches apply it.
 Plan EliminateActions(const GroundTask& task, const Plan& plan);
 
 /// The packed initial state of `task`.

@@ -47,6 +47,7 @@ PlanResult BuiltinPlanner::Solve(const PlanningInput& input, const SearchLimits&
   result.status = r.status;
   result.stats = r.stats;
   result.proven_optimal = r.proven_optimal;
+  result.improvements = r.improvements;
   if (r.status == PlanStatus::kSolved) {
     result.steps = PlanSteps(task, r.plan);
     result.cost = r.plan.cost;

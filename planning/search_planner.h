@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "planning/search.h"
@@ -37,6 +38,9 @@ struct PlanResult {
   long long cost = 0;           ///< its cost (kSolved)
   bool proven_optimal = false;  ///< the cost is proven optimal
   SearchStatistics stats;       ///< built-in planners only
+  /// Built-in gbfs and anytime: the cost of the first plan and of every improving one, with the time
+  /// it was found (s since the search started).
+  std::vector<std::pair<double, long long>> improvements;
   double total_time_s = 0;      ///< the whole call: parsing, grounding, search (or the subprocess)
   std::string message;          ///< for anything but kSolved: what happened (error text, exit code)
 };
@@ -74,7 +78,7 @@ class AstarPlanner : public BuiltinPlanner {
  public:
   AstarPlanner() : BuiltinPlanner(SearchAlgorithm::kAstar) {}
 };
-/// Greedy best-first search with h^FF (satisficing).
+/// Greedy best-first search with h^FF, then a bounded improvement phase (satisficing).
 class GbfsPlanner : public BuiltinPlanner {
  public:
   GbfsPlanner() : BuiltinPlanner(SearchAlgorithm::kGbfs) {}

@@ -1,5 +1,6 @@
 // Search: A* against exhaustive uniform-cost search on random table-clearing problems, GBFS and
-// anytime validity, the outcomes for unsolvable tasks and exhausted limits, the plan format.
+// anytime validity, the satisficing search's improvement phase, the outcomes for unsolvable tasks and
+// exhausted limits, the plan format.
 
 #include <catch2/catch.hpp>
 
@@ -43,7 +44,7 @@ Grounded GroundTable(const TableClearingProblem& prob) {
 TEST_CASE("A* equals exhaustive uniform-cost search on 200 random problems - every plan validates",
           "[planning][search]") {
   Rng rng(20260612);
-  int solved = 0, unsolvable = 0, with_pushes = 0, gbfs_worse = 0;
+  int solved = 0, unsolvable = 0, with_pushes = 0, gbfs_worse = 0, gbfs_first_worse = 0;
   for (int k = 0; k < 200; ++k) {
     const int n = static_cast<int>(rng.UniformInt(3, 10));
     const TableClearingProblem prob = RandomTableClearingProblem(n, &rng);
@@ -72,7 +73,12 @@ TEST_CASE("A* equals exhaustive uniform-cost search on 200 random problems - eve
     CHECK(any.proven_optimal);
     CHECK(astar.proven_optimal);
     CHECK(gbfs.plan.cost >= ucs.plan.cost);
+    // The default satisficing search: within 10% of the optimum (the benchmark's target) here.
+    CHECK(gbfs.plan.cost * 10 <= ucs.plan.cost * 11);
+    REQUIRE(!gbfs.improvements.empty());
+    CHECK(gbfs.improvements.front().second >= gbfs.plan.cost);
     if (gbfs.plan.cost > ucs.plan.cost) ++gbfs_worse;
+    if (gbfs.improvements.front().second > ucs.plan.cost) ++gbfs_first_worse;
     // Admissibility at the root: LM-cut and h^max never exceed the optimum.
     const auto init = InitialState(g.task);
     CHECK(MakeHeuristic(HeuristicKind::kLmCut, g.task)->Evaluate(init.data()) <= ucs.plan.cost);
@@ -91,7 +97,8 @@ TEST_CASE("A* equals exhaustive uniform-cost search on 200 random problems - eve
   CHECK(unsolvable >= 1);
   CHECK(with_pushes >= 50);
   WARN("200 random problems: " << solved << " solved, " << unsolvable << " unsolvable, " << with_pushes
-                               << " pushes in optimal plans, GBFS above the optimum on " << gbfs_worse);
+                               << " pushes in optimal plans, GBFS's first plan above the optimum on " << gbfs_first_worse
+                               << ", the default satisficing search on " << gbfs_worse);
 }
 
 TEST_CASE("a problem with mutual blockers that cannot be pushed is proven unsolvable", "[planning][search]") {
@@ -193,10 +200,11 @@ TEST_CASE("sas_plan text round-trips and the validator rejects bad plans", "[pla
 }
 
 TEST_CASE("planner configs load from JSON and name the bad field", "[planning][search]") {
-  const auto ok = ParseJson(R"({"time_limit_s": 2.5, "memory_limit_mb": 64})", "limits.json");
+  const auto ok = ParseJson(R"({"time_limit_s": 2.5, "memory_limit_mb": 64, "improve_evaluations_x": 0.5})", "limits.json");
   const SearchLimits l = LoadSearchLimits(JsonReader(ok, "limits.json"));
   CHECK(l.time_limit_s == 2.5);
   CHECK(l.memory_limit_mb == 64);
+  CHECK(l.improve_evaluations_x == 0.5);
   auto error = [](const std::string& text, auto load) {
     try {
       load(JsonReader(ParseJson(text, "c.json"), "c.json"));
@@ -207,8 +215,55 @@ TEST_CASE("planner configs load from JSON and name the bad field", "[planning][s
   };
   CHECK(error(R"({"time_limit_s": 0})", LoadSearchLimits).find("time_limit_s") != std::string::npos);
   CHECK(error(R"({"time_limit": 3})", LoadSearchLimits).find("time_limit") != std::string::npos);
+  CHECK(error(R"({"improve_evaluations_x": -1})", LoadSearchLimits).find("improve_evaluations_x") != std::string::npos);
   CHECK(error(R"({"stack_probability": 1.5})", LoadRandomProblemConfig).find("stack_probability") != std::string::npos);
   CHECK(error(R"({"mode": "fast"})", LoadFastDownwardConfig).find("mode") != std::string::npos);
   const FastDownwardConfig fd = LoadFastDownwardConfig(JsonReader(ParseJson(R"({"mode": "anytime"})", "f"), "f"));
   CHECK(fd.mode == FastDownwardMode::kAnytime);
+}
+
+TEST_CASE("the default satisficing search repairs a first GBFS plan that buys a blocker's removal with an expensive push",
+          "[planning][search]") {
+  // o0 and o5 block each other's grasp and o5 blocks o2's. Pushing o0 (cost 1, its only free direction)
+  // frees o5, whose grasp frees o2: optimum 1 + 3 grasps. h^FF's best supporters count a push of o0 and a
+  // push of o2 (8 - 3 = 5 at the start), while after the 149-cost push of o5 only the three grasps
+  // remain (h = 3): GBFS, which ignores the cost paid, takes that push.
+  TableClearingProblem prob;
+  prob.objects = {"o0", "o2", "o5"};
+  prob.init = {{"block_grasp", {"o0", "o5"}}, {"block_grasp", {"o5", "o0"}}, {"block_grasp", {"o5", "o2"}}};
+  for (const char* d : {"dir1", "dir3", "dir4"}) prob.init.push_back({"block_dir", {"o2", "o0", d}});
+  for (const char* d : {"dir1", "dir3", "dir4"}) prob.init.push_back({"block_dir", {"o0", "o5", d}});
+  prob.init.push_back({"block_dir", {"o0", "o2", "dir1"}});
+  prob.push_cost[{"o5", "dir2"}] = 149;
+  prob.push_cost[{"o2", "dir3"}] = 21;
+  prob.push_cost[{"o2", "dir4"}] = 149;
+  prob.goal_removed = prob.objects;
+  const Grounded g = GroundTable(prob);
+  SearchLimits first_only;
+  first_only.improve_evaluations_x = 0;
+  const SearchResult first = Search(g.task, SearchAlgorithm::kGbfs, first_only);
+  const SearchResult sat = Search(g.task, SearchAlgorithm::kGbfs, SearchLimits{});
+  const SearchResult opt = Search(g.task, SearchAlgorithm::kAstar, SearchLimits{});
+  REQUIRE(first.status == PlanStatus::kSolved);
+  REQUIRE(sat.status == PlanStatus::kSolved);
+  REQUIRE(opt.status == PlanStatus::kSolved);
+  CHECK(opt.plan.cost == 4);
+  CHECK(first.plan.cost == 152);
+  CHECK(PlanSteps(g.task, first.plan).front() == PlanStep{"push", {"o5", "dir2"}});
+  CHECK(first.improvements.size() == 1);
+  // The restarting weighted A* rounds find the optimum within their evaluation budget and prove it.
+  CHECK(sat.plan.cost == 4);
+  CHECK(PlanSteps(g.task, sat.plan).front() == PlanStep{"push", {"o0", "dir2"}});
+  CHECK(sat.proven_optimal);
+  REQUIRE(sat.improvements.size() == 2);
+  CHECK(sat.improvements[0].second == 152);
+  CHECK(sat.improvements[1].second == 4);
+  CHECK(sat.stats.evaluations <= first.stats.evaluations * 5);  // the first search's plus 4 x as many
+  for (const SearchResult* r : {&first, &sat}) {
+    const PlanValidation v = ValidatePlan(g.domain, g.problem, PlanSteps(g.task, r->plan));
+    CHECK(v.valid);
+    CHECK(v.cost == r->plan.cost);
+  }
+  // A budget in evaluations, not seconds: the same task gives the same plan.
+  CHECK(Search(g.task, SearchAlgorithm::kGbfs, SearchLimits{}).plan.operators == sat.plan.operators);
 }
