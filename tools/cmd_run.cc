@@ -19,6 +19,7 @@
 #include "sim/world.h"
 #include "tools/cli.h"
 #include "tools/episode_output.h"
+#include "tools/episode_seed.h"
 #ifdef DECLUTTER_WITH_ROS
 #include "control/ros/ros_backend.h"
 #endif
@@ -27,7 +28,8 @@ namespace declutter::tools {
 namespace {
 
 constexpr const char* kRunHelp =
-    "usage: declutter run (--scene FILE | --random N --seed S) [options]\n\n"
+    "usage: declutter run (--scene FILE | --random N --seed S) [options]\n"
+    "       declutter run --backend ros --config ROBOT.json [options]\n\n"
     "Runs one clearing episode in the simulator, headless: sense (synthetic Kinect) -> segment ->\n"
     "predicates -> plan -> IK backtracking -> execute the first action -> sense again, until the\n"
     "table is clear or a stop rule fires. Everything is recorded in the output directory:\n"
@@ -43,21 +45,31 @@ constexpr const char* kRunHelp =
     "  --perception M        depth (default: segment the Kinect frame) | ground-truth\n"
     "  --push M              until-graspable (default) | fixed | off (grasp only)\n"
     "  --max-actions K       action budget (default 3 x objects + 5)\n"
-    "  --config FILE         executor config JSON (fields of control::ExecutorConfig; the options\n"
-    "                        above override it)\n"
+    "  --config FILE         with --backend sim: the executor config JSON (fields of\n"
+    "                        control::ExecutorConfig; the options above override it); with --backend ros:\n"
+    "                        the robot's RosBackend configuration (see below)\n"
+    "  --executor-config FILE  the executor config JSON with either backend (with --backend sim the\n"
+    "                        same as --config: give one of them)\n"
     "  --out DIR             output directory (default episodes/<scene name or random_N_seed_S>)\n"
     "  --images              write per-step images and the contact sheet\n"
     "  --video               also write episode.mp4 (needs ffmpeg and --images)\n"
     "  --noise off           clean depth instead of the Kinect noise model\n"
     "  --backend B           sim (default) | ros: the same loop on a real robot (or on `declutter\n"
-    "                        sim-bridge`) through RosBackend; needs --ros-config FILE (see\n"
-    "                        control/ros/wam_ros.json); no ground truth, so no removal metrics\n"
-    "  --ros-config FILE     RosBackend configuration (topics, joints, tolerances, camera pose)\n\n"
+    "                        sim-bridge`) through RosBackend; needs --config FILE, the RosBackend\n"
+    "                        configuration (topics, joint names, limits, tolerances, time-outs, home pose,\n"
+    "                        camera calibration, ROS master: control/ros/wam_ros.json holds the defaults,\n"
+    "                        README \"Running on the real robot\"); no ground truth, so no removal\n"
+    "                        metrics; --scene, --random, --seed and --noise belong to the simulator\n"
+    "                        (give them to `declutter sim-bridge`)\n"
+    "  --ros-config FILE     with --backend ros: the same as --config\n\n"
     "exit codes: 0 table cleared; 3 objects left (no plan, budget, repeated state); 4 time budget;\n"
-    "            5 backend failure or perception failure; 2 bad input; 1 internal error\n\n"
+    "            5 backend failure or perception failure (with --backend ros also: no master, no joint\n"
+    "            states, the master went away); 2 bad input; 6 --backend ros in a build without ROS;\n"
+    "            1 internal error\n\n"
     "examples:\n"
     "  declutter run --random 6 --seed 1 --images --out episodes/demo\n"
-    "  declutter run --scene scenes/thesis_fig1_5.json --perception ground-truth\n";
+    "  declutter run --scene scenes/thesis_fig1_5.json --perception ground-truth\n"
+    "  declutter run --backend ros --config robot.json --executor-config fast_motions.json --out episodes/real\n";
 
 constexpr const char* kReplayHelp =
     "usage: declutter replay DIR/episode.json [--out DIR]\n\n"
@@ -92,7 +104,7 @@ control::EpisodeOutcome RunEpisode(const EpisodeSpec& spec, const EpisodeOutputO
   sim::SimWorld world(spec.scene);
   sim::KinectConfig kinect_config;
   kinect_config.noise.enabled = spec.noise;
-  sim::SyntheticKinect kinect(world.model(), kinect_config, spec.seed ^ 0x6b696e656374ull);
+  sim::SyntheticKinect kinect(world.model(), kinect_config, EpisodeKinectSeed(spec.seed));
   sim::SimBackend backend(&world, {}, [&](sim::SimWorld& w) { return kinect.Capture(w.data()); });
   sim::SimGroundTruth truth(&world);
   const control::Kinematics kinematics;
@@ -131,17 +143,31 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const Episo
                                       const EpisodeOutputOptions& output, const std::string& command_line,
                                       control::EpisodeRecord* record) {
 #ifdef DECLUTTER_WITH_ROS
-  std::unique_ptr<control::Backend> backend = control::MakeRosBackend(ros_config);
-  const control::Kinematics kinematics;
-  control::Executor executor(backend.get(), nullptr, &kinematics, DefaultWorldSpec(), spec.config);
+  const control::RosBackendConfig ros = control::LoadRosBackendConfig(ros_config);  // BadInput: exit code 2
   record->header = {{"format", "declutter-episode-1"}, {"build_revision", BuildRevision()}, {"command", command_line},
-                    {"backend", "ros"}, {"ros_config", ros_config}, {"config", spec.config_json},
-                    {"effective_config", spec.config.ToJson()}, {"config_hash", HashHex(spec.config_json.dump())}};
+                    {"backend", "ros"}, {"ros_config", ros_config}, {"ros_effective_config", control::RosBackendConfigToJson(ros)},
+                    {"images", output.images}, {"config", spec.config_json}, {"effective_config", spec.config.ToJson()},
+                    {"config_hash", HashHex(spec.config_json.dump())}};
   EpisodeWriter writer(output);
-  executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) { writer.OnStep(r, a); };
-  const control::EpisodeOutcome outcome = executor.Run(record);
-  writer.Finish(*record);
-  return outcome;
+  try {
+    control::RosBackend backend(ros);
+    const control::Kinematics kinematics;
+    control::Executor executor(&backend, nullptr, &kinematics, DefaultWorldSpec(), spec.config);
+    executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) { writer.OnStep(r, a); };
+    const control::EpisodeOutcome outcome = executor.Run(record);
+    writer.Finish(*record);
+    return outcome;
+  } catch (const BadInput&) {
+    throw;
+  } catch (const Error& e) {
+    // The robot's side failed (no master, no joint states, the master went away, no frame): a backend
+    // failure, recorded with what happened so far.
+    std::fprintf(stderr, "declutter run: backend ros: %s\n", e.what());
+    record->outcome = control::ToString(control::EpisodeOutcome::kBackendFailure);
+    record->metrics["error"] = e.what();
+    writer.Finish(*record);
+    return control::EpisodeOutcome::kBackendFailure;
+  }
 #else
   (void)ros_config, (void)spec, (void)output, (void)command_line, (void)record;
   throw Error("declutter run --backend ros: built without ROS");  // RunRun checks first
@@ -159,7 +185,8 @@ nlohmann::json MergeOptions(nlohmann::json config, const Args& args) {
 int RunRun(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
-             {"config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"}, {"ros-config"}},
+             {"config"}, {"executor-config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"},
+             {"ros-config"}},
             "run");
   args.RequirePositional(0, "no positional arguments");
   const std::string backend = args.Choice("backend", "sim", {"sim", "ros"});
@@ -171,8 +198,26 @@ int RunRun(const std::vector<std::string>& tokens) {
 #endif
   if (backend == "sim" && args.Has("scene") == args.Has("random"))
     throw BadInput("declutter run: give exactly one of --scene FILE and --random N (see 'declutter run --help')");
-  if (backend == "ros" && (args.Has("scene") || args.Has("random")))
-    throw BadInput("declutter run: --backend ros runs on the real table; --scene and --random are for the simulator");
+  if (backend == "ros" && (args.Has("scene") || args.Has("random") || args.Has("seed") || args.Has("noise")))
+    throw BadInput("declutter run: --backend ros runs on the robot's table; --scene, --random, --seed and --noise are "
+                   "for the simulator (give them to `declutter sim-bridge`)");
+  // --config: the executor's config with the simulator, the robot's RosBackend config with ros
+  // (issue 9's `declutter run --backend ros --config FILE`); --ros-config is its older name.
+  std::string ros_config, executor_config;
+  if (backend == "ros") {
+    if (args.Has("config") && args.Has("ros-config"))
+      throw BadInput("declutter run: --ros-config is another name for --config with --backend ros: give one of them");
+    if (!args.Has("config") && !args.Has("ros-config"))
+      throw BadInput("declutter run: --backend ros needs --config FILE, the RosBackend configuration "
+                     "(control/ros/wam_ros.json holds the defaults)");
+    ros_config = args.Has("config") ? args.Str("config", "") : args.Str("ros-config", "");
+    executor_config = args.Str("executor-config", "");
+  } else {
+    if (args.Has("ros-config")) throw BadInput("declutter run: --ros-config needs --backend ros");
+    if (args.Has("config") && args.Has("executor-config"))
+      throw BadInput("declutter run: with --backend sim --executor-config is another name for --config: give one of them");
+    executor_config = args.Has("config") ? args.Str("config", "") : args.Str("executor-config", "");
+  }
   EpisodeSpec spec;
   spec.seed = args.Seed("seed", 0);
   spec.noise = args.Choice("noise", "on", {"on", "off"}) == "on";
@@ -196,9 +241,9 @@ int RunRun(const std::vector<std::string>& tokens) {
     spec.scene_json = ParseJson(sim::SceneToText(spec.scene), "scene");
     spec.scene = sim::SceneFromJson(spec.scene_json, "scene", DefaultWorldSpec());
   }
-  nlohmann::json config_json = args.Has("config") ? LoadJsonFile(args.Str("config", "")) : nlohmann::json::object();
+  nlohmann::json config_json = !executor_config.empty() ? LoadJsonFile(executor_config) : nlohmann::json::object();
   spec.config_json = MergeOptions(config_json, args);
-  spec.config = control::ExecutorConfig::FromJson(spec.config_json, args.Has("config") ? args.Str("config", "") : "options");
+  spec.config = control::ExecutorConfig::FromJson(spec.config_json, !executor_config.empty() ? executor_config : "options");
   EpisodeOutputOptions output;
   output.dir = args.Str("out", "episodes/" + name);
   output.images = args.Has("images") || args.Has("video");
@@ -209,7 +254,7 @@ int RunRun(const std::vector<std::string>& tokens) {
   control::EpisodeRecord record;
   control::EpisodeOutcome outcome;
   if (backend == "ros") {
-    outcome = RunRosEpisode(args.RequiredStr("ros-config"), spec, output, command_line, &record);
+    outcome = RunRosEpisode(ros_config, spec, output, command_line, &record);
   } else {
     outcome = RunEpisode(spec, output, command_line, &record);
   }

@@ -248,6 +248,31 @@ class TestDriver {
   std::thread thread_;
 };
 
+/// `declutter sim-bridge --scene SCENE --master (this process's master) EXTRA...` as a child process
+/// for one test (log: sim_bridge.log in the master's directory); SIGCONT + SIGTERM and a bounded reap
+/// at the end.
+class BridgeProcess {
+ public:
+  explicit BridgeProcess(const std::string& scene_path, const std::vector<std::string>& extra = {"--seed", "3"}) {
+    const TestMaster& master = TestMaster::Get();
+    std::vector<std::string> argv = {std::string(DECLUTTER_BINARY_DIR) + "/declutter", "sim-bridge", "--scene", scene_path,
+                                     "--master", master.uri(), "--duration-s", "120"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    pid_ = control::SpawnProcess(argv, master.dir() + "/sim_bridge.log");
+  }
+  ~BridgeProcess() {
+    ::kill(pid_, SIGCONT);
+    ::kill(pid_, SIGTERM);
+    control::ReapProcess(pid_, 10.0);
+  }
+  BridgeProcess(const BridgeProcess&) = delete;
+  BridgeProcess& operator=(const BridgeProcess&) = delete;
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = 0;
+};
+
 /// A configuration for tests: the defaults with short time-outs and this process's master.
 inline control::RosBackendConfig TestConfig() {
   control::RosBackendConfig c;

@@ -15,25 +15,7 @@ using control::JointVector;
 
 namespace {
 
-/// `declutter sim-bridge` as a child process for one test; SIGTERM and a bounded reap at the end.
-class BridgeProcess {
- public:
-  explicit BridgeProcess(const std::string& scene) {
-    const test::TestMaster& master = test::TestMaster::Get();
-    pid_ = control::SpawnProcess({std::string(DECLUTTER_BINARY_DIR) + "/declutter", "sim-bridge", "--scene", DataPath(scene),
-                        "--master", master.uri(), "--seed", "3", "--duration-s", "120"},
-                       master.dir() + "/sim_bridge.log");
-  }
-  ~BridgeProcess() {
-    ::kill(pid_, SIGCONT);
-    ::kill(pid_, SIGTERM);
-    control::ReapProcess(pid_, 10.0);
-  }
-  pid_t pid() const { return pid_; }
-
- private:
-  pid_t pid_ = 0;
-};
+using test::BridgeProcess;
 
 control::RosBackendConfig BridgeConfig() {
   control::RosBackendConfig c = test::TestConfig();
@@ -54,7 +36,7 @@ JointVector Away(const control::RosBackendConfig& c) {
 
 TEST_CASE("Through sim-bridge: a trajectory reaches its goal, the gripper moves, sense sees the table") {
   const control::RosBackendConfig c = BridgeConfig();
-  BridgeProcess bridge("scenes/isolated_box.json");
+  BridgeProcess bridge(DataPath("scenes/isolated_box.json"));
   control::RosBackend backend(c);
   const JointVector q0 = backend.joints();
   CHECK((q0 - c.home_q()).cwiseAbs().maxCoeff() < 0.05);
@@ -94,7 +76,7 @@ TEST_CASE("Through sim-bridge: a trajectory reaches its goal, the gripper moves,
 
 TEST_CASE("Through sim-bridge: RosBackend stops when the bridge stops publishing joint states") {
   const control::RosBackendConfig c = BridgeConfig();
-  BridgeProcess bridge("scenes/isolated_box.json");
+  BridgeProcess bridge(DataPath("scenes/isolated_box.json"));
   control::RosBackend backend(c);
   const JointVector q0 = backend.joints();
   const control::JointTrajectory t = control::RestToRestMove(q0, Away(c), 0.4);

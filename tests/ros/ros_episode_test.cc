@@ -1,0 +1,109 @@
+// Issue 9's end-to-end check: an episode through `declutter run --backend ros` against
+// `declutter sim-bridge` (the simulated world behind the real robot's ROS interface) takes the same
+// actions to the same outcome as the same episode on SimBackend (`declutter run --scene`). Both are
+// the real CLI in child processes over this test process's rosmaster on loopback; the comparison
+// reads the two recorded episode.json files.
+//
+// The scene is scenes/regression/separated.json: three objects far apart, so the segmentation is
+// unambiguous (the depth path's PCL segmentation is not bit-reproducible across processes under load,
+// tools/main.cc) and the episode is three grasps. The motions run at higher speed limits than the
+// defaults (the same executor config for both runs) so that the real-time episode takes ~30 s.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "../tools/declutter_cli.h"
+#include "common/json_reader.h"
+#include "common/paths.h"
+#include "ros_test_util.h"
+
+using namespace declutter;
+
+namespace {
+
+constexpr const char* kScene = "scenes/regression/separated.json";
+constexpr const char* kSeed = "3";
+
+// Faster motions than the defaults (still under RosBackend's 2 rad/s velocity limits).
+constexpr const char* kExecutorConfig =
+    R"({"motion": {"joint_velocity_rad_per_s": 1.8, "joint_acceleration_rad_per_s2": 5.0,
+                   "cartesian_speed_m_per_s": 0.15, "lift_speed_m_per_s": 0.3}})";
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+/// The executed actions of a recorded episode, in order.
+std::vector<std::string> Actions(const nlohmann::json& episode) {
+  std::vector<std::string> actions;
+  for (const auto& step : episode.at("steps"))
+    if (step.contains("action")) actions.push_back(step.at("action").get<std::string>());
+  return actions;
+}
+
+}  // namespace
+
+TEST_CASE("An episode through --backend ros against sim-bridge takes the same actions to the same outcome as on "
+          "SimBackend") {
+  const test::TestMaster& master = test::TestMaster::Get();
+  const std::string dir = master.dir();
+  const std::string scene = DataPath(kScene);
+  const std::string executor_config = dir + "/executor.json";
+  WriteTextFile(executor_config, kExecutorConfig);
+  // The robot's configuration: the built-in WAM defaults (which sim-bridge speaks), this test's
+  // master, and time for the bridge to compile its world before the first joint state.
+  const std::string robot_config = dir + "/robot.json";
+  WriteTextFile(robot_config, nlohmann::json{{"master_uri", master.uri()}, {"connect_timeout_s", 30.0}}.dump());
+
+  // 1. The episode on SimBackend.
+  const std::string sim_out = dir + "/episode_sim";
+  const testing::CliRun sim = testing::Declutter("run --scene " + Quote(scene) + " --seed " + kSeed +
+                                                 " --config " + Quote(executor_config) + " --out " + Quote(sim_out));
+  INFO(sim.output);
+  REQUIRE(sim.exit_code == 0);
+  const nlohmann::json a = LoadJsonFile(sim_out + "/episode.json");
+  // What the scene is for: three grasps clear it (scenes/regression/separated.expect.json).
+  REQUIRE(a.at("outcome") == "cleared");
+  REQUIRE(Actions(a).size() == 3);
+  CHECK(a.at("metrics").at("removed") == 3);
+
+  // 2. The same episode over ROS: the same scene and seed in the bridge, one frame per sense().
+  const std::string ros_out = dir + "/episode_ros";
+  testing::CliRun ros;
+  {
+    test::BridgeProcess bridge(scene, {"--seed", kSeed, "--cloud-rate-hz", "0", "--config", robot_config});
+    ros = testing::Declutter("run --backend ros --config " + Quote(robot_config) + " --executor-config " +
+                             Quote(executor_config) + " --out " + Quote(ros_out));
+  }
+  INFO(ros.output);
+  INFO("bridge log: " << testing::Slurp(dir + "/sim_bridge.log"));
+  CHECK(ros.exit_code == sim.exit_code);
+  const nlohmann::json b = LoadJsonFile(ros_out + "/episode.json");
+  CHECK(b.value("backend", "") == "ros");
+
+  // 3. The same episode: the same actions, step by step the same objects seen and the same plan, the
+  // same outcome.
+  CHECK(Actions(b) == Actions(a));
+  CHECK(b.at("outcome") == a.at("outcome"));
+  const auto& sa = a.at("steps");
+  const auto& sb = b.at("steps");
+  REQUIRE(sb.size() == sa.size());
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    INFO("step " << i);
+    CHECK(sb[i].value("action", "") == sa[i].value("action", ""));
+    CHECK(sb[i].value("plan", nlohmann::json()) == sa[i].value("plan", nlohmann::json()));
+    const auto& oa = sa[i].at("objects");
+    const auto& ob = sb[i].at("objects");
+    REQUIRE(ob.size() == oa.size());
+    for (std::size_t k = 0; k < oa.size(); ++k) {
+      // The same frame content: the bridge's k-th frame is SimBackend's k-th (same noise), of a world
+      // that differs only by what happened in real time (settling while the robot side thinks).
+      CHECK(ob[k].at("id") == oa[k].at("id"));
+      double d2 = 0.0;
+      for (int c = 0; c < 3; ++c) d2 += std::pow(ob[k]["centroid_m"][c].get<double>() - oa[k]["centroid_m"][c].get<double>(), 2);
+      CHECK(std::sqrt(d2) < 0.005);
+      CHECK(std::abs(ob[k]["points"].get<int>() - oa[k]["points"].get<int>()) <= oa[k]["points"].get<int>() / 20);
+    }
+    if (sa[i].contains("execution")) CHECK(sb[i].at("execution").at("completed") == true);
+  }
+}
