@@ -259,10 +259,15 @@ int RunRun(const std::vector<std::string>& tokens) {
     outcome = RunEpisode(spec, output, command_line, &record);
   }
   const auto& m = record.metrics;
-  std::printf("%s: %s after %d actions (%d grasps, %d pushes); removed %d of %d objects; %d disturbances; %.1f s\n",
-              output.dir.c_str(), record.outcome.c_str(), m.value("actions", 0), m.value("grasps", 0),
-              m.value("pushes", 0), m.value("removed", 0), m.value("objects_start", 0), m.value("disturbances", 0),
-              m.value("wall_time_s", 0.0));
+  if (m.contains("removed")) {
+    std::printf("%s: %s after %d actions (%d grasps, %d pushes); removed %d of %d objects; %d disturbances; %.1f s\n",
+                output.dir.c_str(), record.outcome.c_str(), m.value("actions", 0), m.value("grasps", 0),
+                m.value("pushes", 0), m.value("removed", 0), m.value("objects_start", 0), m.value("disturbances", 0),
+                m.value("wall_time_s", 0.0));
+  } else {  // --backend ros: no ground truth
+    std::printf("%s: %s after %d actions (%d grasps, %d pushes); %.1f s\n", output.dir.c_str(), record.outcome.c_str(),
+                m.value("actions", 0), m.value("grasps", 0), m.value("pushes", 0), m.value("wall_time_s", 0.0));
+  }
   std::printf("record: %s/episode.json%s\n", output.dir.c_str(), output.images ? " (images: contact_sheet.png)" : "");
   return ExitCodeFor(outcome);
 }

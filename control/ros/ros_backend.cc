@@ -141,6 +141,10 @@ struct RosBackend::Impl {
                        Num(c.connect_timeout_s) + " s)";
       return report;
     }
+    // A dropped master: nothing new starts (established connections would still carry it, but a
+    // robot whose master is gone is not one to start moving), and every later call is refused.
+    if (!MasterOk(/*force=*/true))
+      Break("stopped: the ROS master at " + RosMasterUri() + " is gone; the trajectory was not sent");
     arm_pub.publish(ToTrajectoryMsg(t, c.joint_names));
     const Clock::time_point start = Clock::now();
     const double duration = t.duration_s();
@@ -273,6 +277,8 @@ GripperReport RosBackend::gripper(GripperCommand command) {
     report.message = "refused: no gripper controller subscribes to " + m.c.gripper_command_topic;
     return report;
   }
+  if (!m.MasterOk(/*force=*/true))
+    m.Break("stopped: the ROS master at " + RosMasterUri() + " is gone; the gripper command was not sent");
   m.gripper_pub.publish(HoldMsg(m.c.gripper_joint_names, target, m.c.gripper_motion_time_s));
   const Clock::time_point start = Clock::now();
   const Clock::time_point deadline = start + Seconds(m.c.gripper_timeout_s);
@@ -328,6 +334,8 @@ perception::DepthFrame RosBackend::sense() {
   // Like SimBackend: bring the arm home (out of the camera's view) first.
   const ExecutionReport h = home();
   if (!h.reached) throw Error("sense(): could not bring the arm home: " + h.message);
+  // Subscribing to the depth topic needs the master.
+  if (!m.MasterOk(/*force=*/true)) m.Break("stopped: the ROS master at " + RosMasterUri() + " is gone; no frame can come");
   ros::Time after;
   {
     std::lock_guard<std::mutex> lock(m.mu);

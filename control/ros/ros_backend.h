@@ -19,6 +19,8 @@
 ///   joint states stop arriving (`joint_state_timeout_s`), the tracking error exceeds
 ///   `path_tolerance_rad`, the goal is not reached `goal_time_tolerance_s` after the end, or the
 ///   master goes away (then it also throws, and the backend refuses every later call);
+/// - with the master gone, nothing new is sent: execute, gripper and sense check it first and throw
+///   (and the backend refuses every later call);
 /// - a failed trajectory is reported, never resent: the backend never retries anything.
 /// All waits are bounded by the configured time-outs (wall-clock).
 

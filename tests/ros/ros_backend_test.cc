@@ -157,6 +157,27 @@ TEST_CASE("RosBackend stops with a hold and throws when the ROS master goes away
   test::TestMaster::Get().Restart();
 }
 
+TEST_CASE("RosBackend sends nothing more once the ROS master is gone") {
+  const control::RosBackendConfig c = test::TestConfig();
+  {
+    TestDriver driver(c, c.home_q());
+    control::RosBackend backend(c);
+    JointVector q1 = c.home_q();
+    q1(2) += 0.2;
+    REQUIRE(backend.execute(control::RestToRestMove(c.home_q(), q1, 1.0)).reached);  // connected and moving
+    test::TestMaster::Get().Kill();
+    CHECK_THROWS_WITH(backend.execute(control::RestToRestMove(q1, c.home_q(), 1.0)),
+                      Catch::Contains("master") && Catch::Contains("not sent"));
+    CHECK_THROWS_WITH(backend.gripper(control::GripperCommand::kClose), Catch::Contains("stopped"));
+    CHECK_THROWS_WITH(backend.sense(), Catch::Contains("stopped"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    CHECK(driver.arm_commands().size() == 1);  // the joint states still arrive: only the master is gone
+    CHECK(driver.gripper_commands().empty());
+    CHECK((driver.q() - q1).cwiseAbs().maxCoeff() < 1e-9);
+  }
+  test::TestMaster::Get().Restart();
+}
+
 TEST_CASE("RosBackend gripper opens and closes, and reports holding when the fingers stop on an object") {
   const control::RosBackendConfig c = test::TestConfig();
   TestDriver driver(c, c.home_q());

@@ -1,5 +1,5 @@
 // RosBackendConfig: defaults agree with the project's model files; malformed files are rejected with
-// the field named. No ROS master needed.
+// the field named (also by `declutter run --backend ros`). No ROS master needed.
 
 #include <catch2/catch.hpp>
 #include <urdf_model/model.h>
@@ -10,6 +10,7 @@
 #include "common/paths.h"
 #include "common/world_spec.h"
 #include "control/ros/ros_config.h"
+#include "../tools/declutter_cli.h"
 
 using namespace declutter;
 using declutter::control::RosBackendConfig;
@@ -85,4 +86,24 @@ TEST_CASE("Malformed RosBackend configurations are rejected with the field named
   CHECK_THAT(RejectionOf(R"({"master_uri": "127.0.0.1:11311"})"), Catch::Contains("$.master_uri"));
   CHECK_THAT(RejectionOf(R"([1, 2])"), Catch::Contains("test.json"));
   CHECK(RejectionOf(R"({"goal_tolerance_rad": 0.01, "_comment": "fine"})").empty());
+}
+
+TEST_CASE("declutter run --backend ros rejects a malformed robot configuration naming the field, before connecting") {
+  const std::string path = testing::Tmp("bad_robot.json");
+  WriteTextFile(path, R"({"joint_state_timeout_s": -1})");
+  for (const char* option : {"--config", "--ros-config"}) {
+    const testing::CliRun r = testing::Declutter(std::string("run --backend ros ") + option + " " + path);
+    INFO(r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Catch::Contains("bad_robot.json") && Catch::Contains("$.joint_state_timeout_s"));
+  }
+  const testing::CliRun both = testing::Declutter("run --backend ros --config " + path + " --ros-config " + path);
+  CHECK(both.exit_code == 2);
+  CHECK_THAT(both.output, Catch::Contains("give one of them"));
+  const testing::CliRun none = testing::Declutter("run --backend ros");
+  CHECK(none.exit_code == 2);
+  CHECK_THAT(none.output, Catch::Contains("--config FILE"));
+  const testing::CliRun seeded = testing::Declutter("run --backend ros --config " + path + " --seed 3");
+  CHECK(seeded.exit_code == 2);
+  CHECK_THAT(seeded.output, Catch::Contains("sim-bridge"));
 }

@@ -11,8 +11,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <string>
+#include <thread>
 
 #include "../tools/declutter_cli.h"
 #include "common/json_reader.h"
@@ -101,9 +103,54 @@ TEST_CASE("An episode through --backend ros against sim-bridge takes the same ac
       CHECK(ob[k].at("id") == oa[k].at("id"));
       double d2 = 0.0;
       for (int c = 0; c < 3; ++c) d2 += std::pow(ob[k]["centroid_m"][c].get<double>() - oa[k]["centroid_m"][c].get<double>(), 2);
-      CHECK(std::sqrt(d2) < 0.005);
-      CHECK(std::abs(ob[k]["points"].get<int>() - oa[k]["points"].get<int>()) <= oa[k]["points"].get<int>() / 20);
+      // Measured: the same point counts and centroids within 0.05 mm. Another noise seed (the frames
+      // of another episode) gives counts 1-3 % apart and centroids 0.3-0.6 mm apart.
+      CHECK(std::sqrt(d2) < 0.25e-3);
+      CHECK(std::abs(ob[k]["points"].get<int>() - oa[k]["points"].get<int>()) <= oa[k]["points"].get<int>() / 200);
     }
     if (sa[i].contains("execution")) CHECK(sb[i].at("execution").at("completed") == true);
   }
+}
+
+TEST_CASE("declutter run --backend ros stops with exit code 5 and records a backend failure when the master goes away") {
+  test::TestMaster& master = test::TestMaster::Get();
+  const std::string dir = master.dir();
+  const std::string robot_config = dir + "/robot_kill.json";
+  const control::RosBackendConfig defaults;
+  WriteTextFile(robot_config, nlohmann::json{{"master_uri", master.uri()}, {"connect_timeout_s", 30.0}}.dump());
+  test::BridgeProcess bridge(DataPath(kScene), {"--seed", kSeed, "--cloud-rate-hz", "0"});
+  // Watch the arm's command topic: the master dies 0.3 s into the episode's first trajectory.
+  std::atomic<int> commands{0};
+  ros::NodeHandle nh;
+  ros::CallbackQueue queue;
+  nh.setCallbackQueue(&queue);
+  ros::Subscriber watch = nh.subscribe<trajectory_msgs::JointTrajectory>(
+      defaults.arm_command_topic, 10,
+      boost::function<void(const trajectory_msgs::JointTrajectoryConstPtr&)>(
+          [&](const trajectory_msgs::JointTrajectoryConstPtr&) { ++commands; }));
+  ros::AsyncSpinner spinner(1, &queue);
+  spinner.start();
+  std::atomic<bool> killed{false};
+  std::thread killer([&] {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (commands == 0 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (commands == 0) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    master.Kill();
+    killed = true;
+  });
+  const std::string out = dir + "/episode_killed";
+  const testing::CliRun run = testing::Declutter("run --backend ros --config " + Quote(robot_config) + " --out " + Quote(out));
+  killer.join();
+  spinner.stop();
+  INFO(run.output);
+  REQUIRE(killed);
+  CHECK(run.exit_code == 5);
+  CHECK_THAT(run.output, Catch::Contains("went away during a trajectory") && Catch::Contains("sent a hold"));
+  const nlohmann::json e = LoadJsonFile(out + "/episode.json");
+  CHECK(e.at("outcome") == "backend_failure");
+  CHECK_THAT(e.at("metrics").value("error", ""), Catch::Contains("master") && Catch::Contains("hold"));
+  CHECK(commands >= 1);
+  master.Restart();
 }
