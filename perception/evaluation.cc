@@ -1,5 +1,7 @@
 #include "perception/evaluation.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -106,6 +108,37 @@ nlohmann::json ToJson(const SegmentationEvaluation& e) {
           {"mean_iou", e.mean_iou},
           {"objects", objects},
           {"segments", segments}};
+}
+
+std::vector<FootprintError> EvaluateFootprints(const SegmentationEvaluation& evaluation, const TabletopScene& estimated,
+                                               const TabletopScene& truth, double min_yaw_aspect) {
+  std::map<std::int32_t, const TabletopObject*> true_by_id;
+  for (const TabletopObject& o : truth.objects) true_by_id[o.id.value()] = &o;
+  std::vector<FootprintError> errors;
+  for (const ObjectMatch& m : evaluation.objects) {
+    if (!m.counted || !m.matched) continue;
+    const auto it = true_by_id.find(m.true_id.value());
+    if (it == true_by_id.end()) continue;
+    DECLUTTER_THROW_UNLESS(m.best_segment >= 0 && m.best_segment < static_cast<int>(estimated.objects.size()),
+                           "EvaluateFootprints: best segment out of range", m.best_segment, estimated.objects.size());
+    const OrientedBox& est = estimated.objects[m.best_segment].box;
+    const OrientedBox& tru = it->second->box;
+    FootprintError f;
+    f.true_id = m.true_id;
+    f.segment = m.best_segment;
+    f.length_error_m = est.extents_m.x() - tru.extents_m.x();
+    f.width_error_m = est.extents_m.y() - tru.extents_m.y();
+    f.yaw_defined = tru.extents_m.x() >= min_yaw_aspect * tru.extents_m.y();
+    if (f.yaw_defined) {
+      // Both axes lie in (nearly) the same horizontal plane; an axis is a line, so the angle is mod pi.
+      const double c = std::abs(est.axes_B.col(0).dot(tru.axes_B.col(0)));
+      f.yaw_error_rad = std::acos(std::min(1.0, c));
+    }
+    const Eigen::Vector3d d = est.center_B - tru.center_B;
+    f.center_error_m = (d - d.dot(tru.axes_B.col(2)) * tru.axes_B.col(2)).norm();
+    errors.push_back(f);
+  }
+  return errors;
 }
 
 }  // namespace declutter::perception

@@ -64,4 +64,24 @@ SegmentationEvaluation EvaluateSegmentation(const DepthFrame& frame, const Segme
 /// The evaluation as JSON (for report.json).
 nlohmann::json ToJson(const SegmentationEvaluation& evaluation);
 
+/// How well one matched object's footprint (its OrientedBox on the table: the size and yaw handed to
+/// the predicates and to grasp planning) reproduces the true one.
+struct FootprintError {
+  ObjectId true_id;                ///< scene id of the object
+  int segment = -1;                ///< index into the estimated scene's objects
+  double length_error_m = 0.0;     ///< estimated minus true extent along axis 0 (the longer side)
+  double width_error_m = 0.0;      ///< estimated minus true extent along axis 1 (the shorter side)
+  bool yaw_defined = false;        ///< the true footprint is elongated enough for its yaw to mean something
+  double yaw_error_rad = 0.0;      ///< angle between the estimated and the true axis 0, in [0, pi/2] (0 if undefined)
+  double center_error_m = 0.0;     ///< horizontal distance between the box centres
+};
+
+/// Compares the footprint of every matched object of `evaluation` (segment `best_segment` of
+/// `estimated`) with the object of the same id in `truth` (e.g. sim::GroundTruthTabletopScene); objects
+/// not in `truth` are skipped. The yaw counts only where the true footprint's length is at least
+/// `min_yaw_aspect` times its width (a square's or a cylinder's yaw is arbitrary). Throws BadInput if a
+/// best segment is not an object of `estimated`.
+std::vector<FootprintError> EvaluateFootprints(const SegmentationEvaluation& evaluation, const TabletopScene& estimated,
+                                               const TabletopScene& truth, double min_yaw_aspect = 1.15);
+
 }  // namespace declutter::perception

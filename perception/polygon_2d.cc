@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "common/error.h"
+
 namespace declutter::perception {
 namespace {
 double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -41,16 +43,25 @@ double PolygonArea(const std::vector<Eigen::Vector2d>& poly) {
   return 0.5 * a;
 }
 
-double DistanceToBoundary(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
+Eigen::Vector2d ClosestBoundaryPoint(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
+  DECLUTTER_THROW_UNLESS(!poly.empty(), "ClosestBoundaryPoint: empty polygon");
   double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d closest = poly.front();
   for (std::size_t i = 0; i < poly.size(); ++i) {
     const Eigen::Vector2d a = poly[i], b = poly[(i + 1) % poly.size()];
     const Eigen::Vector2d ab = b - a;
     const double len2 = ab.squaredNorm();
     const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (a + t * ab - p).norm());
+    const Eigen::Vector2d q = a + t * ab;
+    const double d = (q - p).norm();
+    if (d < best) best = d, closest = q;
   }
-  return best;
+  return closest;
+}
+
+double DistanceToBoundary(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
+  if (poly.empty()) return std::numeric_limits<double>::infinity();
+  return (ClosestBoundaryPoint(poly, p) - p).norm();
 }
 
 bool InsideConvexPolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {

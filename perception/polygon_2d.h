@@ -19,6 +19,10 @@ double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
 /// Infinity for an empty polygon.
 double DistanceToBoundary(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
 
+/// The point of the boundary of `polygon` (its closed edge chain) nearest to `p`. Throws BadInput for
+/// an empty polygon.
+Eigen::Vector2d ClosestBoundaryPoint(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
+
 /// True if `p` lies inside or on the counter-clockwise convex polygon `polygon` (at least 3 vertices).
 bool InsideConvexPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
 

@@ -77,6 +77,11 @@ void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& 
   positive("fragment_band_m", c.fragment_band_m);
   if (!(c.fragment_min_share > 0 && c.fragment_min_share <= 1)) fail("fragment_min_share", "must be in (0, 1]", c.fragment_min_share);
   non_negative("fragment_max_rise_m", c.fragment_max_rise_m);
+  if (!(c.edge_min_same_share >= 0 && c.edge_min_same_share <= 1))
+    fail("edge_min_same_share", "must be in [0, 1]", c.edge_min_same_share);
+  non_negative("top_band_m", c.top_band_m);
+  if (!(c.footprint_min_top_share >= 0 && c.footprint_min_top_share <= 1))
+    fail("footprint_min_top_share", "must be in [0, 1]", c.footprint_min_top_share);
   if (c.min_points_per_object < 1) fail("min_points_per_object", "must be >= 1", c.min_points_per_object);
 }
 
@@ -115,6 +120,11 @@ SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const 
   r.Optional("fragment_band_m", &c.fragment_band_m);
   r.Optional("fragment_min_share", &c.fragment_min_share);
   r.Optional("fragment_max_rise_m", &c.fragment_max_rise_m);
+  r.Optional("clean_edges", &c.clean_edges);
+  r.Optional("edge_min_same_share", &c.edge_min_same_share);
+  r.Optional("snap_side_points", &c.snap_side_points);
+  r.Optional("top_band_m", &c.top_band_m);
+  r.Optional("footprint_min_top_share", &c.footprint_min_top_share);
   r.Optional("min_points_per_object", &c.min_points_per_object);
   r.RejectUnknownKeys();
   ValidateSegmentationConfig(c, source);
@@ -157,6 +167,11 @@ nlohmann::json ToJson(const SegmentationConfig& c) {
           {"fragment_band_m", c.fragment_band_m},
           {"fragment_min_share", c.fragment_min_share},
           {"fragment_max_rise_m", c.fragment_max_rise_m},
+          {"clean_edges", c.clean_edges},
+          {"edge_min_same_share", c.edge_min_same_share},
+          {"snap_side_points", c.snap_side_points},
+          {"top_band_m", c.top_band_m},
+          {"footprint_min_top_share", c.footprint_min_top_share},
           {"min_points_per_object", c.min_points_per_object}};
 }
 
@@ -470,6 +485,121 @@ int SplitMultiTopSegments(const std::vector<TopSurface>& tops, const std::vector
   return count;
 }
 
+/// Per pixel of the frame: 1 if it votes in the image filters below (it has a point, or it has no
+/// measurement at all: a shadow, a hole), 0 if it has a valid depth but no point (thinned out by
+/// input_voxel_m), which abstains.
+std::vector<char> VotingPixels(const DepthFrame& frame, const SegmentationConfig& config, const std::vector<int>& input_pixels) {
+  std::vector<char> votes(frame.size(), 0);
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    const float z = frame.depth_m[i];
+    votes[i] = !(std::isfinite(z) && z >= config.min_range_m && z <= config.max_range_m);
+  }
+  for (int px : input_pixels) votes[px] = 1;
+  return votes;
+}
+
+/// Majority filter of the segments' masks in the image (see SegmentationConfig::clean_edges): drops
+/// every segment point of which fewer than edge_min_same_share of the voting 8-neighbours
+/// (VotingPixels) lie in its segment; pixels without a measurement count as not in it, so that a
+/// pixel that took an object's depth from across a shadow's edge is dropped too. Label 0 (VCCS'
+/// unlabelled points) is left alone. Returns the number of points dropped.
+int CleanSegmentEdges(const CameraIntrinsics& k, const std::vector<int>& input_pixels, const std::vector<int>& above,
+                      const std::vector<char>& votes, const SegmentationConfig& config,
+                      std::map<std::uint32_t, std::vector<int>>* segments) {
+  constexpr int kNone = -1;
+  std::vector<int> owner(static_cast<std::size_t>(k.width) * k.height, kNone);
+  std::vector<std::vector<int>*> lists;
+  for (auto& [key, members] : *segments) {
+    if (key == 0) continue;
+    for (int j : members) owner[input_pixels[above[j]]] = static_cast<int>(lists.size());
+    lists.push_back(&members);
+  }
+  int removed = 0;
+  for (std::size_t s = 0; s < lists.size(); ++s) {
+    std::vector<int>& members = *lists[s];
+    std::size_t kept = 0;
+    for (int j : members) {
+      const int px = input_pixels[above[j]];
+      const int u = px % k.width, v = px / k.width;
+      int voting = 0, same = 0;
+      for (int dv = -1; dv <= 1; ++dv) {
+        for (int du = -1; du <= 1; ++du) {
+          if ((du == 0 && dv == 0) || u + du < 0 || u + du >= k.width || v + dv < 0 || v + dv >= k.height) continue;
+          const int q = px + dv * k.width + du;
+          voting += votes[q];
+          same += owner[q] == static_cast<int>(s);
+        }
+      }
+      if (voting > 0 && same < config.edge_min_same_share * voting) {
+        ++removed;
+        continue;
+      }
+      members[kept++] = j;
+    }
+    members.resize(kept);
+  }
+  // Filtered against the unfiltered masks (the decisions above all saw the same image); segments
+  // left empty are removed.
+  for (auto it = segments->begin(); it != segments->end();) it = it->second.empty() ? segments->erase(it) : std::next(it);
+  return removed;
+}
+
+/// Moves an object's side points onto the outline of its top (see SegmentationConfig::snap_side_points);
+/// returns the number of points moved. `pixels` are the points' pixels, `votes` the VotingPixels,
+/// `scratch` a zeroed image (left zeroed).
+int SnapSidePoints(const CameraIntrinsics& k, const std::vector<int>& pixels, const std::vector<char>& votes,
+                   const TablePlane& table, const SegmentationConfig& config, std::vector<char>* scratch,
+                   std::vector<Eigen::Vector3d>* points_B) {
+  const std::size_t n = points_B->size();
+  if (n < 3) return 0;
+  std::vector<double> h(n);
+  for (std::size_t i = 0; i < n; ++i) h[i] = table.Height((*points_B)[i]);
+  std::vector<double> sorted = h;
+  const std::size_t top_index = std::min(n - 1, static_cast<std::size_t>(0.98 * n));  // as the box's top
+  std::nth_element(sorted.begin(), sorted.begin() + top_index, sorted.end());
+  const double top_m = sorted[top_index];
+  // The top: points within top_band_m of it, filtered as the segments' masks (CleanSegmentEdges): a
+  // side pixel that measured the top's depth (a lateral shift up the side face) comes back at the
+  // top's height outside the top's outline, surrounded by side pixels.
+  std::vector<char>& in_top = *scratch;
+  for (std::size_t i = 0; i < n; ++i) in_top[pixels[i]] = h[i] >= top_m - config.top_band_m;
+  std::vector<char> top_point(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!in_top[pixels[i]]) continue;
+    const int px = pixels[i], u = px % k.width, v = px / k.width;
+    int valid = 0, same = 0;
+    for (int dv = -1; dv <= 1; ++dv) {
+      for (int du = -1; du <= 1; ++du) {
+        if ((du == 0 && dv == 0) || u + du < 0 || u + du >= k.width || v + dv < 0 || v + dv >= k.height) continue;
+        const int q = px + dv * k.width + du;
+        valid += votes[q];
+        same += in_top[q];
+      }
+    }
+    top_point[i] = !(valid > 0 && same < config.edge_min_same_share * valid);
+  }
+  for (int px : pixels) in_top[px] = 0;
+  const PlaneBasis basis(table);
+  std::vector<Eigen::Vector2d> all, top;
+  all.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    all.push_back(basis.Flat((*points_B)[i].cast<float>()));
+    if (top_point[i]) top.push_back(all.back());
+  }
+  const std::vector<Eigen::Vector2d> top_hull = ConvexHull2d(top), all_hull = ConvexHull2d(all);
+  if (top_hull.size() < 3 || all_hull.size() < 3) return 0;
+  if (PolygonArea(top_hull) < config.footprint_min_top_share * PolygonArea(all_hull)) return 0;
+  const Eigen::Vector3d e1 = basis.u.cast<double>(), e2 = basis.w.cast<double>();
+  int moved = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (top_point[i] || InsideConvexPolygon(top_hull, all[i])) continue;
+    const Eigen::Vector2d q = ClosestBoundaryPoint(top_hull, all[i]) - all[i];
+    (*points_B)[i] += q.x() * e1 + q.y() * e2;
+    ++moved;
+  }
+  return moved;
+}
+
 /// Fails the result with `status` and `message`.
 SegmentationResult Fail(SegmentationResult r, PerceptionStatus status, std::string message) {
   r.status = status;
@@ -717,6 +847,10 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
 
   // 6. Objects.
   t0 = ThreadCpuMs();
+  std::vector<char> votes, scratch;
+  if (config.clean_edges || config.snap_side_points) votes = VotingPixels(frame, config, r.input_pixels);
+  if (config.clean_edges) r.num_edge_points_removed = CleanSegmentEdges(k, r.input_pixels, above, votes, config, &segments);
+  if (config.snap_side_points) scratch.assign(frame.size(), 0);
   for (const auto& [label, members] : segments) {
     if (label == 0 || static_cast<int>(members.size()) < config.min_points_per_object) {
       DroppedSegment s;
@@ -738,6 +872,8 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
       object_points.push_back(points[above[j]].cast<double>());
       pixels.push_back(r.input_pixels[above[j]]);
     }
+    if (config.snap_side_points)
+      r.num_side_points_snapped += SnapSidePoints(k, pixels, votes, table, config, &scratch, &object_points);
     r.scene.objects.push_back(
         MakeTabletopObject(ObjectId(static_cast<std::int32_t>(r.scene.objects.size())), std::move(object_points), table));
     r.object_pixels.push_back(std::move(pixels));

@@ -66,6 +66,26 @@ struct SegmentationConfig {
   double fragment_band_m = 0.01;          ///< half-width of the band around a footprint's outline
   double fragment_min_share = 0.8;        ///< share of a fragment's points that must lie in the band
   double fragment_max_rise_m = 0.01;      ///< a fragment's top may exceed its parent's top by at most this
+  // Edge pixels. The Kinect's lateral noise (facts/kinect.md §3.3: each pixel measures the depth of a
+  // neighbour about 0.8 px away) lets pixels just outside an object take the object's depth: they
+  // come back as points at the object's height beyond its true outline and widen its hull and box
+  // by 2-3 px a side. Such a pixel is surrounded mostly by pixels of other segments or the table, a
+  // true edge pixel mostly by its own segment's: a segment point is kept only if at least
+  // edge_min_same_share of its valid 8-neighbours in the image belong to its segment (a majority
+  // filter of the segment's mask, which leaves an edge blurred by symmetric noise where it was).
+  bool clean_edges = true;                ///< drop segment points that their image neighbourhood outvotes
+  double edge_min_same_share = 0.5;       ///< share of valid 8-neighbours that must be in the same segment
+  // Side points. Seen from above, an object's side faces are seen at grazing incidence, where the
+  // Kinect's depth noise is largest (Nguyen's steep-angle term) and a one-pixel lateral shift changes
+  // the depth by centimetres; their points scatter along the viewing rays, several millimetres beyond
+  // the face. Where an object's top (its points within top_band_m of its top) covers nearly all of
+  // its footprint (at least footprint_min_top_share of the area of all its points' footprint), its
+  // side points outside the top's footprint are moved horizontally onto the top's outline (height
+  // kept); an object whose points reach well beyond its top (a tilted box's overhang, a ball) keeps
+  // them as they are.
+  bool snap_side_points = true;           ///< move noisy side points onto the outline of the object's top
+  double top_band_m = 0.015;              ///< points this close below an object's top (98th percentile) are its top
+  double footprint_min_top_share = 0.7;   ///< the top's footprint area / all points' footprint area needed to snap
   // Objects.
   int min_points_per_object = 200;        ///< smaller segments are reported, not returned as objects (thesis: 200)
 };
@@ -128,6 +148,8 @@ struct SegmentationResult {
   int num_lccp_segments = 0;              ///< LCCP segments before the size filter (label 0 excluded)
   int num_merged_fragments = 0;           ///< LCCP segments merged into a neighbour as side fragments
   int num_split_segments = 0;             ///< LCCP segments split among their tops
+  int num_edge_points_removed = 0;        ///< segment points dropped by the edge filter (clean_edges)
+  int num_side_points_snapped = 0;        ///< side points moved onto their object's top outline (snap_side_points)
   StageTimes times;
 };
 

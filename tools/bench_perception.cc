@@ -2,11 +2,13 @@
 // seeded random scenes.
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "common/error.h"
+#include "common/json_reader.h"
 #include "common/rng.h"
 #include "common/world_spec.h"
 #include "common/stats.h"
@@ -20,20 +22,24 @@ namespace declutter::tools {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: declutter bench perception [--count N] [--objects A..B] [--seed S] [--config FILE] [--no-noise]\n"
+    "usage: declutter bench perception [--count N] [--objects A..B] [--seed S] [--config FILE] [--kinect FILE] [--no-noise]\n"
     "\n"
     "Generates N seeded random scenes (sim scene generator) with A..B objects each, renders each one's\n"
     "synthetic Kinect frame (noise on), segments it and compares the segments with the object-id image.\n"
     "Prints the fraction of objects matched with IoU >= 0.7 (target >= 90%), over- and under-\n"
-    "segmentation counts, and the time of every pipeline stage (median, p10-p90 spread, share of the\n"
-    "total) over all scenes and over the scenes with the most objects (target: <= 100 ms per frame for a\n"
-    "10-object scene, all stages, one core).\n"
+    "segmentation counts, the footprint errors of the matched objects (their oriented box on the table\n"
+    "against the true box: length, width and yaw; target: median size error < 3 mm), and the time of\n"
+    "every pipeline stage (median, p10-p90 spread, share of the total) over all scenes and over the\n"
+    "scenes with the most objects (target: <= 100 ms per frame for a 10-object scene, all stages, one\n"
+    "core).\n"
     "\n"
     "options:\n"
     "  --count N        number of scenes (default 50)\n"
     "  --objects A..B   objects per scene, drawn uniformly (default 3..10)\n"
     "  --seed S         master seed: scene seeds and noise seeds are drawn from it (default 0)\n"
     "  --config FILE    segmentation config JSON (default: built-in defaults)\n"
+    "  --kinect FILE    synthetic Kinect config JSON, e.g. {\"noise\": {\"lateral_noise\": false}} (default:\n"
+    "                   built-in defaults, noise on)\n"
     "  --no-noise       clean depth\n"
     "\n"
     "example:\n"
@@ -83,7 +89,7 @@ void PrintTimes(const char* title, const StageSamples& s) {
 }
 
 int RunBenchPerception(const std::vector<std::string>& tokens) {
-  Args args(tokens, {{"count"}, {"objects"}, {"seed"}, {"config"}, {"no-noise", false}}, "bench perception");
+  Args args(tokens, {{"count"}, {"objects"}, {"seed"}, {"config"}, {"kinect"}, {"no-noise", false}}, "bench perception");
   args.RequirePositional(0, "no positional arguments");
   const int count = static_cast<int>(args.IntInRange("count", 50, 1, 100000));
   const auto [lo, hi] = args.Range("objects", {3, 10});
@@ -92,6 +98,10 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
   const perception::SegmentationConfig config =
       args.Has("config") ? perception::LoadSegmentationConfig(args.Str("config", "")) : perception::SegmentationConfig{};
   sim::KinectConfig kinect;
+  if (args.Has("kinect")) {
+    const std::string path = args.Str("kinect", "");
+    kinect = sim::LoadKinectConfig(JsonReader(LoadJsonFile(path), path));
+  }
   if (args.Has("no-noise")) kinect.noise.enabled = false;
 
   Rng rng(seed);
@@ -99,6 +109,7 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
   double iou_sum = 0;
   StageSamples all, most;
   std::vector<double> render;
+  std::vector<double> length_err, width_err, abs_size_err, yaw_err, center_err;
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < count; ++i) {
     const int n = static_cast<int>(rng.UniformInt(lo, hi));
@@ -122,6 +133,14 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
     all.Add(run.result.times);
     if (static_cast<int>(scene.objects.size()) == hi) most.Add(run.result.times);
     render.push_back(run.render_ms);
+    for (const perception::FootprintError& f : run.footprints) {
+      length_err.push_back(1e3 * f.length_error_m);
+      width_err.push_back(1e3 * f.width_error_m);
+      abs_size_err.push_back(1e3 * std::abs(f.length_error_m));
+      abs_size_err.push_back(1e3 * std::abs(f.width_error_m));
+      if (f.yaw_defined) yaw_err.push_back(f.yaw_error_rad * 180.0 / M_PI);
+      center_err.push_back(1e3 * f.center_error_m);
+    }
     PrintProgress("bench perception", i + 1, count,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
@@ -141,6 +160,18 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
   std::printf("  %-40s %d\n", "unmatched segments (table, background)", unmatched);
   std::printf("  %-40s %d\n", "frames with status other than ok", not_ok);
   std::printf("  %-40s %d\n", "scenes the generator left incomplete", incomplete);
+  std::printf("\nfootprints of the matched objects (oriented box on the table) against the true boxes\n");
+  std::printf("  %-40s %8s %8s %8s %8s   %s\n", "measure", "median", "p10", "p90", "count", "target");
+  const auto error_row = [](const char* name, const std::vector<double>& v, const char* target) {
+    if (v.empty()) return std::printf("  %-40s %8s\n", name, "-"), void();
+    const Summary m = Summarize(v);
+    std::printf("  %-40s %8.2f %8.2f %8.2f %8zu   %s\n", name, m.median, m.p10, m.p90, v.size(), target);
+  };
+  error_row("length error, estimated - true [mm]", length_err, "");
+  error_row("width error, estimated - true [mm]", width_err, "");
+  error_row("|size error|, both sides [mm]", abs_size_err, "median < 3 mm");
+  error_row("yaw error, elongated footprints [deg]", yaw_err, "");
+  error_row("centre error, horizontal [mm]", center_err, "");
   PrintTimes("time per frame, all scenes", all);
   if (!most.total.empty()) {
     const std::string title = "time per frame, " + std::to_string(hi) + "-object scenes (target: total <= 100 ms)";

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "sim/ground_truth.h"
 #include "sim/world.h"
 
 namespace declutter::tools {
@@ -17,6 +18,8 @@ PerceptionRun RunPerception(const sim::Scene& scene, std::uint64_t seed, const s
   run.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   run.result = perception::SegmentTabletop(run.frame, config);
   if (!run.frame.labels.empty()) run.evaluation = perception::EvaluateSegmentation(run.frame, run.result);
+  run.truth = sim::GroundTruthTabletopScene(scene);
+  run.footprints = perception::EvaluateFootprints(run.evaluation, run.result.scene, run.truth);
   return run;
 }
 
