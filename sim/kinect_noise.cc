@@ -142,6 +142,86 @@ inline int Cos2Bin(float c2) { return std::min(kCos2Bins - 1, std::max(0, static
 
 }  // namespace
 
+namespace {
+
+/// Pass 1 of the noise model on one row of the clean image (no randomness): the clean depth with the
+/// projector's shadows removed (`src_row`, NaN in shadow) and the squared cosine of the incidence
+/// angle (`cos2_row`; no square root on the common path).
+struct SurfacePass {
+  const float* clean;   ///< the clean depth, W x H
+  int W, H;
+  const float* a;       ///< ray slopes (u - cx) / fx, W
+  const float* b;       ///< ray slopes (v - cy) / fy, H
+  const ProjectorView* projector;  ///< null: no shadows
+  float projector_x_m;
+  double tol;           ///< shadow tolerance [m]
+
+  void Row(int v, float* src_row, float* cos2_row) const {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    // Projector pixel of camera point z (a_u, b_v, 1): the projector frame is the camera's shifted by
+    // projector_x_m along x, so v_P does not depend on z and u_P = fP (a_u - x_P / z) + cx_P.
+    int v0 = -1;
+    if (projector) {
+      const CameraIntrinsics& P = projector->intrinsics;
+      const double vp = P.fy * b[v] + P.cy;
+      if (vp >= 0 && vp <= P.height - 1) v0 = std::min(static_cast<int>(vp), P.height - 2);
+    }
+    const float* row = clean + static_cast<std::size_t>(v) * W;
+    const float* up_row = v > 0 ? row - W : nullptr;
+    const float* down_row = v + 1 < H ? row + W : nullptr;
+    for (int u = 0; u < W; ++u) {
+      const float z = row[u];
+      src_row[u] = z;
+      cos2_row[u] = 1.0f;
+      if (std::isnan(z)) continue;
+      // Tangents from the neighbour on the side with the smaller depth jump (keeps the surface's own
+      // normal at occluding edges).
+      const float zl = u > 0 ? row[u - 1] : NAN, zr = u + 1 < W ? row[u + 1] : NAN;
+      const float zu = up_row ? up_row[u] : NAN, zd = down_row ? down_row[u] : NAN;
+      const bool use_r = !std::isnan(zr) && (std::isnan(zl) || std::abs(zr - z) <= std::abs(z - zl));
+      const bool use_d = !std::isnan(zd) && (std::isnan(zu) || std::abs(zd - z) <= std::abs(z - zu));
+      const bool have_x = use_r || !std::isnan(zl), have_y = use_d || !std::isnan(zu);
+      if (have_x && have_y) {
+        // P(u, v) = z (a_u, b_v, 1); tx = P(u+1) - P(u) or P(u) - P(u-1); likewise ty; normal tx x ty.
+        const float tx0 = use_r ? zr * a[u + 1] - z * a[u] : z * a[u] - zl * a[u - 1];
+        const float tx2 = use_r ? zr - z : z - zl;
+        const float tx1 = tx2 * b[v];
+        const float ty2 = use_d ? zd - z : z - zu;
+        const float ty0 = ty2 * a[u];
+        const float ty1 = use_d ? zd * b[v + 1] - z * b[v] : z * b[v] - zu * b[v - 1];
+        const float nx = tx1 * ty2 - tx2 * ty1, ny = tx2 * ty0 - tx0 * ty2, nz = tx0 * ty1 - tx1 * ty0;
+        const float rx = a[u], ry = b[v];
+        const float dot = nx * rx + ny * ry + nz;
+        const float norm2 = (nx * nx + ny * ny + nz * nz) * (rx * rx + ry * ry + 1.0f);
+        if (norm2 > 0) cos2_row[u] = std::min(1.0f, dot * dot / norm2);
+      }
+      if (v0 >= 0) {
+        const CameraIntrinsics& P = projector->intrinsics;
+        const double up = P.fx * (a[u] - projector_x_m / z) + P.cx;
+        if (up >= 0 && up <= P.width - 1) {
+          const int u0 = std::min(static_cast<int>(up), P.width - 2);
+          const float* pd = &projector->depth_m[static_cast<std::size_t>(v0) * P.width + u0];
+          // The projector lights the point unless all four surrounding projector pixels see a surface in
+          // front of it (NaN: the projector sees nothing there, so nothing occludes). A point outside
+          // the projector image counts as lit.
+          const float q[4] = {pd[0], pd[1], pd[P.width], pd[P.width + 1]};
+          bool lit = false;
+          for (float zq : q) lit = lit || std::isnan(zq) || z <= zq + tol;
+          if (!lit) src_row[u] = nan;
+        }
+      }
+    }
+  }
+};
+
+/// Rows of pass 1 kept while pass 2 runs: a ring of kRingRows rows, enough for the lateral shifts of
+/// at most kMaxShift rows either way. The ring (2 x 32 rows of 640 floats = 160 KB) stays in the
+/// cache, where two full-frame buffers (2.4 MB) would not.
+constexpr int kRingRows = 32;
+static_assert(kRingRows >= 2 * kMaxShift + 2 && (kRingRows & (kRingRows - 1)) == 0, "ring too small or not 2^k");
+
+}  // namespace
+
 void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K, const KinectNoiseConfig& config,
                       const ProjectorView* projector, Rng* rng, std::vector<float>* out) {
   const int W = K.width, H = K.height;
@@ -161,72 +241,17 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
                            P.width, P.height);
   }
 
-  // Pass 1, on the clean image: squared cosine of the incidence angle per pixel (no square root on the
-  // common path), and the projector's shadows.
-  // Scratch buffers live on (per thread): fresh multi-megabyte allocations would cost page faults
-  // on every frame.
-  thread_local std::vector<float> src, cos2_theta;
+  // Scratch buffers live on (per thread): fresh allocations would cost page faults on every frame.
+  thread_local std::vector<float> ring_src, ring_cos2;  // pass 1 rows, row r in slot r % kRingRows
   thread_local std::vector<float> a, b;
-  src.resize(n);  // clean depth with shadowed pixels removed (every element written below)
-  cos2_theta.resize(n);
+  ring_src.resize(static_cast<std::size_t>(kRingRows) * W);
+  ring_cos2.resize(static_cast<std::size_t>(kRingRows) * W);
   a.resize(W);  // ray slopes (u - cx) / fx and (v - cy) / fy
   b.resize(H);
   for (int u = 0; u < W; ++u) a[u] = static_cast<float>((u - K.cx) / K.fx);
   for (int v = 0; v < H; ++v) b[v] = static_cast<float>((v - K.cy) / K.fy);
-  const double tol = config.shadow_tolerance_m;
-  for (int v = 0; v < H; ++v) {
-    // Projector pixel of camera point z (a_u, b_v, 1): the projector frame is the camera's shifted by
-    // projector_x_m along x, so v_P does not depend on z and u_P = fP (a_u - x_P / z) + cx_P.
-    int v0 = -1;
-    if (shadows) {
-      const CameraIntrinsics& P = projector->intrinsics;
-      const double vp = P.fy * b[v] + P.cy;
-      if (vp >= 0 && vp <= P.height - 1) v0 = std::min(static_cast<int>(vp), P.height - 2);
-    }
-    for (int u = 0; u < W; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * W + u;
-      const float z = clean[i];
-      src[i] = z;
-      cos2_theta[i] = 1.0f;
-      if (std::isnan(z)) continue;
-      // Tangents from the neighbour on the side with the smaller depth jump (keeps the surface's own
-      // normal at occluding edges).
-      const float zl = u > 0 ? clean[i - 1] : NAN, zr = u + 1 < W ? clean[i + 1] : NAN;
-      const float zu = v > 0 ? clean[i - W] : NAN, zd = v + 1 < H ? clean[i + W] : NAN;
-      const bool use_r = !std::isnan(zr) && (std::isnan(zl) || std::abs(zr - z) <= std::abs(z - zl));
-      const bool use_d = !std::isnan(zd) && (std::isnan(zu) || std::abs(zd - z) <= std::abs(z - zu));
-      const bool have_x = use_r || !std::isnan(zl), have_y = use_d || !std::isnan(zu);
-      if (have_x && have_y) {
-        // P(u, v) = z (a_u, b_v, 1); tx = P(u+1) - P(u) or P(u) - P(u-1); likewise ty; normal tx x ty.
-        const float tx0 = use_r ? zr * a[u + 1] - z * a[u] : z * a[u] - zl * a[u - 1];
-        const float tx2 = use_r ? zr - z : z - zl;
-        const float tx1 = tx2 * b[v];
-        const float ty2 = use_d ? zd - z : z - zu;
-        const float ty0 = ty2 * a[u];
-        const float ty1 = use_d ? zd * b[v + 1] - z * b[v] : z * b[v] - zu * b[v - 1];
-        const float nx = tx1 * ty2 - tx2 * ty1, ny = tx2 * ty0 - tx0 * ty2, nz = tx0 * ty1 - tx1 * ty0;
-        const float rx = a[u], ry = b[v];
-        const float dot = nx * rx + ny * ry + nz;
-        const float norm2 = (nx * nx + ny * ny + nz * nz) * (rx * rx + ry * ry + 1.0f);
-        if (norm2 > 0) cos2_theta[i] = std::min(1.0f, dot * dot / norm2);
-      }
-      if (v0 >= 0) {
-        const CameraIntrinsics& P = projector->intrinsics;
-        const double up = P.fx * (a[u] - static_cast<float>(config.projector_x_m) / z) + P.cx;
-        if (up >= 0 && up <= P.width - 1) {
-          const int u0 = std::min(static_cast<int>(up), P.width - 2);
-          const float* pd = &projector->depth_m[static_cast<std::size_t>(v0) * P.width + u0];
-          // The projector lights the point unless all four surrounding projector pixels see a surface in
-          // front of it (NaN: the projector sees nothing there, so nothing occludes). A point outside
-          // the projector image counts as lit.
-          const float q[4] = {pd[0], pd[1], pd[P.width], pd[P.width + 1]};
-          bool lit = false;
-          for (float zq : q) lit = lit || std::isnan(zq) || z <= zq + tol;
-          if (!lit) src[i] = nan;
-        }
-      }
-    }
-  }
+  const SurfacePass surface{clean.data(), W, H, a.data(), b.data(), shadows ? projector : nullptr,
+                            static_cast<float>(config.projector_x_m), config.shadow_tolerance_m};
 
   // Pass 2: lateral displacement, disparity with axial noise, quantisation, range.
   static const NormalSampler normal;
@@ -254,24 +279,31 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
     table_key[2] = zmax;
   }
   const float* const steps_z = step_depth.data();
-  const float* const src_z = src.data();
-  const float* const cos2 = cos2_theta.data();
+  float* const src_z = ring_src.data();
+  float* const cos2 = ring_cos2.data();
   out->resize(n);
   float* const dst = out->data();
   const bool lateral_on = config.lateral_noise, axial_on = config.axial_noise;
   const bool steep_on = config.steep_angle_noise, quantise_on = config.quantise_disparity;
+  auto slot = [W](int row) { return static_cast<std::size_t>(row & (kRingRows - 1)) * W; };
+  int rows_done = 0;  // pass 1 has filled rows [0, rows_done)
   for (int v = 0; v < H; ++v) {
+    // Pass 1 runs ahead: a lateral shift reaches at most kMaxShift rows down.
+    for (const int need = std::min(H, v + kMaxShift + 1); rows_done < need; ++rows_done)
+      surface.Row(rows_done, src_z + slot(rows_done), cos2 + slot(rows_done));
+    const float* const cos2_v = cos2 + slot(v);
     for (int u = 0; u < W; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * W + u;
-      std::size_t s = i;
-      // One Rng draw per pixel: 53 bits, 2 x 13 for the lateral shifts and 27 for the axial noise.
+      std::size_t s = slot(v) + u;
+      // One Rng draw per pixel: 53 bits (the draw Uniform01 would scale), 2 x 13 for the lateral
+      // shifts and 27 for the axial noise.
       std::uint64_t bits = 0;
-      if (lateral_on || axial_on) bits = static_cast<std::uint64_t>(rng->Uniform01() * 9007199254740992.0);
+      if (lateral_on || axial_on) bits = rng->NextSeed() >> 11;
       if (lateral_on) {
-        const int bin = Cos2Bin(cos2[i]);
+        const int bin = Cos2Bin(cos2_v[u]);
         const int su = std::clamp(u + lateral.Shift(bin, static_cast<std::uint32_t>(bits & 0x1FFFu)), 0, W - 1);
         const int sv = std::clamp(v + lateral.Shift(bin, static_cast<std::uint32_t>((bits >> 13) & 0x1FFFu)), 0, H - 1);
-        s = static_cast<std::size_t>(sv) * W + su;
+        s = slot(sv) + su;
       }
       const double z = src_z[s];
       const float c2 = cos2[s];

@@ -84,10 +84,11 @@ Eigen::Isometry3d ProjectorPose(const Eigen::Isometry3d& X_BC, const KinectNoise
 /// with intrinsics `K`, writing the measured depth into `*depth_m` (resized; NaN = invalid).
 /// `projector` is needed only if shadows are on (null: shadows skipped). Draws from `rng` only, one
 /// 53-bit draw per pixel (plus rare extra draws of the ziggurat's slow path), so the same rng state and
-/// inputs give the same output bit for bit. Keeps about 3 MB of scratch buffers per calling thread
-/// between calls (fresh allocations would page-fault on every frame). About 10 ms of one core per
-/// 640 x 480 frame (`declutter bench render`). Throws BadInput if the image size does not match `K` or
-/// the projector view is malformed.
+/// inputs give the same output bit for bit. Pass 1 (incidence angles, shadows) runs row by row a few
+/// rows ahead of pass 2 (lateral shift, axial noise, quantisation) in a 32-row ring, so its results
+/// stay in the cache; the ring (160 KB at 640 px) is kept per calling thread between calls. About
+/// 8.5 ms of one core per 640 x 480 frame (`declutter bench render`). Throws BadInput if the image
+/// size does not match `K` or the projector view is malformed.
 void ApplyKinectNoise(const std::vector<float>& clean_depth_m, const perception::CameraIntrinsics& K,
                       const KinectNoiseConfig& config, const ProjectorView* projector, Rng* rng,
                       std::vector<float>* depth_m);

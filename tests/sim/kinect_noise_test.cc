@@ -262,6 +262,47 @@ TEST_CASE("kinect noise: lateral noise moves depth edges by N(0, sigma_L^2) pixe
   CHECK(moved_without_lateral == 0);
 }
 
+TEST_CASE("kinect noise: lateral noise moves horizontal depth edges by N(0, sigma_L^2) rows, image borders included",
+          "[sim][noise]") {
+  // A synthetic step (no rendering): rows v < 240 at 1.0 m, the others at 1.3 m, fronto-parallel. With
+  // only lateral noise on, pixel (u, 240) shows the near depth when its v shift is <= -1, probability
+  // Phi(-0.5 / sigma_L), (u, 241) when it is <= -2, and (u, 239) the far depth when it is >= +1. Pass 2
+  // reads rows up to 8 away through a ring of pass 1's rows: a wrong row, or one left from the
+  // previous call (a frame at 2.0 m first), would show here or as a depth that is neither step.
+  const CameraIntrinsics K;
+  const int W = K.width, H = K.height;
+  std::vector<float> step(static_cast<std::size_t>(W) * H), other(step.size(), 2.0f);
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) step[static_cast<std::size_t>(v) * W + u] = v < 240 ? 1.0f : 1.3f;
+  KinectNoiseConfig lateral_only;
+  lateral_only.axial_noise = lateral_only.quantise_disparity = lateral_only.projector_shadows = false;
+  const auto Phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  // At u = 300..339 and v = 239..241 the incidence angle is within 0.5 deg of its value at (320, 240).
+  const double sigma = LateralSigmaPx(std::atan(std::hypot(320 - K.cx, 240 - K.cy) / K.fx));
+  Rng rng(5);
+  std::vector<float> out;
+  int samples = 0, near_at_240 = 0, near_at_241 = 0, far_at_239 = 0, neither = 0;
+  for (int f = 0; f < 30; ++f) {
+    ApplyKinectNoise(other, K, lateral_only, nullptr, &rng, &out);
+    ApplyKinectNoise(step, K, lateral_only, nullptr, &rng, &out);
+    for (float z : out) neither += std::abs(z - 1.0f) > 1e-3f && std::abs(z - 1.3f) > 1e-3f;
+    for (int u = 300; u < 340; ++u, ++samples) {
+      near_at_240 += std::abs(out[240 * W + u] - 1.0f) < 1e-3f;
+      near_at_241 += std::abs(out[241 * W + u] - 1.0f) < 1e-3f;
+      far_at_239 += std::abs(out[239 * W + u] - 1.3f) < 1e-3f;
+    }
+  }
+  CHECK(neither == 0);
+  CHECK(near_at_240 / double(samples) == Approx(Phi(-0.5 / sigma)).margin(0.03));
+  CHECK(far_at_239 / double(samples) == Approx(Phi(-0.5 / sigma)).margin(0.03));
+  CHECK(near_at_241 / double(samples) == Approx(Phi(-1.5 / sigma)).margin(0.012));
+  // Far from the step every pixel keeps its depth, the first and last rows (shifts clamped) too.
+  for (int u = 0; u < W; ++u) {
+    CHECK(out[u] == 1.0f);
+    CHECK(out[static_cast<std::size_t>(H - 1) * W + u] == 1.3f);
+  }
+}
+
 TEST_CASE("kinect noise: projector shadows fall on the side away from the projector", "[sim][noise]") {
   KinectNoiseConfig only_shadows;
   only_shadows.lateral_noise = only_shadows.axial_noise = only_shadows.quantise_disparity = false;
