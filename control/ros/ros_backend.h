@@ -71,8 +71,9 @@ class RosBackend final : public Backend {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Loads the configuration file `config_path` (LoadRosBackendConfig) and connects a RosBackend.
-/// For `declutter run --backend ros --config FILE`. Throws like LoadRosBackendConfig and RosBackend.
+/// Loads the configuration file `config_path` (LoadRosBackendConfig) and connects a RosBackend
+/// (what `declutter run --backend ros --config FILE` does). Throws like LoadRosBackendConfig and
+/// RosBackend.
 std::unique_ptr<Backend> MakeRosBackend(const std::string& config_path);
 
 }  // namespace declutter::control

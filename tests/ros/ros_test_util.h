@@ -14,6 +14,7 @@
 #include <memory>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -28,7 +29,8 @@
 namespace declutter::test {
 
 /// This test process's rosmaster (`rosmaster --core -p PORT` on loopback) and ROS node. Started on
-/// first use; every wait is bounded; the master is killed when the process exits.
+/// first use; every wait is bounded; the master is killed when the process exits, and its scratch
+/// directory (logs, episodes) removed unless $DECLUTTER_KEEP_ROS_TEST_DIR is set.
 class TestMaster {
  public:
   static TestMaster& Get() {
@@ -37,6 +39,8 @@ class TestMaster {
       std::atexit([] {
         if (ros::isStarted()) ros::shutdown();
         Get().Stop();
+        std::error_code ignored;
+        if (!std::getenv("DECLUTTER_KEEP_ROS_TEST_DIR")) std::filesystem::remove_all(Get().dir(), ignored);
       });
       return m;
     }();
