@@ -14,6 +14,7 @@
 #include <memory>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -28,7 +29,8 @@
 namespace declutter::test {
 
 /// This test process's rosmaster (`rosmaster --core -p PORT` on loopback) and ROS node. Started on
-/// first use; every wait is bounded; the master is killed when the process exits.
+/// first use; every wait is bounded; the master is killed when the process exits, and its scratch
+/// directory (logs, episodes) removed unless $DECLUTTER_KEEP_ROS_TEST_DIR is set.
 class TestMaster {
  public:
   static TestMaster& Get() {
@@ -37,6 +39,8 @@ class TestMaster {
       std::atexit([] {
         if (ros::isStarted()) ros::shutdown();
         Get().Stop();
+        std::error_code ignored;
+        if (!std::getenv("DECLUTTER_KEEP_ROS_TEST_DIR")) std::filesystem::remove_all(Get().dir(), ignored);
       });
       return m;
     }();
@@ -246,6 +250,31 @@ class TestDriver {
   double rate_hz_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
+};
+
+/// `declutter sim-bridge --scene SCENE --master (this process's master) EXTRA...` as a child process
+/// for one test (log: sim_bridge.log in the master's directory); SIGCONT + SIGTERM and a bounded reap
+/// at the end.
+class BridgeProcess {
+ public:
+  explicit BridgeProcess(const std::string& scene_path, const std::vector<std::string>& extra = {"--seed", "3"}) {
+    const TestMaster& master = TestMaster::Get();
+    std::vector<std::string> argv = {std::string(DECLUTTER_BINARY_DIR) + "/declutter", "sim-bridge", "--scene", scene_path,
+                                     "--master", master.uri(), "--duration-s", "120"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    pid_ = control::SpawnProcess(argv, master.dir() + "/sim_bridge.log");
+  }
+  ~BridgeProcess() {
+    ::kill(pid_, SIGCONT);
+    ::kill(pid_, SIGTERM);
+    control::ReapProcess(pid_, 10.0);
+  }
+  BridgeProcess(const BridgeProcess&) = delete;
+  BridgeProcess& operator=(const BridgeProcess&) = delete;
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = 0;
 };
 
 /// A configuration for tests: the defaults with short time-outs and this process's master.
