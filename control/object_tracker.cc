@@ -28,11 +28,18 @@ std::vector<ObjectId> ObjectTracker::Assign(const std::vector<Eigen::Vector3d>& 
     assigned[c.detection] = c.id;
     used[c.id] = true;
   }
+  // New objects get ids in an order of their positions, not of the detections (which follows the
+  // segmentation's internals and can change with sensor noise): the names, and so the planner's
+  // tie-breaking between equally good actions, stay the same from run to run. The sort key is a
+  // skew direction, so that objects lined up along x or y (as in hand-made scenes) never tie.
+  std::vector<std::size_t> fresh;
+  for (std::size_t d = 0; d < centroids_B.size(); ++d)
+    if (!assigned[d].valid()) fresh.push_back(d);
+  auto key = [&](std::size_t d) { return 0.55 * centroids_B[d].x() + 0.83 * centroids_B[d].y(); };
+  std::stable_sort(fresh.begin(), fresh.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  for (std::size_t d : fresh) assigned[d] = ObjectId(next_id_++);
   std::map<ObjectId, Eigen::Vector3d> next;
-  for (std::size_t d = 0; d < centroids_B.size(); ++d) {
-    if (!assigned[d].valid()) assigned[d] = ObjectId(next_id_++);
-    next[assigned[d]] = centroids_B[d];
-  }
+  for (std::size_t d = 0; d < centroids_B.size(); ++d) next[assigned[d]] = centroids_B[d];
   last_ = std::move(next);
   return assigned;
 }

@@ -25,7 +25,8 @@ class ObjectTracker {
 
   /// Assigns ids to `centroids_B` (one per detection, in detection order) and returns them. Matching
   /// is greedy by increasing distance between predictions and detections (deterministic; ties broken
-  /// by id then detection index). Objects not seen again are forgotten.
+  /// by id then detection index). New objects are numbered in the order of their positions (along a
+  /// skew direction in the table plane), not of the detections. Objects not seen again are forgotten.
   std::vector<ObjectId> Assign(const std::vector<Eigen::Vector3d>& centroids_B);
 
   /// Tells the tracker that object `id` is being pushed by `displacement_B`: its next prediction moves.

@@ -42,3 +42,17 @@ TEST_CASE("Tracker without the push hint treats a far-moved object as new", "[co
   const auto ids1 = tracker.Assign({{0.7, 0.0, 0.02}});
   CHECK(ids1[0] != ids0[0]);
 }
+
+TEST_CASE("New objects are numbered by position, whatever the detection order", "[control][tracker]") {
+  const std::vector<Eigen::Vector3d> a = {{0.50, 0.10, 0.03}, {0.60, -0.10, 0.03}, {0.55, 0.0, 0.03}};
+  const std::vector<Eigen::Vector3d> b = {a[2], a[0], a[1]};
+  ObjectTracker ta, tb;
+  const std::vector<ObjectId> ia = ta.Assign(a), ib = tb.Assign(b);
+  CHECK(ia[0] == ib[1]);
+  CHECK(ia[1] == ib[2]);
+  CHECK(ia[2] == ib[0]);
+  // Objects side by side along x or along y get distinct places in the order.
+  ObjectTracker tx;
+  const std::vector<ObjectId> ix = tx.Assign({{0.60, 0.0, 0.0}, {0.50, 0.0, 0.0}});
+  CHECK(ix[1].value() < ix[0].value());
+}
