@@ -74,6 +74,8 @@ void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& 
   positive("top_step_m", c.top_step_m);
   if (c.top_min_points < 1) fail("top_min_points", "must be >= 1", c.top_min_points);
   non_negative("top_height_tolerance_m", c.top_height_tolerance_m);
+  non_negative("top_gap_m", c.top_gap_m);
+  if (c.top_gap_min_pixels < 1) fail("top_gap_min_pixels", "must be >= 1", c.top_gap_min_pixels);
   positive("fragment_band_m", c.fragment_band_m);
   if (!(c.fragment_min_share > 0 && c.fragment_min_share <= 1)) fail("fragment_min_share", "must be in (0, 1]", c.fragment_min_share);
   non_negative("fragment_max_rise_m", c.fragment_max_rise_m);
@@ -116,6 +118,8 @@ SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const 
   r.Optional("top_step_m", &c.top_step_m);
   r.Optional("top_min_points", &c.top_min_points);
   r.Optional("top_height_tolerance_m", &c.top_height_tolerance_m);
+  r.Optional("top_gap_m", &c.top_gap_m);
+  r.Optional("top_gap_min_pixels", &c.top_gap_min_pixels);
   r.Optional("merge_side_fragments", &c.merge_side_fragments);
   r.Optional("fragment_band_m", &c.fragment_band_m);
   r.Optional("fragment_min_share", &c.fragment_min_share);
@@ -163,6 +167,8 @@ nlohmann::json ToJson(const SegmentationConfig& c) {
           {"top_step_m", c.top_step_m},
           {"top_min_points", c.top_min_points},
           {"top_height_tolerance_m", c.top_height_tolerance_m},
+          {"top_gap_m", c.top_gap_m},
+          {"top_gap_min_pixels", c.top_gap_min_pixels},
           {"merge_side_fragments", c.merge_side_fragments},
           {"fragment_band_m", c.fragment_band_m},
           {"fragment_min_share", c.fragment_min_share},
@@ -298,21 +304,49 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
     double best_share = 0;
     // A segment with a top of its own is an object, not a side fragment.
     const bool has_top = f.flat_points >= config.top_min_points && 2 * f.flat_points >= static_cast<int>(f.flat.size());
+    std::vector<const Footprint*> flanked;          // roots it may flank
+    std::vector<std::vector<double>> distance;      // per flanked root, per point: distance to its outline
+    std::vector<char> in_any(f.flat.size(), 0);
     for (const Footprint* root : has_top ? std::vector<const Footprint*>{} : roots) {
       if (root->hull.size() < 3 || f.top_m > root->top_m + config.fragment_max_rise_m) continue;
+      std::vector<double> d(f.flat.size());
       std::size_t in_band = 0;
-      for (const auto& q : f.flat) in_band += DistanceToBoundary(root->hull, q) <= config.fragment_band_m;
+      for (std::size_t i = 0; i < f.flat.size(); ++i) {
+        d[i] = DistanceToBoundary(root->hull, f.flat[i]);
+        const bool in = d[i] <= config.fragment_band_m;
+        in_band += in;
+        in_any[i] |= in;
+      }
       const double share = static_cast<double>(in_band) / f.flat.size();
       if (share >= config.fragment_min_share && share > best_share) best_share = share, parent = root;
+      if (in_band > 0) flanked.push_back(root), distance.push_back(std::move(d));
     }
-    if (parent == nullptr) {
+    std::vector<int>& from = (*segments)[f.label];
+    if (parent != nullptr) {
+      std::vector<int>& into = (*segments)[parent->label];
+      into.insert(into.end(), from.begin(), from.end());
+      std::sort(into.begin(), into.end());
+      segments->erase(f.label);
+      ++merged;
+      continue;
+    }
+    // A fragment along the sides of several objects (their coplanar side faces, which LCCP joins)
+    // is split among them, each point to the nearest outline.
+    const double share_any = static_cast<double>(std::count(in_any.begin(), in_any.end(), 1)) / std::max<std::size_t>(1, f.flat.size());
+    if (flanked.size() < 2 || share_any < config.fragment_min_share) {
       roots.push_back(&f);
       continue;
     }
-    std::vector<int>& into = (*segments)[parent->label];
-    std::vector<int>& from = (*segments)[f.label];
-    into.insert(into.end(), from.begin(), from.end());
-    std::sort(into.begin(), into.end());
+    for (std::size_t i = 0; i < f.flat.size(); ++i) {
+      std::size_t best = 0;
+      for (std::size_t r = 1; r < flanked.size(); ++r)
+        if (distance[r][i] < distance[best][i]) best = r;
+      (*segments)[flanked[best]->label].push_back(from[i]);
+    }
+    for (const Footprint* root : flanked) {
+      std::vector<int>& into = (*segments)[root->label];
+      std::sort(into.begin(), into.end());
+    }
     segments->erase(f.label);
     ++merged;
   }
@@ -337,14 +371,58 @@ struct TopSurface {
   std::vector<int> members;          // indices into `above`
   std::vector<Eigen::Vector2d> hull; // footprint, counter-clockwise
   double height_m = 0;               // 95th percentile of the members' heights
+  Eigen::Vector3d centroid_B = Eigen::Vector3d::Zero();  // mean of the members
 };
+
+/// True if the depth image shows a gap between the surface points a_B and b_B (see
+/// SegmentationConfig::top_gap_m): walking the image line between their pixels, at least
+/// top_gap_min_pixels pixels (on the line or on one of two parallel lines 2 px to either side) either measure a point lower than both a and b by more than top_gap_m (the
+/// camera sees past them: the table or a side face down in a gap between two objects) or have no
+/// measurement (the projector's shadow down in such a gap). If the line also crosses something higher
+/// than both by more than top_gap_m (an object standing on the surface), pixels without a measurement
+/// are its shadow and do not count.
+bool GapBetween(const DepthFrame& frame, const Eigen::Isometry3d& X_CB, const TablePlane& table, const Eigen::Vector3d& a_B,
+                const Eigen::Vector3d& b_B, const SegmentationConfig& config) {
+  const CameraIntrinsics& k = frame.intrinsics;
+  const Eigen::Vector3d a = X_CB * a_B, b = X_CB * b_B;
+  if (!(a.z() > 0) || !(b.z() > 0)) return false;
+  const double ua = k.fx * a.x() / a.z() + k.cx, va = k.fy * a.y() / a.z() + k.cy;
+  const double ub = k.fx * b.x() / b.z() + k.cx, vb = k.fy * b.y() / b.z() + k.cy;
+  const int steps = static_cast<int>(std::ceil(std::max(std::abs(ub - ua), std::abs(vb - va))));
+  if (steps < 2 || steps > 4 * (k.width + k.height)) return false;
+  const double ha = table.Height(a_B), hb = table.Height(b_B);
+  const double floor_m = std::min(ha, hb) - config.top_gap_m, ceiling_m = std::max(ha, hb) + config.top_gap_m;
+  // Three parallel lines, 2 px apart: the sensor's lateral noise fills a narrow gap in places.
+  const double len = std::hypot(ub - ua, vb - va);
+  const double nu = -(vb - va) / len, nv = (ub - ua) / len;
+  for (const double offset : {0.0, -2.0, 2.0}) {
+    int deep = 0, unmeasured = 0, higher = 0;
+    for (int s = 1; s < steps; ++s) {
+      const double t = static_cast<double>(s) / steps;
+      const int u = static_cast<int>(std::lround(ua + t * (ub - ua) + offset * nu));
+      const int v = static_cast<int>(std::lround(va + t * (vb - va) + offset * nv));
+      if (u < 0 || u >= k.width || v < 0 || v >= k.height) continue;
+      const float z = frame.depth_m[static_cast<std::size_t>(v) * k.width + u];
+      if (!std::isfinite(z) || z < config.min_range_m || z > config.max_range_m) {
+        ++unmeasured;
+        continue;
+      }
+      const double h = table.Height(frame.X_BC * frame.PointC(u, v, z));
+      deep += h < floor_m;
+      higher += h > ceiling_m;
+    }
+    if (deep + (higher > 0 ? 0 : unmeasured) >= config.top_gap_min_pixels) return true;
+  }
+  return false;
+}
 
 /// Finds the tops among the supervoxels (see SegmentationConfig::split_multi_top).
 std::vector<TopSurface> FindTops(const std::map<std::uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr>& supervoxels,
                                  const std::multimap<std::uint32_t, std::uint32_t>& adjacency,
                                  const std::vector<std::uint32_t>& sv_of_point, const std::vector<Eigen::Vector3f>& points,
                                  const std::vector<float>& height, const std::vector<int>& above, const TablePlane& table,
-                                 const SegmentationConfig& config) {
+                                 const DepthFrame& frame, const SegmentationConfig& config) {
+  const Eigen::Isometry3d X_CB = frame.X_BC.inverse();
   const Eigen::Vector3f n = table.normal_B.cast<float>();
   const float cos_tilt = static_cast<float>(std::cos(config.top_max_tilt_deg * M_PI / 180.0));
   std::map<std::uint32_t, std::uint32_t> parent;  // union-find over flat supervoxels
@@ -359,9 +437,27 @@ std::vector<TopSurface> FindTops(const std::map<std::uint32_t, pcl::Supervoxel<p
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
+  // Edges between flat supervoxels of similar height, and those across which the image shows a gap.
+  // The sensor's lateral noise fills a narrow gap in places, so a few lines across it see none: an
+  // edge between two supervoxels that both border a gap elsewhere does not join them either.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  std::vector<char> gap;
+  std::map<std::uint32_t, char> borders_gap;
   for (const auto& [a, b] : adjacency) {
-    if (!parent.count(a) || !parent.count(b)) continue;
+    if (a >= b || !parent.count(a) || !parent.count(b)) continue;  // each undirected edge once
     if (std::abs(sv_height[a] - sv_height[b]) > config.top_step_m) continue;
+    bool g = false;
+    if (config.top_gap_m > 0) {
+      const auto& ca = supervoxels.at(a)->centroid_, &cb = supervoxels.at(b)->centroid_;
+      g = GapBetween(frame, X_CB, table, Eigen::Vector3d(ca.x, ca.y, ca.z), Eigen::Vector3d(cb.x, cb.y, cb.z), config);
+    }
+    if (g) borders_gap[a] = borders_gap[b] = 1;
+    edges.emplace_back(a, b);
+    gap.push_back(g);
+  }
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto [a, b] = edges[e];
+    if (gap[e] || (borders_gap.count(a) && borders_gap.count(b))) continue;
     const std::uint32_t ra = find(a), rb = find(b);
     if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
   }
@@ -377,7 +473,9 @@ std::vector<TopSurface> FindTops(const std::map<std::uint32_t, pcl::Supervoxel<p
     for (int j : top.members) {
       flat.push_back(basis.Flat(points[above[j]]));
       h.push_back(height[above[j]]);
+      top.centroid_B += points[above[j]].cast<double>();
     }
+    top.centroid_B /= static_cast<double>(top.members.size());
     top.hull = ConvexHull2d(flat);
     if (top.hull.size() < 3) continue;
     const std::size_t k = std::min(h.size() - 1, static_cast<std::size_t>(0.95 * h.size()));
@@ -392,7 +490,7 @@ std::vector<TopSurface> FindTops(const std::map<std::uint32_t, pcl::Supervoxel<p
 /// of them) to the lowest other top that covers them; returns the number of segments changed.
 int SplitMultiTopSegments(const std::vector<TopSurface>& tops, const std::vector<Eigen::Vector3f>& points,
                           const std::vector<float>& height, const std::vector<int>& above, const TablePlane& table,
-                          const SegmentationConfig& config, std::map<std::uint32_t, std::vector<int>>* segments) {
+                          const DepthFrame& frame, const SegmentationConfig& config, std::map<std::uint32_t, std::vector<int>>* segments) {
   std::vector<int> segment_of(above.size(), -1);  // index into `keys`
   std::vector<std::uint32_t> keys;
   for (const auto& [key, members] : *segments) {
@@ -412,38 +510,63 @@ int SplitMultiTopSegments(const std::vector<TopSurface>& tops, const std::vector
   }
   std::vector<TopSurface> joined;  // all segments' joined tops
   std::vector<int> joined_segment;
+  std::vector<std::vector<Eigen::Vector3d>> joined_centroids;  // centroids of the tops joined into each
   std::vector<std::vector<int>> joined_of(keys.size());
+  const Eigen::Isometry3d X_CB = frame.X_BC.inverse();
   for (std::size_t seg = 0; seg < keys.size(); ++seg) {
     std::vector<int> order = tops_of[seg];
     std::sort(order.begin(), order.end(), [&](int a, int b) { return tops[a].height_m < tops[b].height_m; });
     for (int t : order) {
-      if (!joined_of[seg].empty() && tops[t].height_m - joined[joined_of[seg].back()].height_m <= config.top_step_m) {
-        TopSurface& j = joined[joined_of[seg].back()];
+      // Join a top of about the same height unless the image shows a gap between them (two objects
+      // of one height side by side, which LCCP joined).
+      int into = -1;
+      for (int q : joined_of[seg]) {
+        if (tops[t].height_m - joined[q].height_m > config.top_step_m) continue;
+        bool gap = config.top_gap_m > 0;
+        for (const Eigen::Vector3d& c : joined_centroids[q])
+          if (!gap || !GapBetween(frame, X_CB, table, c, tops[t].centroid_B, config)) gap = false;
+        if (!gap) {
+          into = q;
+          break;
+        }
+      }
+      if (into >= 0) {
+        TopSurface& j = joined[into];
         std::vector<Eigen::Vector2d> corners = j.hull;
         corners.insert(corners.end(), tops[t].hull.begin(), tops[t].hull.end());
         j.hull = ConvexHull2d(corners);
-        j.height_m = tops[t].height_m;
+        j.height_m = std::max(j.height_m, tops[t].height_m);
+        joined_centroids[into].push_back(tops[t].centroid_B);
         continue;
       }
       joined_of[seg].push_back(static_cast<int>(joined.size()));
       joined.push_back(tops[t]);
       joined_segment.push_back(static_cast<int>(seg));
+      joined_centroids.push_back({tops[t].centroid_B});
     }
   }
   const PlaneBasis basis(table);
-  // The lowest top among `candidates` whose widened footprint covers q and that is not lower than h.
+  // The lowest top among `candidates` whose widened footprint covers q and that is not lower than h;
+  // among such tops of about the same height (within top_step_m: objects of one height side by
+  // side), the nearest.
   const auto lowest_cover = [&](const std::vector<int>& candidates, const Eigen::Vector2d& q, double h, int* nearest) {
-    int best = -1;
     double best_height = std::numeric_limits<double>::infinity(), best_distance = best_height;
+    std::vector<std::pair<int, double>> eligible;
     for (int k : candidates) {
       const TopSurface& top = joined[k];
       const double distance = InsideConvexPolygon(top.hull, q) ? 0.0 : DistanceToBoundary(top.hull, q);
       if (distance < best_distance) best_distance = distance, *nearest = k;
-      if (distance <= config.fragment_band_m && top.height_m >= h - config.top_height_tolerance_m &&
-          top.height_m < best_height) {
-        best_height = top.height_m;
-        best = k;
+      if (distance <= config.fragment_band_m && top.height_m >= h - config.top_height_tolerance_m) {
+        eligible.emplace_back(k, distance);
+        best_height = std::min(best_height, top.height_m);
       }
+    }
+    int best = -1;
+    double closest = std::numeric_limits<double>::infinity();
+    for (const auto& [k, distance] : eligible) {
+      if (joined[k].height_m > best_height + config.top_step_m || !(distance < closest)) continue;
+      closest = distance;
+      best = k;
     }
     return best;
   };
@@ -834,8 +957,8 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     }
     if (config.split_multi_top && !supervoxels.empty()) {
       const std::vector<TopSurface> tops =
-          FindTops(supervoxels, adjacency, sv_of_point, points, height, above, table, config);
-      r.num_split_segments = SplitMultiTopSegments(tops, points, height, above, table, config, &segments);
+          FindTops(supervoxels, adjacency, sv_of_point, points, height, above, table, frame, config);
+      r.num_split_segments = SplitMultiTopSegments(tops, points, height, above, table, frame, config, &segments);
     }
     r.times.lccp_ms = MsSince(t0);
   }

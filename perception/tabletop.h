@@ -59,6 +59,16 @@ struct SegmentationConfig {
   double top_step_m = 0.01;               ///< adjacent flat supervoxels join one top if their heights differ less
   int top_min_points = 40;                ///< smaller tops are ignored
   double top_height_tolerance_m = 0.01;   ///< a point may lie this much above the top it is given to
+  // Objects of one height side by side: VCCS joins their tops across a narrow gap and LCCP their
+  // segments. Two flat supervoxels (or two tops of one segment) of similar height are one surface
+  // only if the depth image shows no gap between them: walking the image line between their
+  // centroids (and two parallel lines 2 px to either side: the lateral noise fills a narrow gap in
+  // places), fewer than top_gap_min_pixels pixels see a point more than top_gap_m below both (the
+  // table or a side face down in the gap) or have no measurement (the projector's shadow in the
+  // gap). An object standing on a surface is higher and does not count, nor does its shadow, so a
+  // top partly hidden by what stands on it stays one (not in the thesis).
+  double top_gap_m = 0.01;                ///< height below both tops that marks a gap pixel (0 = off)
+  int top_gap_min_pixels = 2;             ///< gap pixels that separate two surfaces
   // Side fragments. Seen from above, an object's side faces are sampled sparsely and VCCS often leaves
   // them unconnected to its top; such a segment lies in a thin band around a larger segment's footprint
   // and no higher than it, and is merged into it (not in the thesis).

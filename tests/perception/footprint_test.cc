@@ -156,3 +156,37 @@ TEST_CASE("Rendered: without the edge filter and side-point snapping the footpri
   CHECK(mean_signed > 0.004);  // the raw footprints are inflated by several millimetres
   CHECK(MeanAbsSizeError(with.errors) < MeanAbsSizeError(without.errors) - 0.002);
 }
+
+TEST_CASE("Segmentation config: the edge, side-point and gap fields load and name bad values", "[perception]") {
+  const SegmentationConfig c = SegmentationConfigFromJson(
+      nlohmann::json{{"clean_edges", false}, {"top_band_m", 0.02}, {"top_gap_m", 0.008}, {"top_gap_min_pixels", 3}}, "c.json");
+  CHECK_FALSE(c.clean_edges);
+  CHECK(c.snap_side_points);  // default kept
+  CHECK(c.top_band_m == 0.02);
+  CHECK(c.top_gap_m == 0.008);
+  CHECK(c.top_gap_min_pixels == 3);
+  CHECK(SegmentationConfigFromJson(ToJson(c), "round trip").top_gap_min_pixels == 3);
+  CHECK_THROWS_WITH(SegmentationConfigFromJson(nlohmann::json{{"edge_min_same_share", 1.5}}, "c.json"),
+                    Catch::Contains("c.json: edge_min_same_share"));
+  CHECK_THROWS_WITH(SegmentationConfigFromJson(nlohmann::json{{"footprint_min_top_share", -0.1}}, "c.json"),
+                    Catch::Contains("footprint_min_top_share"));
+  CHECK_THROWS_WITH(SegmentationConfigFromJson(nlohmann::json{{"top_gap_m", -0.001}}, "c.json"), Catch::Contains("top_gap_m"));
+  CHECK_THROWS_WITH(SegmentationConfigFromJson(nlohmann::json{{"top_gap_min_pixels", 0}}, "c.json"),
+                    Catch::Contains("top_gap_min_pixels"));
+}
+
+TEST_CASE("Rendered: boxes of one height side by side across a narrow gap are two objects", "[perception][rendered]") {
+  // LCCP joins the two tops across the 6 mm gap (convex-connected through the side face seen in the
+  // gap); the image shows the gap, and the tops are split there.
+  for (const std::uint64_t seed : {21u, 22u}) {
+    INFO("seed " << seed);
+    const std::vector<sim::SceneObject> objects = {Box(0, 0.48, 0.20, {0.08, 0.06, 0.10}, 0.2),
+                                                   Box(1, 0.48 + 0.086 * std::cos(0.2), 0.20 + 0.086 * std::sin(0.2), {0.08, 0.06, 0.10}, 0.2)};
+    const RenderedFootprints r = SegmentRendered(objects, seed, SegmentationConfig{});
+    CHECK(r.true_objects == 2);
+    INFO("lccp segments " << r.result.num_lccp_segments << ", split " << r.result.num_split_segments << ", fragments merged "
+                          << r.result.num_merged_fragments << ", dropped " << r.result.dropped.size());
+    CHECK(r.result.scene.objects.size() == 2);
+    CHECK(r.errors.size() == 2);  // both matched with IoU >= 0.7
+  }
+}
