@@ -75,6 +75,8 @@ void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& 
   if (c.top_min_points < 1) fail("top_min_points", "must be >= 1", c.top_min_points);
   non_negative("top_height_tolerance_m", c.top_height_tolerance_m);
   non_negative("top_gap_m", c.top_gap_m);
+  positive("occluded_top_max_distance_m", c.occluded_top_max_distance_m);
+  non_negative("occluded_top_max_step_m", c.occluded_top_max_step_m);
   if (c.top_gap_min_pixels < 1) fail("top_gap_min_pixels", "must be >= 1", c.top_gap_min_pixels);
   positive("fragment_band_m", c.fragment_band_m);
   if (!(c.fragment_min_share > 0 && c.fragment_min_share <= 1)) fail("fragment_min_share", "must be in (0, 1]", c.fragment_min_share);
@@ -120,6 +122,9 @@ SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const 
   r.Optional("top_height_tolerance_m", &c.top_height_tolerance_m);
   r.Optional("top_gap_m", &c.top_gap_m);
   r.Optional("top_gap_min_pixels", &c.top_gap_min_pixels);
+  r.Optional("merge_occluded_tops", &c.merge_occluded_tops);
+  r.Optional("occluded_top_max_distance_m", &c.occluded_top_max_distance_m);
+  r.Optional("occluded_top_max_step_m", &c.occluded_top_max_step_m);
   r.Optional("merge_side_fragments", &c.merge_side_fragments);
   r.Optional("fragment_band_m", &c.fragment_band_m);
   r.Optional("fragment_min_share", &c.fragment_min_share);
@@ -169,6 +174,9 @@ nlohmann::json ToJson(const SegmentationConfig& c) {
           {"top_height_tolerance_m", c.top_height_tolerance_m},
           {"top_gap_m", c.top_gap_m},
           {"top_gap_min_pixels", c.top_gap_min_pixels},
+          {"merge_occluded_tops", c.merge_occluded_tops},
+          {"occluded_top_max_distance_m", c.occluded_top_max_distance_m},
+          {"occluded_top_max_step_m", c.occluded_top_max_step_m},
           {"merge_side_fragments", c.merge_side_fragments},
           {"fragment_band_m", c.fragment_band_m},
           {"fragment_min_share", c.fragment_min_share},
@@ -382,7 +390,8 @@ struct TopSurface {
 /// than both by more than top_gap_m (an object standing on the surface), pixels without a measurement
 /// are its shadow and do not count.
 bool GapBetween(const DepthFrame& frame, const Eigen::Isometry3d& X_CB, const TablePlane& table, const Eigen::Vector3d& a_B,
-                const Eigen::Vector3d& b_B, const SegmentationConfig& config) {
+                const Eigen::Vector3d& b_B, const SegmentationConfig& config, int* higher_pixels = nullptr) {
+  if (higher_pixels) *higher_pixels = 0;
   const CameraIntrinsics& k = frame.intrinsics;
   const Eigen::Vector3d a = X_CB * a_B, b = X_CB * b_B;
   if (!(a.z() > 0) || !(b.z() > 0)) return false;
@@ -411,6 +420,7 @@ bool GapBetween(const DepthFrame& frame, const Eigen::Isometry3d& X_CB, const Ta
       deep += h < floor_m;
       higher += h > ceiling_m;
     }
+    if (higher_pixels && offset == 0.0) *higher_pixels = higher;
     if (deep + (higher > 0 ? 0 : unmeasured) >= config.top_gap_min_pixels) return true;
   }
   return false;
@@ -723,6 +733,78 @@ int SnapSidePoints(const CameraIntrinsics& k, const std::vector<int>& pixels, co
   return moved;
 }
 
+/// Joins segments that are pieces of one top split by an object standing on it (see
+/// SegmentationConfig::merge_occluded_tops); returns the number of segments joined into another.
+int MergeOccludedTops(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& height,
+                      const std::vector<int>& above, const std::vector<char>& flat_point, const TablePlane& table,
+                      const DepthFrame& frame, const SegmentationConfig& config,
+                      std::map<std::uint32_t, std::vector<int>>* segments) {
+  struct Piece {
+    std::uint32_t key;
+    double top_m;
+    Eigen::Vector3d top_centroid_B;
+  };
+  std::vector<Piece> pieces;
+  for (const auto& [key, members] : *segments) {
+    if (key == 0 || static_cast<int>(members.size()) < config.top_min_points) continue;
+    int flat = 0;
+    std::vector<float> h;
+    h.reserve(members.size());
+    for (int j : members) {
+      flat += flat_point.empty() ? 0 : flat_point[j];
+      h.push_back(height[above[j]]);
+    }
+    if (flat < config.top_min_points || 2 * flat < static_cast<int>(members.size())) continue;  // no top of its own
+    const std::size_t k = std::min(h.size() - 1, static_cast<std::size_t>(0.95 * h.size()));
+    std::nth_element(h.begin(), h.begin() + k, h.end());
+    Piece p{key, h[k], Eigen::Vector3d::Zero()};
+    int n = 0;
+    for (int j : members) {
+      if (height[above[j]] < p.top_m - config.top_step_m) continue;
+      p.top_centroid_B += points[above[j]].cast<double>();
+      ++n;
+    }
+    p.top_centroid_B /= std::max(1, n);
+    pieces.push_back(p);
+  }
+  // Union-find over pieces.
+  std::vector<int> parent(pieces.size());
+  for (std::size_t i = 0; i < pieces.size(); ++i) parent[i] = static_cast<int>(i);
+  const auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  const Eigen::Isometry3d X_CB = frame.X_BC.inverse();
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    for (std::size_t j = i + 1; j < pieces.size(); ++j) {
+      if (std::abs(pieces[i].top_m - pieces[j].top_m) > config.occluded_top_max_step_m) continue;
+      const Eigen::Vector3d d = pieces[i].top_centroid_B - pieces[j].top_centroid_B;
+      if ((d - d.dot(table.normal_B) * table.normal_B).norm() > config.occluded_top_max_distance_m) continue;
+      int higher = 0;
+      if (GapBetween(frame, X_CB, table, pieces[i].top_centroid_B, pieces[j].top_centroid_B, config, &higher)) continue;
+      if (higher < config.top_gap_min_pixels) continue;  // nothing stands between them: two objects
+      const int a = find(static_cast<int>(i)), b = find(static_cast<int>(j));
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  int joined = 0;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const int root = find(static_cast<int>(i));
+    if (root == static_cast<int>(i)) continue;
+    std::vector<int>& into = (*segments)[pieces[root].key];
+    std::vector<int>& from = (*segments)[pieces[i].key];
+    into.insert(into.end(), from.begin(), from.end());
+    segments->erase(pieces[i].key);
+    ++joined;
+  }
+  for (std::size_t i = 0; i < pieces.size(); ++i)
+    if (find(static_cast<int>(i)) == static_cast<int>(i)) {
+      std::vector<int>& m = (*segments)[pieces[i].key];
+      std::sort(m.begin(), m.end());
+    }
+  return joined;
+}
+
 /// Fails the result with `status` and `message`.
 SegmentationResult Fail(SegmentationResult r, PerceptionStatus status, std::string message) {
   r.status = status;
@@ -965,6 +1047,11 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
   if (config.merge_side_fragments) {
     t0 = ThreadCpuMs();
     r.num_merged_fragments = MergeSideFragments(points, height, above, flat_point, table, config, &segments);
+    r.times.lccp_ms += MsSince(t0);
+  }
+  if (config.merge_occluded_tops) {
+    t0 = ThreadCpuMs();
+    r.num_joined_top_pieces = MergeOccludedTops(points, height, above, flat_point, table, frame, config, &segments);
     r.times.lccp_ms += MsSince(t0);
   }
 

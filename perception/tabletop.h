@@ -69,6 +69,14 @@ struct SegmentationConfig {
   // top partly hidden by what stands on it stays one (not in the thesis).
   double top_gap_m = 0.01;                ///< height below both tops that marks a gap pixel (0 = off)
   int top_gap_min_pixels = 2;             ///< gap pixels that separate two surfaces
+  // A top split by an object standing on it: LCCP returns the visible pieces around the upper object
+  // as separate segments. Two segments with tops of their own at one height (95th percentiles within
+  // occluded_top_max_step_m: about one depth step of the sensor, pieces of one surface) are joined if the image line between their tops crosses something higher (at least
+  // top_gap_min_pixels pixels more than top_gap_m above both) and shows no gap (as above); side by
+  // side objects of one height with nothing between them stay apart (not in the thesis).
+  bool merge_occluded_tops = true;        ///< join the pieces of a top that an object on it splits
+  double occluded_top_max_distance_m = 0.25;  ///< pieces' top centroids at most this far apart (horizontally)
+  double occluded_top_max_step_m = 0.005; ///< pieces' top heights differ at most this much
   // Side fragments. Seen from above, an object's side faces are sampled sparsely and VCCS often leaves
   // them unconnected to its top; such a segment lies in a thin band around a larger segment's footprint
   // and no higher than it, and is merged into it (not in the thesis).
@@ -158,6 +166,7 @@ struct SegmentationResult {
   int num_lccp_segments = 0;              ///< LCCP segments before the size filter (label 0 excluded)
   int num_merged_fragments = 0;           ///< LCCP segments merged into a neighbour as side fragments
   int num_split_segments = 0;             ///< LCCP segments split among their tops
+  int num_joined_top_pieces = 0;          ///< segments joined into another as pieces of one top (merge_occluded_tops)
   int num_edge_points_removed = 0;        ///< segment points dropped by the edge filter (clean_edges)
   int num_side_points_snapped = 0;        ///< side points moved onto their object's top outline (snap_side_points)
   StageTimes times;

@@ -190,3 +190,19 @@ TEST_CASE("Rendered: boxes of one height side by side across a narrow gap are tw
     CHECK(r.errors.size() == 2);  // both matched with IoU >= 0.7
   }
 }
+
+TEST_CASE("Rendered: a top split by the box standing across it is one object", "[perception][rendered]") {
+  // The upper box spans the lower one's width, so the lower top is seen as two pieces, which LCCP
+  // returns as two segments; the line between them crosses the upper box and no gap.
+  const std::vector<sim::SceneObject> objects = {Box(0, 0.55, 0.12, {0.16, 0.08, 0.05}, 0.3),
+                                                 Box(1, 0.55, 0.12, {0.04, 0.08, 0.06}, 0.3, 0.05)};
+  for (const std::uint64_t seed : {31u, 32u}) {
+    INFO("seed " << seed);
+    const RenderedFootprints r = SegmentRendered(objects, seed, SegmentationConfig{});
+    INFO("lccp segments " << r.result.num_lccp_segments << ", split " << r.result.num_split_segments << ", joined pieces "
+                          << r.result.num_joined_top_pieces << ", fragments merged " << r.result.num_merged_fragments);
+    CHECK(r.true_objects == 2);
+    CHECK(r.result.scene.objects.size() == 2);
+    CHECK(r.errors.size() == 2);
+  }
+}
