@@ -93,7 +93,8 @@ ExecutorConfig ExecutorConfig::FromJson(const nlohmann::json& json, const std::s
   r.Optional("disturbance_translation_m", &c.disturbance_translation_m);
   r.Optional("disturbance_rotation_rad", &c.disturbance_rotation_rad);
   if (r.Has("segmentation")) c.segmentation = perception::SegmentationConfigFromJson(json["segmentation"], source + ": $.segmentation");
-  if (r.Has("predicates")) c.predicates = planning::PredicateConfigFromJson(json["predicates"], source + ": $.predicates");
+  if (r.Has("predicates"))
+    c.predicates = planning::PredicateConfigFromJson(json["predicates"], source + ": $.predicates", ExecutorPredicateDefaults());
   if (r.Has("motion")) c.motion = MotionConfig::FromJson(r.Child("motion"));
   r.RejectUnknownKeys();
   c.Validate();

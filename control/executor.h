@@ -31,6 +31,18 @@ class JsonReader;
 
 namespace declutter::control {
 
+/// The predicate parameters the executor runs with unless configured: the thesis' values
+/// (planning::PredicateConfig) except grasp_clearance_m = 0.01. The thesis kept 2 cm between the
+/// open fingers and any neighbour, a margin for Kinect footprints about 1 cm too wide; ours are
+/// within a few millimetres of the truth (perception's footprint bench), and in the generator's
+/// clutter (neighbours 0-3 cm apart) 2 cm blocked most grasps: over the same 16 scenes (seeds 0-15)
+/// 68% of the objects were removed with 2 cm, 85% with 1 cm, at 0.05 disturbances per action.
+inline planning::PredicateConfig ExecutorPredicateDefaults() {
+  planning::PredicateConfig c;
+  c.grasp_clearance_m = 0.01;
+  return c;
+}
+
 /// How pushes are used (issue 8, the thesis' planned experiments).
 enum class PushMode {
   kUntilGraspable,  ///< push length: until the object's grasp is clear (the thesis' final rule)
@@ -59,7 +71,9 @@ struct ExecutorConfig {
   double disturbance_translation_m = 0.02;             ///< a non-target object moved farther than this is disturbed
   double disturbance_rotation_rad = 0.2617993877991494;///< ... or turned more than this (15 deg)
   perception::SegmentationConfig segmentation;         ///< JSON "segmentation"
-  planning::PredicateConfig predicates;                ///< JSON "predicates" (with its "geometry")
+  /// JSON "predicates" (with its "geometry"). The executor's default differs from the thesis' in one
+  /// value, the grasp clearance: 1 cm instead of 2 cm (see ExecutorPredicateDefaults).
+  planning::PredicateConfig predicates = ExecutorPredicateDefaults();
   MotionConfig motion;                                 ///< JSON "motion"
   nlohmann::json source_json = nlohmann::json::object();  ///< the JSON this config was read from
 

@@ -48,8 +48,9 @@ Eigen::Matrix3d VerticalGripperRotation(const Eigen::Vector3d& x, const Eigen::V
 
 }  // namespace
 
-ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, const std::string& source) {
-  ObjectGeometryConfig c;
+ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, const std::string& source,
+                                                  const ObjectGeometryConfig& base) {
+  ObjectGeometryConfig c = base;
   JsonReader r(json, source);
   r.Optional("grasp_depth_below_top_m", &c.grasp_depth_below_top_m);
   r.Optional("grasp_min_tcp_height_m", &c.grasp_min_tcp_height_m);

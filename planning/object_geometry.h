@@ -45,8 +45,10 @@ struct ObjectGeometryConfig {
   double round_fill_ratio = 0.9;            ///< footprint area / min-area rectangle below this (and isotropic): round top
 };
 
-/// Reads a config from JSON (every field optional, unknown keys rejected); `source` names it in errors.
-ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, const std::string& source);
+/// Reads a config from JSON (every field optional, taken from `base` when absent; unknown keys
+/// rejected); `source` names it in errors.
+ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, const std::string& source,
+                                                  const ObjectGeometryConfig& base = {});
 /// Throws BadInput naming the first field out of range.
 void Validate(const ObjectGeometryConfig& config);
 

@@ -47,10 +47,11 @@ double TableViolation(const FrameGeometry& f, int j, int k, double s, double mar
 
 }  // namespace
 
-PredicateConfig PredicateConfigFromJson(const nlohmann::json& json, const std::string& source) {
-  PredicateConfig c;
+PredicateConfig PredicateConfigFromJson(const nlohmann::json& json, const std::string& source,
+                                        const PredicateConfig& base) {
+  PredicateConfig c = base;
   JsonReader r(json, source);
-  if (r.Has("geometry")) c.geometry = ObjectGeometryConfigFromJson(r.Child("geometry").json(), r.Where("geometry"));
+  if (r.Has("geometry")) c.geometry = ObjectGeometryConfigFromJson(r.Child("geometry").json(), r.Where("geometry"), base.geometry);
   r.Optional("grasp_clearance_m", &c.grasp_clearance_m);
   r.Optional("contact_tolerance_m", &c.contact_tolerance_m);
   r.Optional("push_descent_height_m", &c.push_descent_height_m);

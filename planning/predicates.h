@@ -41,8 +41,9 @@ struct PredicateConfig {
   double cost_gain_per_m = 100.0;         ///< push cost ceil(exp(gain (free - d))) below it
 };
 
-/// Reads a config from JSON (every field optional, unknown keys rejected).
-PredicateConfig PredicateConfigFromJson(const nlohmann::json& json, const std::string& source);
+/// Reads a config from JSON (every field optional, taken from `base` when absent; unknown keys rejected).
+PredicateConfig PredicateConfigFromJson(const nlohmann::json& json, const std::string& source,
+                                        const PredicateConfig& base = {});
 /// Throws BadInput naming the first field out of range.
 void Validate(const PredicateConfig& config);
 
