@@ -84,6 +84,8 @@ void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& 
   if (!(c.edge_min_same_share >= 0 && c.edge_min_same_share <= 1))
     fail("edge_min_same_share", "must be in [0, 1]", c.edge_min_same_share);
   non_negative("top_band_m", c.top_band_m);
+  if (!(c.top_min_same_share >= 0 && c.top_min_same_share <= 1))
+    fail("top_min_same_share", "must be in [0, 1]", c.top_min_same_share);
   if (!(c.footprint_min_top_share >= 0 && c.footprint_min_top_share <= 1))
     fail("footprint_min_top_share", "must be in [0, 1]", c.footprint_min_top_share);
   if (c.min_points_per_object < 1) fail("min_points_per_object", "must be >= 1", c.min_points_per_object);
@@ -133,6 +135,7 @@ SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const 
   r.Optional("edge_min_same_share", &c.edge_min_same_share);
   r.Optional("snap_side_points", &c.snap_side_points);
   r.Optional("top_band_m", &c.top_band_m);
+  r.Optional("top_min_same_share", &c.top_min_same_share);
   r.Optional("footprint_min_top_share", &c.footprint_min_top_share);
   r.Optional("min_points_per_object", &c.min_points_per_object);
   r.RejectUnknownKeys();
@@ -185,6 +188,7 @@ nlohmann::json ToJson(const SegmentationConfig& c) {
           {"edge_min_same_share", c.edge_min_same_share},
           {"snap_side_points", c.snap_side_points},
           {"top_band_m", c.top_band_m},
+          {"top_min_same_share", c.top_min_same_share},
           {"footprint_min_top_share", c.footprint_min_top_share},
           {"min_points_per_object", c.min_points_per_object}};
 }
@@ -709,7 +713,7 @@ int SnapSidePoints(const CameraIntrinsics& k, const std::vector<int>& pixels, co
         same += in_top[q];
       }
     }
-    top_point[i] = !(valid > 0 && same < config.edge_min_same_share * valid);
+    top_point[i] = !(valid > 0 && same < config.top_min_same_share * valid);
   }
   for (int px : pixels) in_top[px] = 0;
   const PlaneBasis basis(table);

@@ -89,10 +89,10 @@ struct SegmentationConfig {
   // come back as points at the object's height beyond its true outline and widen its hull and box
   // by 2-3 px a side. Such a pixel is surrounded mostly by pixels of other segments or the table, a
   // true edge pixel mostly by its own segment's: a segment point is kept only if at least
-  // edge_min_same_share of its valid 8-neighbours in the image belong to its segment (a majority
-  // filter of the segment's mask, which leaves an edge blurred by symmetric noise where it was).
+  // edge_min_same_share of its voting 8-neighbours in the image belong to its segment (a majority
+  // filter of the segment's mask; pixels without a measurement vote against).
   bool clean_edges = true;                ///< drop segment points that their image neighbourhood outvotes
-  double edge_min_same_share = 0.5;       ///< share of valid 8-neighbours that must be in the same segment
+  double edge_min_same_share = 0.5;       ///< share of voting 8-neighbours that must be in the same segment
   // Side points. Seen from above, an object's side faces are seen at grazing incidence, where the
   // Kinect's depth noise is largest (Nguyen's steep-angle term) and a one-pixel lateral shift changes
   // the depth by centimetres; their points scatter along the viewing rays, several millimetres beyond
@@ -101,7 +101,12 @@ struct SegmentationConfig {
   // side points outside the top's footprint are moved horizontally onto the top's outline (height
   // kept); an object whose points reach well beyond its top (a tilted box's overhang, a ball) keeps
   // them as they are.
+  // The top is filtered in the image as the segments are (see clean_edges), with its own share: the
+  // hull keeps the extremes of what survives, so the share is set a little above one half (5 of 8):
+  // at 0.5 the footprints came out 1.8 mm too large (median over seeds 1-2 of bench perception), at
+  // 0.6 about right; a top pixel the filter rejects is a side point.
   bool snap_side_points = true;           ///< move noisy side points onto the outline of the object's top
+  double top_min_same_share = 0.6;        ///< share of voting 8-neighbours that must be top pixels of the object
   double top_band_m = 0.015;              ///< points this close below an object's top (98th percentile) are its top
   double footprint_min_top_share = 0.7;   ///< the top's footprint area / all points' footprint area needed to snap
   // Objects.

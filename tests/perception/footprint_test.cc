@@ -125,7 +125,7 @@ const std::vector<sim::SceneObject> kFootprintScene = {
 
 }  // namespace
 
-TEST_CASE("Rendered: footprints within 6 mm of the true boxes", "[perception][rendered]") {
+TEST_CASE("Rendered: footprints within 4 mm of the true boxes", "[perception][rendered]") {
   const RenderedFootprints r = SegmentRendered(kFootprintScene, 11, SegmentationConfig{});
   REQUIRE(r.true_objects == 4);
   REQUIRE(r.errors.size() == 4);
@@ -134,8 +134,8 @@ TEST_CASE("Rendered: footprints within 6 mm of the true boxes", "[perception][re
   for (const FootprintError& f : r.errors) {
     INFO("object " << f.true_id << ": length error " << f.length_error_m << " m, width error " << f.width_error_m
                    << " m, yaw error " << f.yaw_error_rad << " rad");
-    CHECK(std::abs(f.length_error_m) <= 0.006);
-    CHECK(std::abs(f.width_error_m) <= 0.006);
+    CHECK(std::abs(f.length_error_m) <= 0.004);
+    CHECK(std::abs(f.width_error_m) <= 0.004);
     if (f.yaw_defined) CHECK(f.yaw_error_rad <= 0.05);
   }
 }
