@@ -1,4 +1,5 @@
 #include "control/executor.h"
+#include "control/push_loop_guard.h"
 
 #include <algorithm>
 #include <chrono>
@@ -227,12 +228,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
   std::map<std::string, int> layout_seen;
   // Push-loop memory (issue 8, thesis §3.4): per object, where it was before each push since the
   // last grasp, and the push directions forbidden because they would repeat a cycle.
-  struct PushMemory {
-    Eigen::Vector3d from_B;
-    Eigen::Vector3d direction_B;
-  };
-  std::map<ObjectId, std::vector<PushMemory>> push_history;
-  std::map<ObjectId, std::vector<Eigen::Vector3d>> forbidden_directions;
+  PushLoopGuard loop_guard(config_.loop_return_distance_m);
 
   const std::vector<TrueObject> truth_start = ground_truth_ ? ground_truth_->Objects() : std::vector<TrueObject>{};
   int objects_start = 0;
@@ -375,30 +371,17 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
       // push of it started has gone round a cycle. Forbid the directions it was pushed in from there
       // (until the next grasp), so the memoryless planner cannot send it round again.
       nlohmann::json loops = nlohmann::json::array();
-      for (const auto& o : scene.objects) {
-        auto it = push_history.find(o.id);
-        if (it == push_history.end()) continue;
-        for (auto h = it->second.begin(); h != it->second.end();) {
-          if ((h->from_B - o.centroid_B).head<2>().norm() < config_.loop_return_distance_m && it->second.size() > 1) {
-            forbidden_directions[o.id].push_back(h->direction_B);
-            loops.push_back({{"object", planning::ObjectName(o.id)}, {"direction_m", ToJson(h->direction_B)}});
-            ++loop_breaks;
-            h = it->second.erase(h);
-          } else {
-            ++h;
-          }
-        }
-      }
+      for (const auto& o : scene.objects)
+        for (const Eigen::Vector3d& d : loop_guard.Check(o.id, o.centroid_B))
+          loops.push_back({{"object", planning::ObjectName(o.id)}, {"direction_m", ToJson(d)}});
+      loop_breaks = loop_guard.breaks();
       if (!loops.empty()) sj["push_loops_broken"] = loops;
 
       planning::TableClearingProblem problem = planning::ToProblem(state, "step_" + std::to_string(step));
       // Push-loop breaking: directions forbidden for an object become ik_unfeasible_dir facts.
       for (const auto& so : state.objects) {
-        const auto it = forbidden_directions.find(so.id);
         for (int k = 0; k < 4; ++k) {
-          bool forbid = config_.push == PushMode::kOff;
-          if (it != forbidden_directions.end())
-            for (const auto& d : it->second) forbid |= so.geometry.frame.directions_B[k].dot(d) > std::cos(M_PI / 6);
+          const bool forbid = config_.push == PushMode::kOff || loop_guard.Forbidden(so.id, so.geometry.frame.directions_B[k]);
           if (forbid) problem.init.push_back({"ik_unfeasible_dir", {so.name, planning::DirectionNames()[k]}});
         }
       }
@@ -560,8 +543,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
       const bool is_grasp = action.action == "grasp";
       if (is_grasp) {
         ++grasps;
-        push_history.clear();
-        forbidden_directions.clear();
+        loop_guard.NoteGrasp();
       } else {
         ++pushes;
       }
@@ -600,7 +582,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
         const int k = DirectionIndex(action.args[1]);
         const planning::PushGeometry& p = target->geometry.push[k];
         tracker.NotePush(target->id, p.length_m * p.direction_B);
-        push_history[target->id].push_back({seen_target->centroid_B, p.direction_B});
+        loop_guard.NotePush(target->id, seen_target->centroid_B, p.direction_B);
       }
 
       record->steps.push_back(sj);

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "common/error.h"
+#include "perception/polygon_2d.h"
 
 namespace declutter::planning {
 namespace {
@@ -31,9 +32,13 @@ bool MakeFace(const std::vector<Eigen::Vector3d>& p, int a, int b, int c, HullFa
   return true;
 }
 
-// The hull of points that span 3-D (checked by the caller), or an empty mesh when the initial
-// simplex is degenerate at tolerance `tol`.
-bool IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, perception::TriangleMesh* out) {
+// Outcome of IncrementalHull.
+enum class HullOutcome { kOk, kDegenerate, kUnstable };
+
+// The hull of points that span 3-D (checked by the caller); kDegenerate when the initial simplex is
+// degenerate at tolerance `tol`; kUnstable when rounding breaks the horizon (the face count runs
+// away: seen on swept hulls of noisy segments, 37 million faces from 448 points).
+HullOutcome IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, perception::TriangleMesh* out) {
   const int n = static_cast<int>(p.size());
   // Initial simplex: extreme point, farthest point, farthest from the line, farthest from the plane.
   int i0 = 0;
@@ -45,7 +50,7 @@ bool IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, percepti
     const double d = (p[i] - p[i0]).norm();
     if (d > best) best = d, i1 = i;
   }
-  if (i1 < 0) return false;
+  if (i1 < 0) return HullOutcome::kDegenerate;
   const Eigen::Vector3d u = (p[i1] - p[i0]).normalized();
   int i2 = -1;
   best = tol;
@@ -54,7 +59,7 @@ bool IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, percepti
     const double d = (w - w.dot(u) * u).norm();
     if (d > best) best = d, i2 = i;
   }
-  if (i2 < 0) return false;
+  if (i2 < 0) return HullOutcome::kDegenerate;
   const Eigen::Vector3d pn = (p[i1] - p[i0]).cross(p[i2] - p[i0]).normalized();
   int i3 = -1;
   best = tol;
@@ -62,7 +67,7 @@ bool IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, percepti
     const double d = std::abs(pn.dot(p[i] - p[i0]));
     if (d > best) best = d, i3 = i;
   }
-  if (i3 < 0) return false;
+  if (i3 < 0) return HullOutcome::kDegenerate;
 
   std::vector<HullFace> faces;
   faces.reserve(4 * n);
@@ -119,6 +124,8 @@ bool IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, percepti
         if (it != edge_face.end() && it->second == f) edge_face.erase(it);
       }
     for (const auto& [a, b] : horizon) add_face(a, b, i);
+    // A hull of n points has at most 2n - 4 faces; all faces ever made stay far below this.
+    if (faces.size() > 64 * static_cast<std::size_t>(n) + 1024) return HullOutcome::kUnstable;
   }
 
   // Compact: keep the vertices of alive faces.
@@ -137,7 +144,25 @@ bool IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, percepti
     }
     out->triangles.push_back(t);
   }
-  return out->triangles.size() >= 4;
+  return out->triangles.size() >= 4 ? HullOutcome::kOk : HullOutcome::kDegenerate;
+}
+
+// True if every point lies inside every face plane of the closed mesh, within `tol`.
+bool Contains(const perception::TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& points, double tol) {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& v : mesh.vertices) centre += v;
+  centre /= static_cast<double>(mesh.vertices.size());
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[t[0]];
+    Eigen::Vector3d n = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
+    const double len = n.norm();
+    if (!(len > 0)) continue;
+    n /= len;
+    if (n.dot(centre - a) > 0) n = -n;  // outward
+    for (const auto& p : points)
+      if (n.dot(p - a) > tol) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -152,14 +177,37 @@ perception::TriangleMesh ConvexHull3d(const std::vector<Eigen::Vector3d>& points
   const double scale = std::max(box.diagonal().norm(), 1e-3);
   const double tol = 1e-10 * scale;
   perception::TriangleMesh mesh;
-  if (IncrementalHull(points, std::max(tol, 1e-3 * thicken_m), &mesh)) return mesh;
+  // A point within the tolerance of a face's plane is on it. Where rounding still breaks the
+  // horizon (normals of slender faces disagree about which side a point is on), the hull is built
+  // again with a coarser tolerance, up to 1e-4 of the size (0.1 mm on a 1 m set); a hull that stays
+  // unstable becomes the vertical prism of the points (their x-y hull from the lowest to the highest
+  // z), which contains them.
+  HullOutcome r = HullOutcome::kUnstable;
+  for (const double t : {std::max(tol, 1e-3 * thicken_m), 1e-6 * scale, 1e-4 * scale}) {
+    r = IncrementalHull(points, t, &mesh);
+    if (r == HullOutcome::kOk && !Contains(mesh, points, 10 * t + 1e-9)) r = HullOutcome::kUnstable;
+    if (r != HullOutcome::kUnstable) break;
+  }
+  if (r == HullOutcome::kOk) return mesh;
+  if (r == HullOutcome::kUnstable) {
+    std::vector<Eigen::Vector2d> xy;
+    xy.reserve(points.size());
+    for (const auto& q : points) xy.push_back(q.head<2>());
+    std::vector<Eigen::Vector3d> prism;
+    for (const auto& v : perception::ConvexHull2d(std::move(xy))) {
+      prism.emplace_back(v.x(), v.y(), box.min().z());
+      prism.emplace_back(v.x(), v.y(), std::max(box.max().z(), box.min().z() + thicken_m));
+    }
+    if (prism.size() >= 6 && IncrementalHull(prism, 1e-6 * scale, &mesh) == HullOutcome::kOk) return mesh;
+  }
   // Degenerate: thicken every point along the three axes (a flat or thin set becomes a thin slab).
   std::vector<Eigen::Vector3d> thick;
   thick.reserve(points.size() * 8);
   for (const auto& q : points)
     for (int k = 0; k < 8; ++k)
       thick.push_back(q + 0.5 * thicken_m * Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1));
-  DECLUTTER_DEMAND(IncrementalHull(thick, tol, &mesh), "ConvexHull3d: thickened hull failed", points.size());
+  DECLUTTER_DEMAND(IncrementalHull(thick, std::max(tol, 1e-6 * scale), &mesh) == HullOutcome::kOk,
+                   "ConvexHull3d: thickened hull failed", points.size());
   return mesh;
 }
 

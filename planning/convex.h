@@ -23,7 +23,10 @@ namespace declutter::planning {
 /// 3-D convex hull of `points` (incremental algorithm), as a closed triangle mesh with
 /// counter-clockwise (outward) triangles and only the hull's vertices. Flat or degenerate inputs
 /// (all points coplanar, collinear or coincident) are thickened by `thicken_m` along the missing
-/// directions so that the result is always a valid solid. Throws BadInput on an empty input or a
+/// directions so that the result is always a valid solid. The result is checked to contain every
+/// point; where rounding breaks the incremental construction it is rebuilt with a coarser tolerance
+/// (at most 1e-4 of the set's size), and failing that it is the points' vertical prism (x-y hull from
+/// the lowest to the highest z), which contains them. Throws BadInput on an empty input or a
 /// non-finite point.
 perception::TriangleMesh ConvexHull3d(const std::vector<Eigen::Vector3d>& points, double thicken_m = 1e-4);
 

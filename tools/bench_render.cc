@@ -246,8 +246,14 @@ int RunBenchRender(const std::vector<std::string>& tokens) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%+.1f%% %s", 100 * ratio, ratio <= 0.10 ? "ok" : "MISSED");
   a.verdict = buf;
-  b.verdict = Summarize(b.ms).median <= 10.0 ? "ok" : "MISSED";
-  c.verdict = Summarize(c.ms).median <= 5.0 ? "ok" : "MISSED";
+  // (b) and (c) are single-threaded CPU work: judged by the thread's CPU time, which other
+  // processes on a shared machine do not inflate (the wall-clock median is printed beside it).
+  auto judge = [](const Row& r, double target_ms) {
+    const double ms = Summarize(r.cpu_ms.empty() ? r.ms : r.cpu_ms).median;
+    return std::string(ms <= target_ms ? "ok" : "MISSED") + (r.cpu_ms.empty() ? " (wall)" : " (cpu)");
+  };
+  b.verdict = judge(b, 10.0);
+  c.verdict = judge(c, 5.0);
 
   std::size_t valid = 0;
   for (float z : noisy) valid += std::isfinite(z);

@@ -1,8 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "common/error.h"
+#include "common/paths.h"
 #include "common/rng.h"
 #include "perception/polygon_2d.h"
 #include "planning/convex.h"
@@ -110,4 +113,39 @@ TEST_CASE("GripperModel boxes follow models/gripper.json", "[planning][gripper]"
   GripperDimensions bad = d;
   bad.closed_width_m = 0.08;
   CHECK_THROWS_AS(GripperModel(bad), BadInput);
+}
+
+TEST_CASE("ConvexHull3d stays fast and contains its points where rounding breaks the horizon", "[planning][convex]") {
+  // The recorded point set made the incremental hull run away (millions of faces, minutes).
+  std::ifstream in(DataPath("tests/planning/data/unstable_hull_points.txt"));
+  REQUIRE(in.good());
+  std::vector<Eigen::Vector3d> pts;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    Eigen::Vector3d p;
+    REQUIRE(static_cast<bool>(s >> p.x() >> p.y() >> p.z()));
+    pts.push_back(p);
+  }
+  REQUIRE(pts.size() == 238);
+  const perception::TriangleMesh hull = ConvexHull3d(pts);
+  CHECK(hull.triangles.size() <= 2 * pts.size());
+  CHECK(hull.vertices.size() >= 8);
+  // Every input point is inside (or on, within 0.1 mm) every face plane.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& v : hull.vertices) centre += v / static_cast<double>(hull.vertices.size());
+  double worst = -1;
+  for (const auto& t : hull.triangles) {
+    const Eigen::Vector3d a = hull.vertices[t[0]], b = hull.vertices[t[1]], c = hull.vertices[t[2]];
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() < 1e-15) continue;
+    n.normalize();
+    if (n.dot(centre - a) > 0) n = -n;  // outward
+    for (const auto& p : pts) worst = std::max(worst, n.dot(p - a));
+  }
+  CHECK(worst < 1e-4);
+  // FCL takes it as a solid.
+  const ConvexSolid solid = MakeConvexSolid(pts);
+  CHECK(SignedDistance(At(solid), At(solid, Eigen::Vector3d(5, 0, 0)), 10.0, nullptr) > 4.0);
 }
