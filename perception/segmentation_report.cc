@@ -43,6 +43,7 @@ nlohmann::json ToJson(const SegmentationResult& r) {
           {"num_lccp_segments", r.num_lccp_segments},
           {"num_split_segments", r.num_split_segments},
           {"num_merged_fragments", r.num_merged_fragments},
+          {"num_ledges", r.num_ledges},
           {"num_joined_top_pieces", r.num_joined_top_pieces},
           {"num_edge_points_removed", r.num_edge_points_removed},
           {"num_side_points_snapped", r.num_side_points_snapped},

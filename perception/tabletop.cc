@@ -75,6 +75,7 @@ void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& 
   if (c.top_min_points < 1) fail("top_min_points", "must be >= 1", c.top_min_points);
   non_negative("top_height_tolerance_m", c.top_height_tolerance_m);
   non_negative("top_gap_m", c.top_gap_m);
+  positive("ledge_tolerance_m", c.ledge_tolerance_m);
   positive("occluded_top_max_distance_m", c.occluded_top_max_distance_m);
   non_negative("occluded_top_max_step_m", c.occluded_top_max_step_m);
   if (c.top_gap_min_pixels < 1) fail("top_gap_min_pixels", "must be >= 1", c.top_gap_min_pixels);
@@ -124,6 +125,8 @@ SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const 
   r.Optional("top_height_tolerance_m", &c.top_height_tolerance_m);
   r.Optional("top_gap_m", &c.top_gap_m);
   r.Optional("top_gap_min_pixels", &c.top_gap_min_pixels);
+  r.Optional("find_ledges", &c.find_ledges);
+  r.Optional("ledge_tolerance_m", &c.ledge_tolerance_m);
   r.Optional("merge_occluded_tops", &c.merge_occluded_tops);
   r.Optional("occluded_top_max_distance_m", &c.occluded_top_max_distance_m);
   r.Optional("occluded_top_max_step_m", &c.occluded_top_max_step_m);
@@ -177,6 +180,8 @@ nlohmann::json ToJson(const SegmentationConfig& c) {
           {"top_height_tolerance_m", c.top_height_tolerance_m},
           {"top_gap_m", c.top_gap_m},
           {"top_gap_min_pixels", c.top_gap_min_pixels},
+          {"find_ledges", c.find_ledges},
+          {"ledge_tolerance_m", c.ledge_tolerance_m},
           {"merge_occluded_tops", c.merge_occluded_tops},
           {"occluded_top_max_distance_m", c.occluded_top_max_distance_m},
           {"occluded_top_max_step_m", c.occluded_top_max_step_m},
@@ -500,6 +505,79 @@ std::vector<TopSurface> FindTops(const std::map<std::uint32_t, pcl::Supervoxel<p
   return tops;
 }
 
+/// Ledges: narrow flat strips that no flat supervoxel covers (the visible rim of a box under a box of
+/// nearly its size, where every supervoxel straddles the rim and the upper box's side). A point is
+/// flat if its 4 image neighbours have points within ledge_tolerance_m of its height; 4-connected flat
+/// points within that tolerance of each other form a ledge, kept if it has top_min_points points.
+std::vector<TopSurface> FindLedges(const CameraIntrinsics& k, const std::vector<int>& input_pixels,
+                                   const std::vector<int>& above, const std::vector<Eigen::Vector3f>& points,
+                                   const std::vector<float>& height, const std::vector<TopSurface>& tops,
+                                   const TablePlane& table, const SegmentationConfig& config) {
+  std::vector<int> index(static_cast<std::size_t>(k.width) * k.height, -1);  // pixel -> index into `above`
+  for (std::size_t j = 0; j < above.size(); ++j) index[input_pixels[above[j]]] = static_cast<int>(j);
+  std::vector<char> in_top(above.size(), 0);
+  for (const TopSurface& t : tops)
+    for (int j : t.members) in_top[j] = 1;
+  const float tol = static_cast<float>(config.ledge_tolerance_m);
+  const auto neighbour = [&](int px, int du, int dv) {
+    const int u = px % k.width + du, v = px / k.width + dv;
+    if (u < 0 || u >= k.width || v < 0 || v >= k.height) return -1;
+    return index[static_cast<std::size_t>(v) * k.width + u];
+  };
+  constexpr int kDu[4] = {1, -1, 0, 0}, kDv[4] = {0, 0, 1, -1};
+  std::vector<char> flat(above.size(), 0);
+  for (std::size_t j = 0; j < above.size(); ++j) {
+    if (in_top[j]) continue;
+    const int px = input_pixels[above[j]];
+    const float h = height[above[j]];
+    bool ok = true;
+    for (int d = 0; d < 4 && ok; ++d) {
+      const int q = neighbour(px, kDu[d], kDv[d]);
+      ok = q >= 0 && std::abs(height[above[q]] - h) <= tol;
+    }
+    flat[j] = ok;
+  }
+  std::vector<int> parent(above.size());
+  for (std::size_t j = 0; j < above.size(); ++j) parent[j] = static_cast<int>(j);
+  const auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (std::size_t j = 0; j < above.size(); ++j) {
+    if (!flat[j]) continue;
+    const int px = input_pixels[above[j]];
+    for (int d = 0; d < 4; d += 2) {  // right and down
+      const int q = neighbour(px, kDu[d], kDv[d]);
+      if (q < 0 || !flat[q] || std::abs(height[above[q]] - height[above[j]]) > tol) continue;
+      const int a = find(static_cast<int>(j)), b = find(q);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::map<int, TopSurface> by_root;
+  for (std::size_t j = 0; j < above.size(); ++j)
+    if (flat[j]) by_root[find(static_cast<int>(j))].members.push_back(static_cast<int>(j));
+  const PlaneBasis basis(table);
+  std::vector<TopSurface> ledges;
+  for (auto& [root, top] : by_root) {
+    if (static_cast<int>(top.members.size()) < config.top_min_points) continue;
+    std::vector<Eigen::Vector2d> flat2;
+    std::vector<double> h;
+    for (int j : top.members) {
+      flat2.push_back(basis.Flat(points[above[j]]));
+      h.push_back(height[above[j]]);
+      top.centroid_B += points[above[j]].cast<double>();
+    }
+    top.centroid_B /= static_cast<double>(top.members.size());
+    top.hull = ConvexHull2d(flat2);
+    if (top.hull.size() < 3) continue;
+    const std::size_t q = std::min(h.size() - 1, static_cast<std::size_t>(0.95 * h.size()));
+    std::nth_element(h.begin(), h.begin() + q, h.end());
+    top.height_m = h[q];
+    ledges.push_back(std::move(top));
+  }
+  return ledges;
+}
+
 /// Splits segments among their tops and hands points a segment's tops cannot explain (higher than all
 /// of them) to the lowest other top that covers them; returns the number of segments changed.
 int SplitMultiTopSegments(const std::vector<TopSurface>& tops, const std::vector<Eigen::Vector3f>& points,
@@ -614,10 +692,12 @@ int SplitMultiTopSegments(const std::vector<TopSurface>& tops, const std::vector
   }
   for (std::size_t seg = 0; seg < keys.size(); ++seg)
     if (!joined_of[seg].empty()) segments->erase(keys[seg]);
-  for (auto& part : parts) {
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    std::vector<int>& part = parts[k];
     if (part.empty()) continue;
     std::sort(part.begin(), part.end());
-    (*segments)[static_cast<std::uint32_t>(part.front()) + 1] = std::move(part);
+    const std::uint32_t key = static_cast<std::uint32_t>(part.front()) + 1;
+    (*segments)[key] = std::move(part);
   }
   return count;
 }
@@ -1042,8 +1122,16 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
       }
     }
     if (config.split_multi_top && !supervoxels.empty()) {
-      const std::vector<TopSurface> tops =
+      std::vector<TopSurface> tops =
           FindTops(supervoxels, adjacency, sv_of_point, points, height, above, table, frame, config);
+      if (config.find_ledges) {
+        std::vector<TopSurface> ledges = FindLedges(k, r.input_pixels, above, points, height, tops, table, config);
+        r.num_ledges = static_cast<int>(ledges.size());
+        for (auto& l : ledges) {
+          for (int j : l.members) flat_point[j] = 1;  // a ledge is a top of its own for the fragment merge
+          tops.push_back(std::move(l));
+        }
+      }
       r.num_split_segments = SplitMultiTopSegments(tops, points, height, above, table, frame, config, &segments);
     }
     r.times.lccp_ms = MsSince(t0);

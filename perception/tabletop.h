@@ -57,7 +57,7 @@ struct SegmentationConfig {
   bool split_multi_top = true;            ///< split segments holding several tops
   double top_max_tilt_deg = 25.0;         ///< a supervoxel is flat if its normal is this close to the table normal
   double top_step_m = 0.01;               ///< adjacent flat supervoxels join one top if their heights differ less
-  int top_min_points = 40;                ///< smaller tops are ignored
+  int top_min_points = 20;                ///< smaller tops are ignored (chosen on bench perception seeds 1-2)
   double top_height_tolerance_m = 0.01;   ///< a point may lie this much above the top it is given to
   // Objects of one height side by side: VCCS joins their tops across a narrow gap and LCCP their
   // segments. Two flat supervoxels (or two tops of one segment) of similar height are one surface
@@ -69,6 +69,12 @@ struct SegmentationConfig {
   // top partly hidden by what stands on it stays one (not in the thesis).
   double top_gap_m = 0.01;                ///< height below both tops that marks a gap pixel (0 = off)
   int top_gap_min_pixels = 2;             ///< gap pixels that separate two surfaces
+  // Ledges: the visible rim of a box under a box of nearly its size is too narrow for a flat
+  // supervoxel (each straddles the rim and the upper box's side), so it is found in the image
+  // instead: points whose 4 image neighbours lie within ledge_tolerance_m of their height, joined
+  // 4-connected, not already in a top, with top_min_points points, are tops too (not in the thesis).
+  bool find_ledges = true;                ///< look for narrow tops in the image
+  double ledge_tolerance_m = 0.005;       ///< height difference of image neighbours on a ledge
   // A top split by an object standing on it: LCCP returns the visible pieces around the upper object
   // as separate segments. Two segments with tops of their own at one height (95th percentiles within
   // occluded_top_max_step_m: about one depth step of the sensor, pieces of one surface) are joined if the image line between their tops crosses something higher (at least
@@ -171,6 +177,7 @@ struct SegmentationResult {
   int num_lccp_segments = 0;              ///< LCCP segments before the size filter (label 0 excluded)
   int num_merged_fragments = 0;           ///< LCCP segments merged into a neighbour as side fragments
   int num_split_segments = 0;             ///< LCCP segments split among their tops
+  int num_ledges = 0;                     ///< narrow tops found in the image (find_ledges)
   int num_joined_top_pieces = 0;          ///< segments joined into another as pieces of one top (merge_occluded_tops)
   int num_edge_points_removed = 0;        ///< segment points dropped by the edge filter (clean_edges)
   int num_side_points_snapped = 0;        ///< side points moved onto their object's top outline (snap_side_points)
