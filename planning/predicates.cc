@@ -29,6 +29,17 @@ PlacedSolid At(const ConvexSolid& s, const Eigen::Isometry3d& X = Eigen::Isometr
   return p;
 }
 
+// The closed gripper's parts swept `travel_m` along x_G (the push direction), in G.
+std::vector<ConvexSolid> ClosedGripperPath(const GripperModel& gripper, double travel_m) {
+  std::vector<ConvexSolid> path;
+  for (const auto& part : gripper.closed()) {
+    Eigen::AlignedBox3d b = part.box_G;
+    b.max().x() += travel_m;
+    path.push_back(MakeBoxSolid(b));
+  }
+  return path;
+}
+
 Eigen::Isometry3d Shift(const Eigen::Vector3d& t) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = t;
@@ -97,12 +108,14 @@ namespace {
 // How far the open gripper's approach to grasp `g` of object j stays clear of its neighbours, less
 // the clearance block_grasp asks for: negative means a neighbour blocks it. A support of j (on(j, i))
 // counts only when it is hit, as in BlockGraspPredicate.
-double GraspMargin(FrameGeometry* f, int j, const GraspGeometry& g, const PredicateConfig& c) {
+// `supports[i]`: on(j, i) holds.
+double GraspMargin(FrameGeometry* f, int j, const GraspGeometry& g, const std::vector<bool>& supports,
+                   const PredicateConfig& c) {
   const double cutoff = c.grasp_clearance_m + 0.02;
   double margin = cutoff - c.grasp_clearance_m;
   for (int i = 0; i < static_cast<int>(f->objects.size()); ++i) {
     if (i == j) continue;
-    const bool support = OnPredicate(*f, j, i, c).holds;
+    const bool support = supports[i];
     for (const auto& sweep : f->grasp_approach_G) {
       const double d = SignedDistance(At(sweep, g.X_BG), At(f->hulls[i]), cutoff, &f->stats);
       margin = std::min(margin, support ? (d < 0 ? d : margin) : d - c.grasp_clearance_m);
@@ -117,12 +130,15 @@ void ChooseGrasps(FrameGeometry* f, const GripperModel& gripper, const Predicate
   for (int j = 0; j < static_cast<int>(f->objects.size()); ++j) {
     GraspGeometry& grasp = f->objects[j].grasp;
     if (!grasp.graspable || f->objects.size() < 2) continue;
-    const double margin = GraspMargin(f, j, grasp, config);
+    std::vector<bool> supports(f->objects.size(), false);
+    for (std::size_t i = 0; i < f->objects.size(); ++i)
+      supports[i] = static_cast<int>(i) != j && OnPredicate(*f, j, static_cast<int>(i), config).holds;
+    const double margin = GraspMargin(f, j, grasp, supports, config);
     if (margin >= 0) continue;
     double best_margin = margin;
     std::optional<GraspGeometry> best;
     for (GraspGeometry& alt : AlternativeGrasps(f->objects[j].frame, f->table, gripper, config.geometry)) {
-      const double m = GraspMargin(f, j, alt, config);
+      const double m = GraspMargin(f, j, alt, supports, config);
       if (m > best_margin + 0.001) best_margin = m, best = std::move(alt);
       if (best_margin >= 0) break;
     }
@@ -232,13 +248,7 @@ void ChoosePusherOffset(FrameGeometry* f, const GripperModel& gripper, int j, in
   const double reach_m = std::min(0.5 * std::abs(band_m - side_m), c.geometry.push_max_offset_m);
   if (n < 2 || reach_m < 0.002) return;
   const Eigen::Vector3d lateral = f->table.normal_B.cross(push->direction_B).normalized();
-  const double travel = c.geometry.push_gap_m + push->length_m;
-  std::vector<ConvexSolid> path;
-  for (const auto& part : gripper.closed()) {
-    Eigen::AlignedBox3d b = part.box_G;
-    b.max().x() += travel;  // x_G is the push direction
-    path.push_back(MakeBoxSolid(b));
-  }
+  const std::vector<ConvexSolid> path = ClosedGripperPath(gripper, c.geometry.push_gap_m + push->length_m);
   const double cutoff = 0.05;
   auto clearance = [&](const Eigen::Isometry3d& X) {
     double worst = cutoff;
@@ -336,12 +346,7 @@ PushSweeps BuildPushSweeps(FrameGeometry* f, const GripperModel& gripper, int j,
   for (std::size_t v = 0; v < nv; ++v) pts.push_back(pts[v] + push.length_m * push.direction_B);
   s.object = MakeConvexSolid(pts);
   ++f->stats.hulls_built;
-  const double travel = c.geometry.push_gap_m + push.length_m;
-  for (const auto& part : gripper.closed()) {
-    Eigen::AlignedBox3d b = part.box_G;
-    b.max().x() += travel;  // x_G is the push direction
-    s.path_G.push_back(MakeBoxSolid(b));
-  }
+  s.path_G = ClosedGripperPath(gripper, c.geometry.push_gap_m + push.length_m);
   return s;
 }
 
