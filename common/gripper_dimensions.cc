@@ -10,6 +10,7 @@ GripperDimensions LoadGripperDimensions(const std::string& path) {
   JsonReader r(j, path);
   GripperDimensions g;
   r.Has("_comment");
+  r.Has("_wrist");
   const std::pair<const char*, double*> fields[] = {
       {"opening_width_m", &g.opening_width_m},       {"closed_width_m", &g.closed_width_m},
       {"finger_thickness_m", &g.finger_thickness_m}, {"finger_depth_m", &g.finger_depth_m},
@@ -17,7 +18,8 @@ GripperDimensions LoadGripperDimensions(const std::string& path) {
       {"palm_mass_kg", &g.palm_mass_kg},             {"finger_mass_kg", &g.finger_mass_kg},
       {"finger_friction", &g.finger_friction},       {"finger_torsional_friction_m", &g.finger_torsional_friction_m},
       {"finger_kp_n_per_m", &g.finger_kp_n_per_m},
-      {"finger_force_limit_n", &g.finger_force_limit_n}};
+      {"finger_force_limit_n", &g.finger_force_limit_n},   {"wrist_envelope_width_m", &g.wrist_envelope_width_m},
+      {"wrist_envelope_height_m", &g.wrist_envelope_height_m}};
   for (const auto& [key, value] : fields) {
     r.Required(key, value);
     r.RequirePositive(key, *value);

@@ -22,6 +22,11 @@ struct GripperDimensions {
   double finger_torsional_friction_m = 0.02;  ///< torsional friction of the pads (MuJoCo condim 4): holds a cylinder's single contact against swinging
   double finger_kp_n_per_m = 2000.0; ///< finger position-servo stiffness
   double finger_force_limit_n = 20.0;///< finger servo force limit (grip force per finger)
+  /// The arm's wrist above the tool plate, as collision checks see it (not part of the simulated
+  /// gripper: the simulator builds the wrist from models/wam.urdf): a box this wide along x and y,
+  /// centred on the tool axis, reaching this far above the tool plate.
+  double wrist_envelope_width_m = 0.15;
+  double wrist_envelope_height_m = 0.11;  ///< see wrist_envelope_width_m
 
   /// Palm height along z: from the top of the fingers to the tool plate.
   double palm_height_m() const { return tcp_from_mount_m - finger_length_m; }

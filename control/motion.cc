@@ -191,6 +191,9 @@ void MotionConfig::Validate() const {
   for (const auto& [name, value] : positive) {
     if (!(value > 0)) throw BadInput(std::string("MotionConfig.") + name + " must be > 0 (got " + std::to_string(value) + ")");
   }
+  if (!(grasp_above_m >= 0 && grasp_above_m <= 1.0)) {
+    throw BadInput("MotionConfig.grasp_above_m must be in [0, 1] (got " + std::to_string(grasp_above_m) + ")");
+  }
   if (!(limit_nudge >= 0 && limit_nudge <= 0.2)) {
     throw BadInput("MotionConfig.limit_nudge must be in [0, 0.2] (got " + std::to_string(limit_nudge) + ")");
   }
@@ -219,6 +222,7 @@ MotionConfig MotionConfig::FromJson(const JsonReader& r) {
   r.Optional("cartesian_speed_m_per_s", &c.cartesian_speed_m_per_s);
   r.Optional("lift_speed_m_per_s", &c.lift_speed_m_per_s);
   r.Optional("lift_height_m", &c.lift_height_m);
+  r.Optional("grasp_above_m", &c.grasp_above_m);
   r.Optional("push_above_m", &c.push_above_m);
   r.Optional("push_retreat_m", &c.push_retreat_m);
   r.Optional("start_candidates", &c.start_candidates);
@@ -363,6 +367,9 @@ MotionResult PlanGrasp(const Kinematics& kin, const WorldSpec& world, const Gras
   DECLUTTER_THROW_UNLESS(q_now.allFinite(), "PlanGrasp: q_now", q_now.transpose());
   const JointVector home = HomeJoints(world);
   const Eigen::Isometry3d X_P = grasp.X_BP();
+  // The joint move ends above the pre-grasp, on the approach line raised vertically: the gripper
+  // comes down between the neighbours instead of sweeping through them on a joint-space arc.
+  const Eigen::Isometry3d X_A = Raised(X_P, config.grasp_above_m);
 
   {
     const IkResult r = SolveIk(kin, grasp.X_BG, q_now, config.ik);
@@ -375,6 +382,8 @@ MotionResult PlanGrasp(const Kinematics& kin, const WorldSpec& world, const Gras
   int best_stage = -1;
   std::vector<JointVector> tried;
   for (int c = 0; c < config.start_candidates; ++c) {
+    // The arm configuration is chosen at the pre-grasp, as the approach needs it; the start of the
+    // descent is solved from it, so that the descent ends in (nearly) that configuration.
     JointVector q_pre;
     if (!SolveStart(kin, X_P, q_now, home, config, c, &tried, &q_pre)) {
       if (c == 0) {
@@ -383,11 +392,25 @@ MotionResult PlanGrasp(const Kinematics& kin, const WorldSpec& world, const Gras
       }
       continue;
     }
+    JointVector q_above = q_pre;
+    if (config.grasp_above_m > 0) {
+      const IkResult r = SolveIk(kin, X_A, q_pre, config.ik);
+      if (!r.solved()) {
+        if (c == 0) {
+          return Failure(ClassifyIkFailure(kin, X_A, q_pre, config.ik), "pregrasp",
+                         "no IK solution above the pre-grasp, at " + Vec(X_A.translation()));
+        }
+        continue;
+      }
+      q_above = r.q;
+    }
     Builder b{kin, world, config, {}, q_now};
     MotionResult fail;
     int stage = 0;
     b.Gripper(GripperCommand::kOpen, "open");
-    if (b.JointMove("pregrasp", q_pre, &fail) == MotionStatus::kOk && ++stage &&
+    if (b.JointMove("pregrasp", q_above, &fail) == MotionStatus::kOk && ++stage &&
+        (config.grasp_above_m == 0 ||
+         b.Cartesian("descent", X_P, config.lift_speed_m_per_s, &fail) == MotionStatus::kOk) &&
         b.Cartesian("approach", grasp.X_BG, config.cartesian_speed_m_per_s, &fail) == MotionStatus::kOk && ++stage) {
       b.Gripper(GripperCommand::kClose, "close");
       const Eigen::Isometry3d X_lift = Raised(b.kin.Tcp(b.q), config.lift_height_m);

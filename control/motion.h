@@ -5,8 +5,9 @@
 /// impossible (the feasibility oracle of the planner's backtracking, thesis Algorithm 1).
 ///
 /// Grasp (thesis §4.1, without its joint-space hops, facts/original-implementation.md E1-E3):
-///   open -> joint move to the pre-grasp (pregrasp_distance_m back along the approach) -> straight
-///   Cartesian approach -> close -> straight up lift_height_m -> joint move over the bin (TCP at
+///   open -> joint move to grasp_above_m above the pre-grasp (pregrasp_distance_m back along the
+///   approach) -> straight down to the pre-grasp -> straight Cartesian approach -> close -> straight
+///   up lift_height_m -> joint move over the bin (TCP at
 ///   bin.drop_height_m, pointing down) -> open -> joint move home.
 /// Push: close -> joint move to push_above_m above the push start -> straight down -> straight push
 ///   along the direction over push_length_m + gap_m -> straight up push_retreat_m -> joint move home;
@@ -67,6 +68,7 @@ struct MotionConfig {
   double cartesian_speed_m_per_s = 0.05;        ///< TCP speed limit during approaches and pushes
   double lift_speed_m_per_s = 0.10;             ///< TCP speed limit during lifts, descents and retreats
   double lift_height_m = 0.30;                  ///< grasp: straight lift after closing
+  double grasp_above_m = 0.20;                  ///< grasp: the joint move ends this far above the pre-grasp (0: at it)
   double push_above_m = 0.20;                   ///< push: start this far above the push start
   double push_retreat_m = 0.20;                 ///< push: straight retreat up at the end
   int start_candidates = 8;                     ///< IK solutions tried for a motion's first pose

@@ -21,6 +21,9 @@ std::vector<GripperPart> MakeParts(const GripperDimensions& d, double gap_m) {
   add("finger_left", {half_gap, -hy, -d.finger_length_m}, {outer, hy, 0.0});
   add("finger_right", {-outer, -hy, -d.finger_length_m}, {-half_gap, hy, 0.0});
   add("palm", {-palm_half, -hy, -d.tcp_from_mount_m}, {palm_half, hy, -d.finger_length_m});
+  const double wrist_half = 0.5 * d.wrist_envelope_width_m;
+  add("wrist", {-wrist_half, -wrist_half, -d.tcp_from_mount_m - d.wrist_envelope_height_m},
+      {wrist_half, wrist_half, -d.tcp_from_mount_m});
   return parts;
 }
 

@@ -15,17 +15,19 @@ namespace declutter::planning {
 
 /// One convex part of the gripper: an axis-aligned box in the gripper frame G.
 struct GripperPart {
-  std::string name;          ///< "finger_left" (+x), "finger_right" (-x) or "palm" (the MuJoCo geoms are "gripper_<name>")
+  std::string name;          ///< "finger_left" (+x), "finger_right" (-x), "palm" (the MuJoCo geoms are "gripper_<name>") or "wrist" (the arm's, above the palm)
   Eigen::AlignedBox3d box_G; ///< extent in G [m]
   ConvexSolid solid;         ///< FCL convex box, vertices in G
 };
 
-/// The gripper as three convex boxes (two fingers and the palm), open or closed. Frame G: origin at
+/// The gripper as four convex boxes (two fingers, the palm and the arm's wrist above it), open or
+/// closed. Frame G: origin at
 /// the centre of the fingertip plane (the TCP), z the approach direction (palm to fingertips), x the
 /// closing axis, y the finger depth. The fingers span z in [-finger_length, 0], the palm
 /// z in [-tcp_from_mount, -finger_length]; the palm is as wide as the open fingers' outer faces in
 /// both shapes (it is one rigid part, as in the MuJoCo model; the thesis' model shrank it when
-/// closed). The wrist and arm above the palm are not modelled. Built once, read only.
+/// closed). The wrist is a box around the tool axis above the palm, z in [-tcp_from_mount -
+/// wrist_envelope_height, -tcp_from_mount]; the forearm beyond it is not modelled. Built once, read only.
 class GripperModel {
  public:
   /// Builds both shapes; throws BadInput if a dimension is not positive or closed >= open.

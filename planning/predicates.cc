@@ -243,7 +243,8 @@ void ChoosePusherOffset(FrameGeometry* f, const GripperModel& gripper, int j, in
   const ObjectGeometry& g = f->objects[j];
   const int n = static_cast<int>(f->objects.size());
   double band_m = 0;
-  for (const auto& part : gripper.closed()) band_m = std::max(band_m, part.box_G.sizes().y());
+  for (const auto& part : gripper.closed())
+    if (part.name != "wrist") band_m = std::max(band_m, part.box_G.sizes().y());
   const double side_m = g.frame.ExtentAlong(k < 2 ? 2 : 0);
   const double reach_m = std::min(0.5 * std::abs(band_m - side_m), c.geometry.push_max_offset_m);
   if (n < 2 || reach_m < 0.002) return;
@@ -367,16 +368,20 @@ Verdict BlockDirPredicate(FrameGeometry* f, const GripperModel& gripper, const P
     const double d = SignedDistance(At(f->push_descent_G[p], push.X_BG_start), At(f->hulls[i]), 0.0, &f->stats);
     if (d < 0) why.push_back("closed gripper " + parts[p].name + Fmt(" collides on the descent from %.2f m above", c.push_descent_height_m));
   }
+  // The object's penetration of this neighbour before the push: its hull and the neighbour's touch or
+  // overlap by a few millimetres where the two stand flush (sensor noise). The object's sweep and the
+  // pusher's path beside the object's side are judged against it, within the contact tolerance: a
+  // pusher flush with the object's side slides along a touching neighbour as the object itself does.
+  const double pen0 = std::max(0.0, -SignedDistance(At(f->hulls[j]), At(f->hulls[i]), 0.0, &f->stats));
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const double d = SignedDistance(At(s.path_G[p], push.X_BG_start), At(f->hulls[i]), 0.0, &f->stats);
-    if (d < 0) {
-      why.push_back("closed gripper " + parts[p].name + Fmt(" collides along its %.3f m path", c.geometry.push_gap_m + push.length_m));
+    if (-d > pen0 + c.contact_tolerance_m) {
+      why.push_back("closed gripper " + parts[p].name +
+                    Fmt(" collides along its %.3f m path (depth %.3f m)", c.geometry.push_gap_m + push.length_m, -d));
       break;
     }
   }
   if (push.length_m > 0) {
-    const double d0 = SignedDistance(At(f->hulls[j]), At(f->hulls[i]), 0.0, &f->stats);
-    const double pen0 = std::max(0.0, -d0);
     const double d1 = SignedDistance(At(s.object), At(f->hulls[i]), 0.0, &f->stats);
     const double pen1 = std::max(0.0, -d1);
     if (pen1 > pen0 + c.contact_tolerance_m) {

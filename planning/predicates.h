@@ -32,7 +32,7 @@ namespace declutter::planning {
 struct PredicateConfig {
   ObjectGeometryConfig geometry;          ///< grasp and push geometry (JSON: "geometry")
   double grasp_clearance_m = 0.02;        ///< open gripper closer than this to another object blocks the grasp
-  double contact_tolerance_m = 0.003;     ///< push sweep must penetrate this much deeper than at the start to block
+  double contact_tolerance_m = 0.003;     ///< push sweep and pusher path must penetrate this much deeper than the object at the start to block
   double push_descent_height_m = 0.20;    ///< the pusher descends from this far above the push start
   double on_min_overlap_fraction = 0.3;   ///< on(o1, o2): overlap >= this fraction of o1's projected area
   double on_height_tolerance_m = 0.02;    ///< on(o1, o2): o1's lowest point >= o2's top - this

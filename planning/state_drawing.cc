@@ -85,7 +85,7 @@ RgbImage DrawStateTopView(const perception::TabletopScene& scene, const Symbolic
       for (int k = 0; k < 8; ++k)
         corners.push_back(px(g.grasp.X_BG * part.box_G.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k))));
       const auto outline = perception::ConvexHull2d(corners);
-      if (part.name != "palm") DrawPolygon(&im, outline, gc, 2);
+      if (part.name != "palm" && part.name != "wrist") DrawPolygon(&im, outline, gc, 2);
       if (highlight_action == "(grasp " + o.name + ")") DrawPolygon(&im, outline, kHighlight, 4);
     }
     // Pushes: arrows from the pusher's start, along the push, as long as the pusher travels.

@@ -96,10 +96,17 @@ TEST_CASE("Grasp motion: straight approach and lift, over the bin, home", "[cont
   CheckMotion(kin, r.motion, home, cfg);
   std::vector<std::string> names;
   for (const auto& s : r.motion.steps) names.push_back(s.segment);
-  CHECK(names == std::vector<std::string>{"open", "pregrasp", "approach", "close", "lift", "bin", "release", "home"});
-  const JointTrajectory& approach = r.motion.steps[2].trajectory;
-  // The approach is a straight line: every waypoint's TCP lies on the segment, pointing down.
-  for (const JointVector& q : approach.position) {
+  CHECK(names == std::vector<std::string>{"open", "pregrasp", "descent", "approach", "close", "lift", "bin", "release", "home"});
+  // The joint move ends grasp_above_m straight above the pre-grasp; the descent and the approach
+  // are one vertical line: every waypoint's TCP lies on it, pointing down.
+  const JointTrajectory& to_above = r.motion.steps[1].trajectory;
+  CHECK((kin.Tcp(to_above.position.back()).translation() - g.X_BP().translation() -
+         Eigen::Vector3d(0, 0, cfg.grasp_above_m)).norm() < 1e-4);
+  const JointTrajectory& descent = r.motion.steps[2].trajectory;
+  const JointTrajectory& approach = r.motion.steps[3].trajectory;
+  std::vector<JointVector> line = descent.position;
+  line.insert(line.end(), approach.position.begin(), approach.position.end());
+  for (const JointVector& q : line) {
     const Eigen::Isometry3d X = kin.Tcp(q);
     CHECK(std::abs(X.translation().x() - 0.55) < 1e-4);
     CHECK(std::abs(X.translation().y() - 0.05) < 1e-4);
@@ -109,9 +116,9 @@ TEST_CASE("Grasp motion: straight approach and lift, over the bin, home", "[cont
   CHECK((kin.Tcp(approach.position.back()).translation() - g.X_BG.translation()).norm() < 1e-4);
   // 10 cm at 5 cm/s.
   CHECK(approach.duration_s() >= 2.0);
-  const JointTrajectory& lift = r.motion.steps[4].trajectory;
+  const JointTrajectory& lift = r.motion.steps[5].trajectory;
   CHECK(kin.Tcp(lift.position.back()).translation().z() == Approx(0.33).margin(1e-4));
-  const Eigen::Vector3d p_bin = kin.Tcp(r.motion.steps[5].trajectory.position.back()).translation();
+  const Eigen::Vector3d p_bin = kin.Tcp(r.motion.steps[6].trajectory.position.back()).translation();
   CHECK(world.bin.Contains(Eigen::Vector3d(p_bin.x(), p_bin.y(), world.bin.floor_z_m + 0.01)));
   CHECK(p_bin.z() == Approx(world.bin.drop_height_m).margin(1e-4));
   CHECK((r.motion.steps.back().trajectory.position.back() - home).norm() < 1e-9);

@@ -94,8 +94,8 @@ TEST_CASE("2-D hull, area and convex clipping", "[planning][convex]") {
 TEST_CASE("GripperModel boxes follow models/gripper.json", "[planning][gripper]") {
   const GripperDimensions d = DefaultGripperDimensions();
   const GripperModel g(d);
-  REQUIRE(g.open().size() == 3);
-  REQUIRE(g.closed().size() == 3);
+  REQUIRE(g.open().size() == 4);
+  REQUIRE(g.closed().size() == 4);
   // Open: inner faces opening apart, outer width opening + 2 fingers; palm above the fingers.
   CHECK(g.open()[0].box_G.min().x() - g.open()[1].box_G.max().x() == Approx(d.opening_width_m));
   CHECK(g.open()[0].box_G.max().x() - g.open()[1].box_G.min().x() == Approx(d.open_outer_width_m()));
@@ -107,6 +107,12 @@ TEST_CASE("GripperModel boxes follow models/gripper.json", "[planning][gripper]"
     CHECK((*parts)[0].box_G.max().z() == Approx(0.0));  // fingertips at the TCP plane
     CHECK((*parts)[0].box_G.min().z() == Approx(-d.finger_length_m));
     CHECK((*parts)[2].box_G.min().z() == Approx(-d.tcp_from_mount_m));
+    // The wrist: a column on the tool axis, from the tool plate up.
+    CHECK((*parts)[3].name == "wrist");
+    CHECK((*parts)[3].box_G.max().z() == Approx(-d.tcp_from_mount_m));
+    CHECK((*parts)[3].box_G.min().z() == Approx(-d.tcp_from_mount_m - d.wrist_envelope_height_m));
+    CHECK((*parts)[3].box_G.sizes().x() == Approx(d.wrist_envelope_width_m));
+    CHECK((*parts)[3].box_G.center().head<2>().norm() < 1e-12);
     CHECK((*parts)[0].box_G.sizes().y() == Approx(d.finger_depth_m));
     CHECK((*parts)[0].solid.vertices.size() == 8);
   }
