@@ -427,7 +427,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
             target.X_BG_start = p.X_BG_start;
             target.direction_B = p.direction_B;
             target.push_length_m = p.length_m;
-            target.gap_m = predicate_config.geometry.push_gap_m;
+            target.gap_m = p.gap_m;
             if (object->geometry.grasp.graspable) {
               GraspTarget future;
               Eigen::Isometry3d X = object->geometry.grasp.X_BG;

@@ -58,6 +58,7 @@ ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, co
   r.Optional("grasp_width_margin_m", &c.grasp_width_margin_m);
   r.Optional("min_pinch_depth_m", &c.min_pinch_depth_m);
   r.Optional("push_gap_m", &c.push_gap_m);
+  r.Optional("push_min_gap_m", &c.push_min_gap_m);
   r.Optional("push_cover_depth_m", &c.push_cover_depth_m);
   r.Optional("push_min_tcp_height_m", &c.push_min_tcp_height_m);
   r.Optional("push_step_m", &c.push_step_m);
@@ -96,6 +97,8 @@ void Validate(const ObjectGeometryConfig& c) {
   need(c.grasp_width_margin_m >= 0, "grasp_width_margin_m", c.grasp_width_margin_m, "must be >= 0");
   need(c.min_pinch_depth_m >= 0, "min_pinch_depth_m", c.min_pinch_depth_m, "must be >= 0");
   need(c.push_gap_m >= 0, "push_gap_m", c.push_gap_m, "must be >= 0");
+  need(c.push_min_gap_m >= 0 && c.push_min_gap_m <= c.push_gap_m, "push_min_gap_m", c.push_min_gap_m,
+       "must be in [0, push_gap_m]");
   need(c.push_cover_depth_m >= 0, "push_cover_depth_m", c.push_cover_depth_m, "must be >= 0");
   need(c.push_min_tcp_height_m >= 0, "push_min_tcp_height_m", c.push_min_tcp_height_m, "must be >= 0");
   need(c.push_step_m >= 1e-3, "push_step_m", c.push_step_m, "must be >= 0.001");
@@ -306,11 +309,12 @@ std::vector<GraspGeometry> AlternativeGrasps(const ObjectFrame& f, const TableFr
 }
 
 PushGeometry ComputePushStart(const ObjectFrame& f, int k, const TableFrame& table, const GripperModel& gripper,
-                              const ObjectGeometryConfig& config) {
+                              const ObjectGeometryConfig& config, double gap_m) {
   DECLUTTER_THROW_UNLESS(k >= 0 && k < 4, "ComputePushStart: direction index", k);
   PushGeometry p;
   p.direction_B = f.directions_B[k];
-  const double back = 0.5 * f.ExtentAlong(k) + gripper.closed_half_width_m() + config.push_gap_m;
+  p.gap_m = gap_m < 0 ? config.push_gap_m : gap_m;
+  const double back = 0.5 * f.ExtentAlong(k) + gripper.closed_half_width_m() + p.gap_m;
   const double tcp_h = std::max(f.top_height_m - config.push_cover_depth_m, config.push_min_tcp_height_m);
   p.X_BG_start.linear() = VerticalGripperRotation(p.direction_B, table.normal_B);
   p.X_BG_start.translation() = f.center_B - back * p.direction_B + tcp_h * table.normal_B;
@@ -318,11 +322,11 @@ PushGeometry ComputePushStart(const ObjectFrame& f, int k, const TableFrame& tab
   return p;
 }
 
-void SetPushLength(double length_m, const std::string& reason, const ObjectGeometryConfig& config, PushGeometry* p) {
+void SetPushLength(double length_m, const std::string& reason, const ObjectGeometryConfig& /*config*/, PushGeometry* p) {
   p->length_m = length_m;
   p->length_reason = reason;
   p->X_BG_end = p->X_BG_start;
-  p->X_BG_end.translation() += (config.push_gap_m + length_m) * p->direction_B;
+  p->X_BG_end.translation() += (p->gap_m + length_m) * p->direction_B;
 }
 
 PushLengthChoice ChoosePushLength(const ObjectFrame& f, int k, const ObjectGeometryConfig& config,

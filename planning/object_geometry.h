@@ -32,6 +32,7 @@ struct ObjectGeometryConfig {
   double grasp_width_margin_m = 0.01;       ///< graspable only if the closing extent <= opening - margin
   double min_pinch_depth_m = 0.01;          ///< graspable only if the fingers overlap the object this much
   double push_gap_m = 0.03;                 ///< gap between the pusher and the object at the push start
+  double push_min_gap_m = 0.01;             ///< smallest such gap, taken where a neighbour behind blocks the pusher at push_gap_m
   double push_cover_depth_m = 0.045;        ///< fingertips this far below the object's top when pushing
   double push_min_tcp_height_m = 0.015;     ///< lowest fingertip height above the table when pushing
   double push_step_m = 0.03;                ///< step of the push-length search (largest step)
@@ -100,6 +101,7 @@ struct PushGeometry {
   Eigen::Vector3d direction_B = Eigen::Vector3d::UnitX();        ///< unit push direction
   Eigen::Isometry3d X_BG_start = Eigen::Isometry3d::Identity();  ///< closed gripper at the push start (x_G = direction)
   Eigen::Isometry3d X_BG_end = Eigen::Isometry3d::Identity();    ///< closed gripper at the end (start + (gap + length) dir)
+  double gap_m = 0.03;                 ///< pusher to object at the start [m] (push_gap_m; the predicates may take less)
   double length_m = 0;                 ///< object travel [m]
   std::string length_reason;           ///< how the length was chosen
   bool off_table = false;              ///< the object would end (partly) off the table hull
@@ -131,10 +133,10 @@ ObjectFrame ComputeObjectFrame(const perception::TabletopObject& object, const T
 GraspGeometry ComputeGrasp(const ObjectFrame& frame, const TableFrame& table, const GripperModel& gripper,
                            const ObjectGeometryConfig& config);
 /// The push start along direction k (0..3): closed gripper, vertical, x_G along the push, behind the
-/// object by half its extent + the gripper's half width + push_gap; fingertips push_cover_depth
+/// object by half its extent + the gripper's half width + gap_m (push_gap when negative); fingertips push_cover_depth
 /// below the top but at least push_min_tcp_height above the table. Length 0, end = start + gap.
 PushGeometry ComputePushStart(const ObjectFrame& frame, int k, const TableFrame& table, const GripperModel& gripper,
-                              const ObjectGeometryConfig& config);
+                              const ObjectGeometryConfig& config, double gap_m = -1);
 /// Other graspable poses of the object than ComputeGrasp's, for when a neighbour blocks that one:
 /// closing across the other rectangle side where it fits too; four more yaws for round tops; and
 /// each slid along the fingers' depth by up to grasp_max_slide (no more than half the difference

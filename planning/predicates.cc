@@ -233,25 +233,27 @@ Verdict BlockGraspPredicate(FrameGeometry* f, const GripperModel& gripper, int i
 
 namespace {
 
-// Where the closed gripper's contact face (its depth along y_G) is wider or narrower than the
-// object's side, the pusher may stand off the push line by up to half the difference and still
-// press the whole narrower face through the object's centre line. A neighbour close to the object's
-// side then need not block the push: of a few offsets, the one whose start, descent and path keep
-// the largest clearance to the other objects is taken (the centred one unless another gains 1 mm).
-void ChoosePusherOffset(FrameGeometry* f, const GripperModel& gripper, int j, int k, const PredicateConfig& c,
-                        PushGeometry* push) {
+// Where the pusher stands. Where the closed gripper's contact face (its depth along y_G) is wider
+// or narrower than the object's side, it may stand off the push line by up to half the difference
+// and still press the whole narrower face through the object's centre line: a neighbour close to
+// the object's side then need not block the push. And where a neighbour stands close behind the
+// object, the pusher may start nearer to it (push_min_gap_m instead of push_gap_m). Of these
+// placements, the one whose start, descent and path keep the largest clearance to the other objects
+// is taken (the centred one at push_gap_m unless another gains 1 mm).
+void ChoosePusherPlacement(FrameGeometry* f, const GripperModel& gripper, int j, int k, const PredicateConfig& c,
+                           PushGeometry* push) {
   const ObjectGeometry& g = f->objects[j];
   const int n = static_cast<int>(f->objects.size());
+  if (n < 2) return;
   double band_m = 0;
   for (const auto& part : gripper.closed())
     if (part.name != "wrist") band_m = std::max(band_m, part.box_G.sizes().y());
   const double side_m = g.frame.ExtentAlong(k < 2 ? 2 : 0);
   const double reach_m = std::min(0.5 * std::abs(band_m - side_m), c.geometry.push_max_offset_m);
-  if (n < 2 || reach_m < 0.002) return;
   const Eigen::Vector3d lateral = f->table.normal_B.cross(push->direction_B).normalized();
-  const std::vector<ConvexSolid> path = ClosedGripperPath(gripper, c.geometry.push_gap_m + push->length_m);
   const double cutoff = 0.05;
-  auto clearance = [&](const Eigen::Isometry3d& X) {
+  auto clearance = [&](const Eigen::Isometry3d& X, double gap_m) {
+    const std::vector<ConvexSolid> path = ClosedGripperPath(gripper, gap_m + push->length_m);
     double worst = cutoff;
     for (int i = 0; i < n; ++i) {
       if (i == j) continue;
@@ -262,16 +264,27 @@ void ChoosePusherOffset(FrameGeometry* f, const GripperModel& gripper, int j, in
     }
     return worst;
   };
+  std::vector<double> offsets = {0.0};
+  if (reach_m >= 0.002) offsets.insert(offsets.end(), {0.5 * reach_m, -0.5 * reach_m, reach_m, -reach_m});
+  std::vector<double> gaps = {push->gap_m};
+  if (c.geometry.push_min_gap_m < push->gap_m - 1e-9) gaps.push_back(c.geometry.push_min_gap_m);
   const Eigen::Isometry3d X0 = push->X_BG_start;
-  double best_offset = 0, best = clearance(X0);
-  for (const double o : {0.5 * reach_m, -0.5 * reach_m, reach_m, -reach_m}) {
-    const double d = clearance(Shift(o * lateral) * X0);
-    if (d > best + 0.001) best = d, best_offset = o;
+  double best_offset = 0, best_gap = push->gap_m, best = -std::numeric_limits<double>::infinity();
+  for (const double gap : gaps) {
+    for (const double o : offsets) {
+      const Eigen::Vector3d shift = o * lateral + (push->gap_m - gap) * push->direction_B;
+      const double d = clearance(Shift(shift) * X0, gap);
+      if (d > best + 0.001) best = d, best_offset = o, best_gap = gap;
+    }
   }
-  if (best_offset == 0) return;
-  push->X_BG_start = Shift(best_offset * lateral) * X0;
+  if (best_offset == 0 && best_gap == push->gap_m) return;
+  push->X_BG_start = Shift(best_offset * lateral + (push->gap_m - best_gap) * push->direction_B) * X0;
   push->lateral_offset_m = best_offset;
-  SetPushLength(push->length_m, push->length_reason + Fmt("; pusher %.3f m off the push line", best_offset), c.geometry, push);
+  std::string why = push->length_reason;
+  if (best_offset != 0) why += Fmt("; pusher %.3f m off the push line", best_offset);
+  if (best_gap != push->gap_m) why += Fmt("; starts %.3f m from the object", best_gap);
+  push->gap_m = best_gap;
+  SetPushLength(push->length_m, why, c.geometry, push);
 }
 
 }  // namespace
@@ -325,7 +338,7 @@ void ComputePushes(FrameGeometry* f, const GripperModel& gripper, int j, const P
     const PushLengthChoice choice = ChoosePushLength(g.frame, k, c.geometry, clear_after, on_table);
     SetPushLength(choice.length_m, choice.reason, c.geometry, &push);
     push.off_table = choice.off_table;
-    ChoosePusherOffset(f, gripper, j, k, c, &push);
+    ChoosePusherPlacement(f, gripper, j, k, c, &push);
     // Cost: clearance of the closed gripper at the push start to the nearest other object.
     double clearance = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i) {
@@ -347,7 +360,7 @@ PushSweeps BuildPushSweeps(FrameGeometry* f, const GripperModel& gripper, int j,
   for (std::size_t v = 0; v < nv; ++v) pts.push_back(pts[v] + push.length_m * push.direction_B);
   s.object = MakeConvexSolid(pts);
   ++f->stats.hulls_built;
-  s.path_G = ClosedGripperPath(gripper, c.geometry.push_gap_m + push.length_m);
+  s.path_G = ClosedGripperPath(gripper, push.gap_m + push.length_m);
   return s;
 }
 
@@ -377,7 +390,7 @@ Verdict BlockDirPredicate(FrameGeometry* f, const GripperModel& gripper, const P
     const double d = SignedDistance(At(s.path_G[p], push.X_BG_start), At(f->hulls[i]), 0.0, &f->stats);
     if (-d > pen0 + c.contact_tolerance_m) {
       why.push_back("closed gripper " + parts[p].name +
-                    Fmt(" collides along its %.3f m path (depth %.3f m)", c.geometry.push_gap_m + push.length_m, -d));
+                    Fmt(" collides along its %.3f m path (depth %.3f m)", push.gap_m + push.length_m, -d));
       break;
     }
   }

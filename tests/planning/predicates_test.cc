@@ -227,17 +227,36 @@ TEST_CASE("Push costs follow the clearance of the pusher at its start pose", "[p
   for (const auto& [d, cost] : table) CHECK(PushCost(d, c) == cost);
   CHECK(PushCost(1.0, c) == 1);
   // In a scene: o1's pusher for the push away from o0 (+x): its palm, 13 cm long along the push,
-  // reaches 14 cm behind o1's face, 1 cm short of o0 (15 cm gap); the fingertips are at the lowest
-  // push height (1.5 cm), so the palm's lower edge is 1 cm above o0's top: clearance hypot(1, 1) cm,
-  // cost ceil(exp(100 (0.05 - 0.0141))) = 37.
-  const auto st = Compute(MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.50 + 0.04 + 0.15, 0.0, kSize)}));
+  // reaches 14 cm behind o1's face at the 3 cm gap, 1 cm short of o0 (15 cm gap); the fingertips
+  // are at the lowest push height (1.5 cm), so the palm's lower edge is 1 cm above o0's top:
+  // clearance hypot(1, 1) cm, cost ceil(exp(100 (0.05 - 0.0141))) = 37.
+  const auto scene = MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.50 + 0.04 + 0.15, 0.0, kSize)});
+  PredicateConfig fixed_gap;
+  fixed_gap.geometry.push_min_gap_m = fixed_gap.geometry.push_gap_m;
+  const auto st = Compute(scene, fixed_gap);
   for (const auto& p : st.FindObject("o1")->geometry.push)
     if (p.direction_B.dot(kX) > 0.99) {
+      CHECK(p.gap_m == fixed_gap.geometry.push_gap_m);
       CHECK(p.clearance_m == Approx(std::hypot(0.01, 0.01)).margin(1e-4));
       CHECK(p.cost == 37);
     }
   const auto problem = ToProblem(st);
   CHECK(problem.push_cost.at({"o1", Dir(st, "o1", kX)}) == 37);
+  // By default the pusher may start 1 cm from o1 where that keeps it clearer of o0: 2 cm more
+  // clearance along the push, hypot(3, 1) cm, cost ceil(exp(100 (0.05 - 0.0316))) = 7. The path
+  // starts 2 cm later and is 2 cm shorter: it ends where it did.
+  const auto closer = Compute(scene);
+  for (int k = 0; k < 4; ++k) {
+    const auto& p = closer.FindObject("o1")->geometry.push[k];
+    if (p.direction_B.dot(kX) < 0.99) continue;
+    const auto& q = st.FindObject("o1")->geometry.push[k];
+    CHECK(p.gap_m == Approx(c.geometry.push_min_gap_m));
+    CHECK(p.clearance_m == Approx(std::hypot(0.03, 0.01)).margin(1e-4));
+    CHECK(p.cost == 7);
+    CHECK((p.X_BG_start.translation() - q.X_BG_start.translation() - 0.02 * kX).norm() < 1e-9);
+    CHECK((p.X_BG_end.translation() - q.X_BG_end.translation()).norm() < 1e-9);
+    CHECK(p.length_reason.find("starts 0.010 m from the object") != std::string::npos);
+  }
 }
 
 TEST_CASE("Push directions: orthonormal, deterministic for square and round tops", "[planning][predicates]") {
