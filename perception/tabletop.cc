@@ -1136,14 +1136,16 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     }
     r.times.lccp_ms = MsSince(t0);
   }
-  if (config.merge_side_fragments) {
-    t0 = ThreadCpuMs();
-    r.num_merged_fragments = MergeSideFragments(points, height, above, flat_point, table, config, &segments);
-    r.times.lccp_ms += MsSince(t0);
-  }
+  // The pieces of a top that an object on it splits are joined first, so that a side fragment
+  // running along the whole object (past the object on it) finds it as one footprint.
   if (config.merge_occluded_tops) {
     t0 = ThreadCpuMs();
     r.num_joined_top_pieces = MergeOccludedTops(points, height, above, flat_point, table, frame, config, &segments);
+    r.times.lccp_ms += MsSince(t0);
+  }
+  if (config.merge_side_fragments) {
+    t0 = ThreadCpuMs();
+    r.num_merged_fragments = MergeSideFragments(points, height, above, flat_point, table, config, &segments);
     r.times.lccp_ms += MsSince(t0);
   }
 

@@ -1,9 +1,12 @@
 // `declutter bench perception`: segmentation accuracy against ground truth and per-stage times over
 // seeded random scenes.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -12,6 +15,7 @@
 #include "common/rng.h"
 #include "common/world_spec.h"
 #include "common/stats.h"
+#include "perception/polygon_2d.h"
 #include "perception/tabletop.h"
 #include "sim/kinect.h"
 #include "sim/scene_generator.h"
@@ -23,6 +27,7 @@ namespace {
 
 constexpr const char* kHelp =
     "usage: declutter bench perception [--count N] [--objects A..B] [--seed S] [--config FILE] [--kinect FILE] [--no-noise]\n"
+    "                                  [--failures]\n"
     "\n"
     "Generates N seeded random scenes (sim scene generator) with A..B objects each, renders each one's\n"
     "synthetic Kinect frame (noise on), segments it and compares the segments with the object-id image.\n"
@@ -41,15 +46,231 @@ constexpr const char* kHelp =
     "  --kinect FILE    synthetic Kinect config JSON, e.g. {\"noise\": {\"lateral_noise\": false}} (default:\n"
     "                   built-in defaults, noise on)\n"
     "  --no-noise       clean depth\n"
+    "  --failures       list every object not matched and every segment merging objects, per scene: the\n"
+    "                   true object (shape, size, what it stands on, the widest rim of its support that\n"
+    "                   stays visible beside it), its IoU and the segments holding its points; then how\n"
+    "                   many of the unmatched objects are in flush stacks (an object on a box whose long\n"
+    "                   sides run within 5 mm of the box's: one plane from the table up, the depth image\n"
+    "                   of a short box standing flush against a taller one) and the accuracy over the\n"
+    "                   other objects\n"
     "\n"
     "example:\n"
-    "  declutter bench perception --count 50 --objects 3..10 --seed 0\n";
+    "  declutter bench perception --count 50 --objects 3..10 --seed 0\n"
+    "  declutter bench perception --count 50 --seed 7 --failures\n";
 
 /// A settled random clutter scene of `n` objects (sim scene generator, default settings).
 sim::GeneratorResult GenerateBenchScene(int n, std::uint64_t seed) {
   sim::GeneratorConfig config;
   config.num_objects = n;
   return sim::GenerateScene(config, seed, DefaultWorldSpec());
+}
+
+
+/// Horizontal footprint (convex, counter-clockwise) and height range of a scene object.
+struct ObjectExtent {
+  std::vector<Eigen::Vector2d> footprint;
+  double bottom_m = 0, top_m = 0;
+};
+
+ObjectExtent ExtentOf(const sim::SceneObject& o) {
+  std::vector<Eigen::Vector3d> corners;
+  const Eigen::Isometry3d X_BO = o.X_BO();
+  if (o.shape == sim::ShapeType::kBox) {
+    for (int i = 0; i < 8; ++i)
+      corners.push_back(X_BO * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * o.size_m.x(), (i & 2 ? 0.5 : -0.5) * o.size_m.y(),
+                                               (i & 4 ? 0.5 : -0.5) * o.size_m.z()));
+  } else {
+    for (int i = 0; i < 48; ++i) {
+      const double a = 2 * M_PI * (i % 24) / 24.0;
+      corners.push_back(X_BO * Eigen::Vector3d(o.radius_m * std::cos(a), o.radius_m * std::sin(a), (i < 24 ? -0.5 : 0.5) * o.height_m));
+    }
+  }
+  ObjectExtent e;
+  e.bottom_m = std::numeric_limits<double>::infinity();
+  e.top_m = -e.bottom_m;
+  std::vector<Eigen::Vector2d> flat;
+  for (const Eigen::Vector3d& c : corners) {
+    flat.push_back(c.head<2>());
+    e.bottom_m = std::min(e.bottom_m, c.z());
+    e.top_m = std::max(e.top_m, c.z());
+  }
+  e.footprint = perception::ConvexHull2d(flat);
+  return e;
+}
+
+/// How far the vertices of `a` reach outside the convex polygon `b` [m] (0 if `a` lies inside `b`).
+double ReachOutside(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+  double reach = 0;
+  for (const Eigen::Vector2d& p : a)
+    if (!perception::InsideConvexPolygon(b, p)) reach = std::max(reach, perception::DistanceToBoundary(b, p));
+  return reach;
+}
+
+/// One object resting on another, with how much of the lower one's rim stays visible beside the upper
+/// one (`ledge_m`) and how far the upper one reaches beyond it (`overhang_m`).
+struct StackPair {
+  int upper = -1, lower = -1;  // indices into scene.objects
+  double ledge_m = 0, overhang_m = 0;
+  double side_offset_m = 0;    // the larger distance between the two objects' long sides, across the lower box
+  /// The upper object's long sides run within kFlushMaxM of the lower box's (same width, aligned): the
+  /// side faces are one plane from the table to the top, the lower box's top shows only at its ends,
+  /// and the depth image is that of a short box standing flush against a taller one.
+  bool flush = false;
+};
+constexpr double kFlushMaxM = 0.005;
+
+std::vector<StackPair> FindStacks(const sim::Scene& scene, const std::vector<ObjectExtent>& extents) {
+  std::vector<StackPair> pairs;
+  const double table_z = scene.world.table.top_z_m;
+  for (std::size_t u = 0; u < extents.size(); ++u) {
+    if (extents[u].bottom_m < table_z + 0.005) continue;  // stands on the table
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& p : extents[u].footprint) centre += p;
+    centre /= static_cast<double>(extents[u].footprint.size());
+    int best = -1;
+    double best_step = 0.015;
+    for (std::size_t l = 0; l < extents.size(); ++l) {
+      if (l == u) continue;
+      const double step = std::abs(extents[u].bottom_m - extents[l].top_m);
+      if (step < best_step && perception::InsideConvexPolygon(extents[l].footprint, centre)) best_step = step, best = static_cast<int>(l);
+    }
+    if (best < 0) continue;
+    StackPair p;
+    p.upper = static_cast<int>(u);
+    p.lower = best;
+    p.ledge_m = ReachOutside(extents[best].footprint, extents[u].footprint);
+    p.overhang_m = ReachOutside(extents[u].footprint, extents[best].footprint);
+    const sim::SceneObject& lower = scene.objects[best];
+    if (lower.shape == sim::ShapeType::kBox) {
+      // Across the lower box: its shorter horizontal axis.
+      const Eigen::Matrix3d R = lower.orientation.toRotationMatrix();
+      int axis = -1;
+      double shortest = std::numeric_limits<double>::infinity();
+      for (int a = 0; a < 3; ++a) {
+        if (std::abs(R(2, a)) > 0.7) continue;  // the vertical axis
+        if (lower.size_m[a] < shortest) shortest = lower.size_m[a], axis = a;
+      }
+      if (axis >= 0) {
+        const Eigen::Vector2d across = R.col(axis).head<2>().normalized();
+        const auto interval = [&](const std::vector<Eigen::Vector2d>& polygon) {
+          double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+          for (const Eigen::Vector2d& q : polygon) lo = std::min(lo, across.dot(q)), hi = std::max(hi, across.dot(q));
+          return std::make_pair(lo, hi);
+        };
+        const auto [ul, uh] = interval(extents[u].footprint);
+        const auto [ll, lh] = interval(extents[best].footprint);
+        p.side_offset_m = std::max(std::abs(ul - ll), std::abs(uh - lh));
+        p.flush = p.side_offset_m <= kFlushMaxM;
+      }
+    }
+    pairs.push_back(p);
+  }
+  return pairs;
+}
+
+std::string Describe(const sim::SceneObject& o) {
+  char text[96];
+  if (o.shape == sim::ShapeType::kBox)
+    std::snprintf(text, sizeof text, "box %.0fx%.0fx%.0f mm", 1e3 * o.size_m.x(), 1e3 * o.size_m.y(), 1e3 * o.size_m.z());
+  else
+    std::snprintf(text, sizeof text, "cylinder r %.0f h %.0f mm", 1e3 * o.radius_m, 1e3 * o.height_m);
+  return text;
+}
+
+/// Counts of the failure listing (see --failures).
+struct FailureCounts {
+  int unmatched = 0;             // counted objects not matched
+  int unmatched_flush = 0;       // of those, part of a flush stack
+  int objects_in_flush = 0;      // counted objects that are part of a flush stack
+  int matched_outside_flush = 0;  // matched objects not part of one
+};
+
+/// Prints the unmatched objects and the merging segments of one scene (see --failures).
+void PrintFailures(int index, std::uint64_t scene_seed, std::uint64_t noise_seed, const sim::Scene& scene, const PerceptionRun& run, FailureCounts* counts) {
+  const perception::SegmentationEvaluation& e = run.evaluation;
+  std::vector<ObjectExtent> extents;
+  for (const sim::SceneObject& o : scene.objects) extents.push_back(ExtentOf(o));
+  const std::vector<StackPair> stacks = FindStacks(scene, extents);
+  std::map<std::int32_t, int> index_of;  // scene id -> index into scene.objects
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) index_of[scene.objects[i].id.value()] = static_cast<int>(i);
+  std::vector<std::map<std::int32_t, int>> composition(run.result.object_pixels.size());
+  for (std::size_t s = 0; s < composition.size(); ++s)
+    for (int px : run.result.object_pixels[s]) ++composition[s][run.frame.labels[px]];
+  std::map<std::int32_t, int> dropped;
+  for (const perception::DroppedSegment& d : run.result.dropped)
+    for (int px : d.pixels) ++dropped[run.frame.labels[px]];
+  const auto segment_text = [&](std::size_t s) {
+    std::vector<std::pair<int, std::int32_t>> by_count;
+    for (const auto& [label, c] : composition[s]) by_count.emplace_back(c, label);
+    std::sort(by_count.rbegin(), by_count.rend());
+    std::string text = "#" + std::to_string(s) + " [";
+    for (std::size_t i = 0; i < by_count.size() && i < 3; ++i) {
+      const std::int32_t l = by_count[i].second;
+      text += (i ? ", " : "") + (l >= 0 ? "o" + std::to_string(l) : std::string(l == perception::kLabelTable ? "table" : "other")) + " " +
+              std::to_string(by_count[i].first);
+    }
+    return text + "]";
+  };
+  const auto stack_text = [&](int i) {
+    std::string text;
+    for (const StackPair& p : stacks) {
+      if (p.upper != i && p.lower != i) continue;
+      char t[160];
+      std::snprintf(t, sizeof t, "; %s o%d (rim visible %.1f mm, overhang %.1f mm, sides %.1f mm apart)%s", p.upper == i ? "on" : "under",
+                    scene.objects[p.upper == i ? p.lower : p.upper].id.value(), 1e3 * p.ledge_m, 1e3 * p.overhang_m, 1e3 * p.side_offset_m,
+                    p.flush ? " FLUSH" : "");
+      text += t;
+    }
+    return text;
+  };
+  const auto in_flush = [&](int i) {
+    for (const StackPair& p : stacks)
+      if (p.flush && (p.upper == i || p.lower == i)) return true;
+    return false;
+  };
+  bool header = false;
+  const auto print_header = [&] {
+    if (header) return;
+    header = true;
+    std::printf("scene %d: %zu objects, %d segments (scene generate --objects %zu --seed %llu; perceive --seed %llu)\n",
+                index, scene.objects.size(), e.found_objects, scene.objects.size(),
+                static_cast<unsigned long long>(scene_seed), static_cast<unsigned long long>(noise_seed));
+  };
+  for (const perception::ObjectMatch& m : e.objects) {
+    if (!m.counted) continue;
+    const auto it = index_of.find(m.true_id.value());
+    if (it == index_of.end()) continue;
+    const int i = it->second;
+    const bool flush = in_flush(i);
+    counts->objects_in_flush += flush;
+    if (m.matched) {
+      counts->matched_outside_flush += !flush;
+      continue;
+    }
+    ++counts->unmatched;
+    counts->unmatched_flush += flush;
+    print_header();
+    const sim::SceneObject& o = scene.objects[i];
+    std::printf("  o%d %s, top %.0f mm%s: %d points, IoU %.2f, in %d segment(s) of its own\n", o.id.value(), Describe(o).c_str(),
+                1e3 * (extents[i].top_m - scene.world.table.top_z_m), stack_text(i).c_str(), m.true_points, m.iou, m.segments);
+    std::string where;
+    int in_segments = 0;
+    for (std::size_t s = 0; s < composition.size(); ++s) {
+      const auto c = composition[s].find(o.id.value());
+      if (c == composition[s].end()) continue;
+      in_segments += c->second;
+      if (c->second * 20 < m.true_points) continue;
+      where += "    " + std::to_string(c->second) + " in " + segment_text(s) + "\n";
+    }
+    const int in_dropped = dropped.count(o.id.value()) ? dropped[o.id.value()] : 0;
+    std::printf("%s    %d in dropped segments, %d in no segment\n", where.c_str(), in_dropped,
+                m.true_points - in_segments - in_dropped);
+  }
+  for (std::size_t s = 0; s < e.segments.size(); ++s) {
+    if (e.segments[s].objects_merged < 2) continue;
+    print_header();
+    std::printf("  merging segment %s\n", segment_text(s).c_str());
+  }
 }
 
 struct StageSamples {
@@ -89,7 +310,7 @@ void PrintTimes(const char* title, const StageSamples& s) {
 }
 
 int RunBenchPerception(const std::vector<std::string>& tokens) {
-  Args args(tokens, {{"count"}, {"objects"}, {"seed"}, {"config"}, {"kinect"}, {"no-noise", false}}, "bench perception");
+  Args args(tokens, {{"count"}, {"objects"}, {"seed"}, {"config"}, {"kinect"}, {"no-noise", false}, {"failures", false}}, "bench perception");
   args.RequirePositional(0, "no positional arguments");
   const int count = static_cast<int>(args.IntInRange("count", 50, 1, 100000));
   const auto [lo, hi] = args.Range("objects", {3, 10});
@@ -103,6 +324,8 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
     kinect = sim::LoadKinectConfig(JsonReader(LoadJsonFile(path), path));
   }
   if (args.Has("no-noise")) kinect.noise.enabled = false;
+  const bool list_failures = args.Has("failures");
+  FailureCounts failure_counts;
 
   Rng rng(seed);
   int true_objects = 0, matched = 0, found = 0, over = 0, extra = 0, under = 0, unmatched = 0, exact = 0, not_ok = 0, incomplete = 0;
@@ -133,6 +356,7 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
     all.Add(run.result.times);
     if (static_cast<int>(scene.objects.size()) == hi) most.Add(run.result.times);
     render.push_back(run.render_ms);
+    if (list_failures) PrintFailures(i, scene_seed, noise_seed, scene, run, &failure_counts);
     for (const perception::FootprintError& f : run.footprints) {
       length_err.push_back(1e3 * f.length_error_m);
       width_err.push_back(1e3 * f.width_error_m);
@@ -160,6 +384,13 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
   std::printf("  %-40s %d\n", "unmatched segments (table, background)", unmatched);
   std::printf("  %-40s %d\n", "frames with status other than ok", not_ok);
   std::printf("  %-40s %d\n", "scenes the generator left incomplete", incomplete);
+  if (list_failures) {
+    const int others = true_objects - failure_counts.objects_in_flush;
+    std::printf("  %-40s %d of %d (%d objects in flush stacks)\n", "unmatched objects in flush stacks",
+                failure_counts.unmatched_flush, failure_counts.unmatched, failure_counts.objects_in_flush);
+    std::printf("  %-40s %5.1f%% (%d/%d)\n", "matched, objects not in flush stacks",
+                others ? 100.0 * failure_counts.matched_outside_flush / others : 0.0, failure_counts.matched_outside_flush, others);
+  }
   std::printf("\nfootprints of the matched objects (oriented box on the table) against the true boxes\n");
   std::printf("  %-40s %8s %8s %8s %8s   %s\n", "measure", "median", "p10", "p90", "count", "target");
   const auto error_row = [](const char* name, const std::vector<double>& v, const char* target) {
