@@ -59,6 +59,9 @@ ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, co
   r.Optional("min_pinch_depth_m", &c.min_pinch_depth_m);
   r.Optional("push_gap_m", &c.push_gap_m);
   r.Optional("push_min_gap_m", &c.push_min_gap_m);
+  r.Optional("push_across", &c.push_across);
+  r.Optional("push_wrist_clearance_m", &c.push_wrist_clearance_m);
+  r.Optional("push_topple_friction", &c.push_topple_friction);
   r.Optional("push_cover_depth_m", &c.push_cover_depth_m);
   r.Optional("push_min_tcp_height_m", &c.push_min_tcp_height_m);
   r.Optional("push_step_m", &c.push_step_m);
@@ -99,6 +102,8 @@ void Validate(const ObjectGeometryConfig& c) {
   need(c.push_gap_m >= 0, "push_gap_m", c.push_gap_m, "must be >= 0");
   need(c.push_min_gap_m >= 0 && c.push_min_gap_m <= c.push_gap_m, "push_min_gap_m", c.push_min_gap_m,
        "must be in [0, push_gap_m]");
+  need(c.push_wrist_clearance_m >= 0, "push_wrist_clearance_m", c.push_wrist_clearance_m, "must be >= 0");
+  need(c.push_topple_friction > 0, "push_topple_friction", c.push_topple_friction, "must be > 0");
   need(c.push_cover_depth_m >= 0, "push_cover_depth_m", c.push_cover_depth_m, "must be >= 0");
   need(c.push_min_tcp_height_m >= 0, "push_min_tcp_height_m", c.push_min_tcp_height_m, "must be >= 0");
   need(c.push_step_m >= 1e-3, "push_step_m", c.push_step_m, "must be >= 0.001");

@@ -33,6 +33,9 @@ struct ObjectGeometryConfig {
   double min_pinch_depth_m = 0.01;          ///< graspable only if the fingers overlap the object this much
   double push_gap_m = 0.03;                 ///< gap between the pusher and the object at the push start
   double push_min_gap_m = 0.01;             ///< smallest such gap, taken where a neighbour behind blocks the pusher at push_gap_m
+  bool push_across = true;                  ///< the pusher may also stand with its closed fingers side by side across the push
+  double push_wrist_clearance_m = 0.01;     ///< fingers across the push: the tool plate at least this far above the object's top
+  double push_topple_friction = 1.0;        ///< friction assumed when judging whether a push tips its object over
   double push_cover_depth_m = 0.045;        ///< fingertips this far below the object's top when pushing
   double push_min_tcp_height_m = 0.015;     ///< lowest fingertip height above the table when pushing
   double push_step_m = 0.03;                ///< step of the push-length search (largest step)
@@ -106,6 +109,8 @@ struct PushGeometry {
   std::string length_reason;           ///< how the length was chosen
   bool off_table = false;              ///< the object would end (partly) off the table hull
   double lateral_offset_m = 0;         ///< pusher offset from the push line, along n x direction [m] (set by the predicates)
+  bool across = false;                 ///< the closed fingers stand side by side across the push (x_G across it, y_G along it)
+  bool tips_over = false;              ///< the fingertips push higher than the object's depth allows (set by the predicates)
   double clearance_m = 0;              ///< gripper at the start to the nearest other object [m] (set by the predicates)
   int cost = 1;                        ///< the push cost (set by the predicates)
 };

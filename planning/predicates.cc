@@ -29,12 +29,13 @@ PlacedSolid At(const ConvexSolid& s, const Eigen::Isometry3d& X = Eigen::Isometr
   return p;
 }
 
-// The closed gripper's parts swept `travel_m` along x_G (the push direction), in G.
-std::vector<ConvexSolid> ClosedGripperPath(const GripperModel& gripper, double travel_m) {
+// The closed gripper's parts swept `travel_m` along the push direction, in G: +x_G, or +y_G for a
+// pusher standing across the push.
+std::vector<ConvexSolid> ClosedGripperPath(const GripperModel& gripper, double travel_m, bool across) {
   std::vector<ConvexSolid> path;
   for (const auto& part : gripper.closed()) {
     Eigen::AlignedBox3d b = part.box_G;
-    b.max().x() += travel_m;
+    b.max()[across ? 1 : 0] += travel_m;
     path.push_back(MakeBoxSolid(b));
   }
   return path;
@@ -71,6 +72,7 @@ PredicateConfig PredicateConfigFromJson(const nlohmann::json& json, const std::s
   r.Optional("on_min_height_step_m", &c.on_min_height_step_m);
   r.Optional("cost_free_clearance_m", &c.cost_free_clearance_m);
   r.Optional("cost_gain_per_m", &c.cost_gain_per_m);
+  r.Optional("tip_over_cost", &c.tip_over_cost);
   r.RejectUnknownKeys();
   try {
     Validate(c);
@@ -93,6 +95,7 @@ void Validate(const PredicateConfig& c) {
   need(c.on_height_tolerance_m >= 0, "on_height_tolerance_m", c.on_height_tolerance_m, "must be >= 0");
   need(c.on_min_height_step_m >= 0, "on_min_height_step_m", c.on_min_height_step_m, "must be >= 0");
   need(c.cost_free_clearance_m >= 0, "cost_free_clearance_m", c.cost_free_clearance_m, "must be >= 0");
+  need(c.tip_over_cost >= 0 && c.tip_over_cost <= 1000, "tip_over_cost", c.tip_over_cost, "must be in [0, 1000]");
   need(c.cost_gain_per_m >= 0 && c.cost_gain_per_m * c.cost_free_clearance_m <= 20, "cost_gain_per_m",
        c.cost_gain_per_m, "must be >= 0 with gain x free clearance <= 20");
 }
@@ -233,27 +236,71 @@ Verdict BlockGraspPredicate(FrameGeometry* f, const GripperModel& gripper, int i
 
 namespace {
 
-// Where the pusher stands. Where the closed gripper's contact face (its depth along y_G) is wider
-// or narrower than the object's side, it may stand off the push line by up to half the difference
-// and still press the whole narrower face through the object's centre line: a neighbour close to
-// the object's side then need not block the push. And where a neighbour stands close behind the
-// object, the pusher may start nearer to it (push_min_gap_m instead of push_gap_m). Of these
-// placements, the one whose start, descent and path keep the largest clearance to the other objects
-// is taken (the centred one at push_gap_m unless another gains 1 mm).
+// The object's penetration of neighbour i before the push: its hull and the neighbour's touch or
+// overlap by a few millimetres where the two stand flush (sensor noise). The object's sweep and the
+// pusher's path beside the object's side are judged against it.
+double StartPenetration(FrameGeometry* f, int i, int j) {
+  return std::max(0.0, -SignedDistance(At(f->hulls[j]), At(f->hulls[i]), 0.0, &f->stats));
+}
+
+// Where the closed gripper placed at X (the push start) hits neighbour i: at the start, on the
+// descent to it, or along its path (`path_G`, `travel_m` long) deeper than the pushed object's
+// penetration pen0 plus the contact tolerance (a pusher flush with the object's side slides along a
+// touching neighbour as the object itself does). Empty when it is clear.
+std::vector<std::string> PusherCollisions(FrameGeometry* f, const GripperModel& gripper, const Eigen::Isometry3d& X,
+                                          const std::vector<ConvexSolid>& path_G, double travel_m, int i, double pen0,
+                                          const PredicateConfig& c) {
+  const auto& parts = gripper.closed();
+  std::vector<std::string> why;
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const double d = SignedDistance(At(parts[p].solid, X), At(f->hulls[i]), 0.0, &f->stats);
+    if (d < 0) {
+      why.push_back("closed gripper " + parts[p].name + " at the push start collides" + Fmt(" (depth %.3f m)", -d));
+      break;
+    }
+  }
+  for (std::size_t p = 0; p < parts.size() && why.empty(); ++p) {
+    const double d = SignedDistance(At(f->push_descent_G[p], X), At(f->hulls[i]), 0.0, &f->stats);
+    if (d < 0) why.push_back("closed gripper " + parts[p].name + Fmt(" collides on the descent from %.2f m above", c.push_descent_height_m));
+  }
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const double d = SignedDistance(At(path_G[p], X), At(f->hulls[i]), 0.0, &f->stats);
+    if (-d > pen0 + c.contact_tolerance_m) {
+      why.push_back("closed gripper " + parts[p].name + Fmt(" collides along its %.3f m path (depth %.3f m)", travel_m, -d));
+      break;
+    }
+  }
+  return why;
+}
+
+// Where the pusher stands. The closed fingers stand one behind the other along the push (the
+// thesis' pusher: its 13 cm palm reaches far behind the object and leads the fingers by 2 cm, so
+// the fingertips must stay push_cover_depth below the top, the palm just above it) or side by side
+// across it (6 cm deep behind the object, 9 cm wide; palm flush with the fingers, so the fingertips
+// may go as low as push_min_tcp_height while the wrist stays push_wrist_clearance_m above the top).
+// A push tips the object over when its lowest contact, the fingertips, is higher than
+// depth / (2 push_topple_friction) (depth: the object's extent along the push): the object pivots
+// on its front edge before it slides. Where the contact face (the fingers' extent across the push)
+// is wider or narrower than the object's side, the pusher may stand off the push line by up to half
+// the difference and still press the whole narrower face through the object's centre line: a
+// neighbour close to the object's side then need not block the push. And where a neighbour stands
+// close behind the object, the pusher may start nearer to it (push_min_gap_m instead of
+// push_gap_m). Of these placements, a clear one that does not tip the object over wins, else the
+// lowest clear one; among equals the one whose start, descent and path keep the largest clearance
+// to the other objects (the thesis' one, centred at push_gap_m, unless another gains 1 mm).
 void ChoosePusherPlacement(FrameGeometry* f, const GripperModel& gripper, int j, int k, const PredicateConfig& c,
                            PushGeometry* push) {
   const ObjectGeometry& g = f->objects[j];
+  const ObjectGeometryConfig& geo = c.geometry;
   const int n = static_cast<int>(f->objects.size());
-  if (n < 2) return;
-  double band_m = 0;
-  for (const auto& part : gripper.closed())
-    if (part.name != "wrist") band_m = std::max(band_m, part.box_G.sizes().y());
+  const Eigen::Vector3d d = push->direction_B;
+  const Eigen::Vector3d up = f->table.normal_B;
+  const Eigen::Vector3d lateral = up.cross(d).normalized();
   const double side_m = g.frame.ExtentAlong(k < 2 ? 2 : 0);
-  const double reach_m = std::min(0.5 * std::abs(band_m - side_m), c.geometry.push_max_offset_m);
-  const Eigen::Vector3d lateral = f->table.normal_B.cross(push->direction_B).normalized();
+  const double depth_m = g.frame.ExtentAlong(k);
   const double cutoff = 0.05;
-  auto clearance = [&](const Eigen::Isometry3d& X, double gap_m) {
-    const std::vector<ConvexSolid> path = ClosedGripperPath(gripper, gap_m + push->length_m);
+  auto clearance = [&](const Eigen::Isometry3d& X, double gap_m, bool across) {
+    const std::vector<ConvexSolid> path = ClosedGripperPath(gripper, gap_m + push->length_m, across);
     double worst = cutoff;
     for (int i = 0; i < n; ++i) {
       if (i == j) continue;
@@ -264,27 +311,79 @@ void ChoosePusherPlacement(FrameGeometry* f, const GripperModel& gripper, int j,
     }
     return worst;
   };
-  std::vector<double> offsets = {0.0};
-  if (reach_m >= 0.002) offsets.insert(offsets.end(), {0.5 * reach_m, -0.5 * reach_m, reach_m, -reach_m});
+  auto tips_over = [&](double tcp_height_m) { return tcp_height_m > 0.5 * depth_m / geo.push_topple_friction; };
+  std::vector<double> pen0(n, 0.0);
+  for (int i = 0; i < n; ++i)
+    if (i != j) pen0[i] = StartPenetration(f, i, j);
   std::vector<double> gaps = {push->gap_m};
-  if (c.geometry.push_min_gap_m < push->gap_m - 1e-9) gaps.push_back(c.geometry.push_min_gap_m);
-  const Eigen::Isometry3d X0 = push->X_BG_start;
-  double best_offset = 0, best_gap = push->gap_m, best = -std::numeric_limits<double>::infinity();
+  if (geo.push_min_gap_m < push->gap_m - 1e-9) gaps.push_back(geo.push_min_gap_m);
+  struct Placement {
+    Eigen::Isometry3d X;
+    double offset_m, gap_m, tcp_height_m;
+    bool across;
+    int rank;  // 2: clear (within the contact tolerance) and not tipping the object over; 1: clear; 0: blocked
+  };
+  const double thesis_height_m = f->table.Height(push->X_BG_start.translation());
+  Placement best{push->X_BG_start, 0.0, push->gap_m, thesis_height_m, false, -1};
+  double best_clearance = -std::numeric_limits<double>::infinity();
+  // The higher rank wins; among clear ones that tip the object, the lower (by 1 mm); else the
+  // clearer (by 1 mm), in order of preference: the usual gap before the smaller one, the thesis'
+  // pusher before the turned one, centred before off the line.
+  auto better = [&](int rank, double height_m, double cl) {
+    if (rank != best.rank) return rank > best.rank;
+    if (rank == 1 && std::abs(height_m - best.tcp_height_m) > 0.001) return height_m < best.tcp_height_m;
+    return cl > best_clearance + 0.001;
+  };
   for (const double gap : gaps) {
-    for (const double o : offsets) {
-      const Eigen::Vector3d shift = o * lateral + (push->gap_m - gap) * push->direction_B;
-      const double d = clearance(Shift(shift) * X0, gap);
-      if (d > best + 0.001) best = d, best_offset = o, best_gap = gap;
+    for (const bool across : {false, true}) {
+      if (across && !geo.push_across) continue;
+      // The fingers' extents along the push (behind the TCP) and across it (the contact face).
+      Eigen::AlignedBox3d fingers;
+      for (const auto& part : gripper.closed())
+        if (part.name.rfind("finger", 0) == 0) fingers.extend(part.box_G);
+      const double behind_m = 0.5 * fingers.sizes()[across ? 1 : 0];
+      const double face_m = fingers.sizes()[across ? 0 : 1];
+      const double reach_m = std::min(0.5 * std::abs(face_m - side_m), geo.push_max_offset_m);
+      std::vector<double> offsets = {0.0};
+      if (reach_m >= 0.002) offsets.insert(offsets.end(), {0.5 * reach_m, -0.5 * reach_m, reach_m, -reach_m});
+      // The start at the usual gap: the thesis' pose, or turned a quarter about the vertical, moved
+      // to the shallower footprint's distance and down as far as the wrist allows.
+      Eigen::Isometry3d X0 = push->X_BG_start;
+      double height_m = thesis_height_m;
+      if (across) {
+        X0.linear() = Eigen::AngleAxisd(0.5 * M_PI, up).toRotationMatrix() * X0.linear();  // x_G across, y_G = d
+        X0.translation() += (gripper.closed_half_width_m() - behind_m) * d;
+        height_m = std::max(geo.push_min_tcp_height_m,
+                            g.frame.top_height_m - gripper.dimensions().tcp_from_mount_m + geo.push_wrist_clearance_m);
+        X0.translation() += (height_m - thesis_height_m) * up;
+      }
+      for (const double o : offsets) {
+        const Eigen::Isometry3d X = Shift(o * lateral + (push->gap_m - gap) * d) * X0;
+        const double cl = clearance(X, gap, across);
+        const std::vector<ConvexSolid> path = ClosedGripperPath(gripper, gap + push->length_m, across);
+        bool clear = true;
+        for (int i = 0; i < n && clear; ++i)
+          clear = i == j || PusherCollisions(f, gripper, X, path, gap + push->length_m, i, pen0[i], c).empty();
+        const int rank = clear ? (tips_over(height_m) ? 1 : 2) : 0;
+        if (better(rank, height_m, cl)) {
+          best_clearance = cl;
+          best = {X, o, gap, height_m, across, rank};
+        }
+      }
     }
   }
-  if (best_offset == 0 && best_gap == push->gap_m) return;
-  push->X_BG_start = Shift(best_offset * lateral + (push->gap_m - best_gap) * push->direction_B) * X0;
-  push->lateral_offset_m = best_offset;
+  push->tips_over = tips_over(best.tcp_height_m);
   std::string why = push->length_reason;
-  if (best_offset != 0) why += Fmt("; pusher %.3f m off the push line", best_offset);
-  if (best_gap != push->gap_m) why += Fmt("; starts %.3f m from the object", best_gap);
-  push->gap_m = best_gap;
-  SetPushLength(push->length_m, why, c.geometry, push);
+  if (best.across) why += "; fingers across the push";
+  if (best.offset_m != 0) why += Fmt("; pusher %.3f m off the push line", best.offset_m);
+  if (best.gap_m != push->gap_m) why += Fmt("; starts %.3f m from the object", best.gap_m);
+  if (best.tcp_height_m != thesis_height_m) why += Fmt("; fingertips %.3f m above the table", best.tcp_height_m);
+  if (push->tips_over) why += Fmt("; may tip the object over (fingertips above %.3f m)", 0.5 * depth_m / geo.push_topple_friction);
+  push->X_BG_start = best.X;
+  push->lateral_offset_m = best.offset_m;
+  push->across = best.across;
+  push->gap_m = best.gap_m;
+  SetPushLength(push->length_m, why, geo, push);
 }
 
 }  // namespace
@@ -348,7 +447,9 @@ void ComputePushes(FrameGeometry* f, const GripperModel& gripper, int j, const P
                                                        c.cost_free_clearance_m, &f->stats));
     }
     push.clearance_m = clearance;
-    push.cost = PushCost(clearance, c);
+    // A push that may tip its object over costs more: the planner takes it only where nothing
+    // safer clears the table.
+    push.cost = PushCost(clearance, c) + (push.tips_over ? c.tip_over_cost : 0);
   }
 }
 
@@ -360,7 +461,7 @@ PushSweeps BuildPushSweeps(FrameGeometry* f, const GripperModel& gripper, int j,
   for (std::size_t v = 0; v < nv; ++v) pts.push_back(pts[v] + push.length_m * push.direction_B);
   s.object = MakeConvexSolid(pts);
   ++f->stats.hulls_built;
-  s.path_G = ClosedGripperPath(gripper, push.gap_m + push.length_m);
+  s.path_G = ClosedGripperPath(gripper, push.gap_m + push.length_m, push.across);
   return s;
 }
 
@@ -368,32 +469,8 @@ Verdict BlockDirPredicate(FrameGeometry* f, const GripperModel& gripper, const P
                           const PredicateConfig& c) {
   Verdict v;
   const PushGeometry& push = f->objects[j].push[k];
-  const auto& parts = gripper.closed();
-  std::vector<std::string> why;
-  for (std::size_t p = 0; p < parts.size(); ++p) {
-    const double d = SignedDistance(At(parts[p].solid, push.X_BG_start), At(f->hulls[i]), 0.0, &f->stats);
-    if (d < 0) {
-      why.push_back("closed gripper " + parts[p].name + " at the push start collides" + Fmt(" (depth %.3f m)", -d));
-      break;
-    }
-  }
-  for (std::size_t p = 0; p < parts.size() && why.empty(); ++p) {
-    const double d = SignedDistance(At(f->push_descent_G[p], push.X_BG_start), At(f->hulls[i]), 0.0, &f->stats);
-    if (d < 0) why.push_back("closed gripper " + parts[p].name + Fmt(" collides on the descent from %.2f m above", c.push_descent_height_m));
-  }
-  // The object's penetration of this neighbour before the push: its hull and the neighbour's touch or
-  // overlap by a few millimetres where the two stand flush (sensor noise). The object's sweep and the
-  // pusher's path beside the object's side are judged against it, within the contact tolerance: a
-  // pusher flush with the object's side slides along a touching neighbour as the object itself does.
-  const double pen0 = std::max(0.0, -SignedDistance(At(f->hulls[j]), At(f->hulls[i]), 0.0, &f->stats));
-  for (std::size_t p = 0; p < parts.size(); ++p) {
-    const double d = SignedDistance(At(s.path_G[p], push.X_BG_start), At(f->hulls[i]), 0.0, &f->stats);
-    if (-d > pen0 + c.contact_tolerance_m) {
-      why.push_back("closed gripper " + parts[p].name +
-                    Fmt(" collides along its %.3f m path (depth %.3f m)", push.gap_m + push.length_m, -d));
-      break;
-    }
-  }
+  const double pen0 = StartPenetration(f, i, j);
+  std::vector<std::string> why = PusherCollisions(f, gripper, push.X_BG_start, s.path_G, push.gap_m + push.length_m, i, pen0, c);
   if (push.length_m > 0) {
     const double d1 = SignedDistance(At(s.object), At(f->hulls[i]), 0.0, &f->stats);
     const double pen1 = std::max(0.0, -d1);

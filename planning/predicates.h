@@ -39,6 +39,7 @@ struct PredicateConfig {
   double on_min_height_step_m = 0.01;     ///< on(o1, o2): o1's top >= o2's top + this
   double cost_free_clearance_m = 0.05;    ///< push cost 1 at or beyond this clearance
   double cost_gain_per_m = 100.0;         ///< push cost ceil(exp(gain (free - d))) below it
+  int tip_over_cost = 100;                ///< added to the cost of a push that may tip its object over
 };
 
 /// Reads a config from JSON (every field optional, taken from `base` when absent; unknown keys rejected).

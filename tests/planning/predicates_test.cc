@@ -91,9 +91,13 @@ TEST_CASE("Two boxes with room for the pusher: each blocks only the other's push
 }
 
 TEST_CASE("Two boxes 10 cm apart: pushes towards each other blocked by the sweep, away by the pusher", "[planning][predicates]") {
-  // The issue's 10 cm gap is narrower than the 14 cm the closed gripper needs behind an object, so
-  // the push away from the other box is blocked too, by the pusher at its start pose (B3/B4).
-  const auto st = Compute(MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.64, 0.0, kSize)}), FixedPushes(3.0));
+  // The issue's 10 cm gap is narrower than the 14 cm the thesis' pusher (fingers along the push)
+  // needs behind an object, so the push away from the other box is blocked too, by the pusher at its
+  // start pose (B3/B4).
+  PredicateConfig thesis_pusher = FixedPushes(3.0);
+  thesis_pusher.geometry.push_across = false;
+  const auto scene = MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.64, 0.0, kSize)});
+  const auto st = Compute(scene, thesis_pusher);
   std::cout << FormatState(st);
   const Fact* towards = st.Find(BlockDir("o1", "o0", Dir(st, "o0", kX)));
   REQUIRE(towards != nullptr);
@@ -105,6 +109,27 @@ TEST_CASE("Two boxes 10 cm apart: pushes towards each other blocked by the sweep
   CHECK_FALSE(st.Holds(BlockDir("o1", "o0", Dir(st, "o0", kY))));
   CHECK_FALSE(st.Holds(BlockDir("o1", "o0", Dir(st, "o0", -kY))));
   CHECK(FactsOf(st, "block_dir").size() == 4);
+  // With its fingers across the push, the pusher needs 3 + 6 cm behind the object: the push away
+  // is free (the pushes towards each other stay blocked by the sweep).
+  const auto turned = Compute(scene, FixedPushes(3.0));
+  CHECK_FALSE(turned.Holds(BlockDir("o1", "o0", Dir(turned, "o0", -kX))));
+  CHECK(turned.Holds(BlockDir("o1", "o0", Dir(turned, "o0", kX))));
+  CHECK(FactsOf(turned, "block_dir").size() == 2);
+  for (const auto& p : turned.FindObject("o0")->geometry.push) {
+    if (p.direction_B.dot(-kX) < 0.99) continue;
+    CHECK(p.across);
+    CHECK(p.length_reason.find("fingers across the push") != std::string::npos);
+    // x_G across the push, y_G along it, still pointing down; the fingers' leading face 1 cm
+    // (push_min_gap_m: 2 cm clearer of o1 than the 3 cm gap) behind o0's: the TCP half the finger
+    // depth further back.
+    const Eigen::Matrix3d R = p.X_BG_start.linear();
+    CHECK(std::abs(R.col(0).dot(kX)) < 1e-9);
+    CHECK(R.col(1).dot(-kX) == Approx(1.0));
+    CHECK(R.col(2).z() == Approx(-1.0));
+    CHECK(p.gap_m == Approx(0.01));
+    const GripperDimensions g = DefaultGripperDimensions();
+    CHECK(p.X_BG_start.translation().x() == Approx(0.50 + 0.5 * kSize.x() + 0.01 + 0.5 * g.finger_depth_m));
+  }
 }
 
 TEST_CASE("Grasps block each other exactly when the open fingers come within the clearance", "[planning][predicates]") {
@@ -233,6 +258,7 @@ TEST_CASE("Push costs follow the clearance of the pusher at its start pose", "[p
   const auto scene = MakeScene({Box(0, 0.50, 0.0, kSize), Box(1, 0.50 + 0.04 + 0.15, 0.0, kSize)});
   PredicateConfig fixed_gap;
   fixed_gap.geometry.push_min_gap_m = fixed_gap.geometry.push_gap_m;
+  fixed_gap.geometry.push_across = false;
   const auto st = Compute(scene, fixed_gap);
   for (const auto& p : st.FindObject("o1")->geometry.push)
     if (p.direction_B.dot(kX) > 0.99) {
@@ -245,7 +271,9 @@ TEST_CASE("Push costs follow the clearance of the pusher at its start pose", "[p
   // By default the pusher may start 1 cm from o1 where that keeps it clearer of o0: 2 cm more
   // clearance along the push, hypot(3, 1) cm, cost ceil(exp(100 (0.05 - 0.0316))) = 7. The path
   // starts 2 cm later and is 2 cm shorter: it ends where it did.
-  const auto closer = Compute(scene);
+  PredicateConfig along = c;
+  along.geometry.push_across = false;
+  const auto closer = Compute(scene, along);
   for (int k = 0; k < 4; ++k) {
     const auto& p = closer.FindObject("o1")->geometry.push[k];
     if (p.direction_B.dot(kX) < 0.99) continue;
@@ -256,6 +284,16 @@ TEST_CASE("Push costs follow the clearance of the pusher at its start pose", "[p
     CHECK((p.X_BG_start.translation() - q.X_BG_start.translation() - 0.02 * kX).norm() < 1e-9);
     CHECK((p.X_BG_end.translation() - q.X_BG_end.translation()).norm() < 1e-9);
     CHECK(p.length_reason.find("starts 0.010 m from the object") != std::string::npos);
+  }
+  // With the fingers across the push (the default may turn them), the pusher's footprint behind o1
+  // is 6 cm instead of 13: o0 is 6 cm clear of it at the 3 cm gap, cost 1.
+  const auto turned = Compute(scene);
+  for (const auto& p : turned.FindObject("o1")->geometry.push) {
+    if (p.direction_B.dot(kX) < 0.99) continue;
+    CHECK(p.across);
+    CHECK(p.gap_m == Approx(c.geometry.push_gap_m));
+    CHECK(p.clearance_m == Approx(0.06).margin(1e-4));
+    CHECK(p.cost == 1);
   }
 }
 
@@ -349,4 +387,42 @@ TEST_CASE("A pusher wider than a narrow box stands off the push line to pass a n
   CHECK(p.X_BG_start.translation().y() >= -0.01 - 1e-9);
   CHECK(std::abs(p.lateral_offset_m) == Approx(std::abs(p.X_BG_start.translation().y())));
   CHECK_FALSE(st.Holds(BlockDir("o1", "o0", back)));
+}
+
+TEST_CASE("Pushes of tall objects: fingertips low, across the push, so the object slides instead of tipping over",
+          "[planning][predicates]") {
+  const GripperDimensions g = DefaultGripperDimensions();
+  const PredicateConfig c;
+  // A 6 x 3 x 11 cm box standing alone. Pushed along its 6 cm side by the thesis' pusher, the
+  // fingertips would be 11 - 4.5 = 6.5 cm up, above 6 / 2 = 3 cm: it would tip over. With the
+  // fingers across the push they go down to 11 - 10 + 1 = 2 cm (the tool plate 1 cm above the top).
+  const auto st = Compute(MakeScene({Box(0, 0.60, 0.0, {0.06, 0.03, 0.11})}));
+  const auto& o = st.FindObject("o0")->geometry;
+  for (const auto& p : o.push) {
+    const bool along_x = std::abs(p.direction_B.dot(kX)) > 0.99;
+    INFO(p.length_reason);
+    const double tcp_h = p.X_BG_start.translation().z();
+    CHECK(p.across);
+    CHECK(tcp_h == Approx(0.11 - g.tcp_from_mount_m + c.geometry.push_wrist_clearance_m));
+    // Along x (6 cm deep) it slides; along y (3 cm deep: fingertips above 1.5 cm) it still tips, and
+    // costs tip_over_cost more.
+    CHECK(p.tips_over == !along_x);
+    CHECK(p.cost == 1 + (along_x ? 0 : c.tip_over_cost));
+    CHECK((p.length_reason.find("may tip the object over") != std::string::npos) == !along_x);
+  }
+  // A box lower than its depth keeps the thesis' pusher.
+  const auto low = Compute(MakeScene({Box(0, 0.60, 0.0, {0.06, 0.04, 0.05})}));
+  for (const auto& p : low.FindObject("o0")->geometry.push) {
+    CHECK_FALSE(p.across);
+    CHECK_FALSE(p.tips_over);
+    CHECK(p.X_BG_start.translation().z() == Approx(c.geometry.push_min_tcp_height_m));
+  }
+  // Without the turned pusher, the thesis' one tips the tall box over both ways.
+  PredicateConfig thesis;
+  thesis.geometry.push_across = false;
+  for (const auto& p : Compute(MakeScene({Box(0, 0.60, 0.0, {0.06, 0.03, 0.11})}), thesis).FindObject("o0")->geometry.push) {
+    CHECK_FALSE(p.across);
+    CHECK(p.tips_over);
+    CHECK(p.X_BG_start.translation().z() == Approx(0.11 - c.geometry.push_cover_depth_m));
+  }
 }
