@@ -293,6 +293,7 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
   struct Footprint {
     std::uint32_t label;
     std::vector<Eigen::Vector2d> flat;  // projections of the points
+    std::vector<float> h;               // heights of the points
     std::vector<Eigen::Vector2d> hull;
     double area;
     double top_m;
@@ -301,11 +302,13 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
   std::vector<Footprint> prints;
   for (const auto& [label, members] : *segments) {
     if (label == 0) continue;
-    Footprint f{label, {}, {}, 0.0, -std::numeric_limits<double>::infinity(), 0};
+    Footprint f{label, {}, {}, {}, 0.0, -std::numeric_limits<double>::infinity(), 0};
     f.flat.reserve(members.size());
+    f.h.reserve(members.size());
     for (int j : members) {
       const Eigen::Vector3f& p = points[above[j]];
       f.flat.emplace_back(u.dot(p), w.dot(p));
+      f.h.push_back(height[above[j]]);
       f.top_m = std::max(f.top_m, static_cast<double>(height[above[j]]));
       f.flat_points += flat_point.empty() ? 0 : flat_point[j];
     }
@@ -324,18 +327,23 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
     std::vector<const Footprint*> flanked;          // roots it may flank
     std::vector<std::vector<double>> distance;      // per flanked root, per point: distance to its outline
     std::vector<char> in_any(f.flat.size(), 0);
+    // A point may flank a root no lower than itself (less fragment_max_rise_m): a side face that
+    // LCCP joined across two objects of different heights reaches above the lower one only where it
+    // is the taller one's.
     for (const Footprint* root : has_top ? std::vector<const Footprint*>{} : roots) {
-      if (root->hull.size() < 3 || f.top_m > root->top_m + config.fragment_max_rise_m) continue;
+      if (root->hull.size() < 3) continue;
       std::vector<double> d(f.flat.size());
       std::size_t in_band = 0;
       for (std::size_t i = 0; i < f.flat.size(); ++i) {
-        d[i] = DistanceToBoundary(root->hull, f.flat[i]);
+        const bool reachable = f.h[i] <= root->top_m + config.fragment_max_rise_m;
+        d[i] = reachable ? DistanceToBoundary(root->hull, f.flat[i]) : std::numeric_limits<double>::infinity();
         const bool in = d[i] <= config.fragment_band_m;
         in_band += in;
         in_any[i] |= in;
       }
       const double share = static_cast<double>(in_band) / f.flat.size();
-      if (share >= config.fragment_min_share && share > best_share) best_share = share, parent = root;
+      if (f.top_m <= root->top_m + config.fragment_max_rise_m && share >= config.fragment_min_share && share > best_share)
+        best_share = share, parent = root;
       if (in_band > 0) flanked.push_back(root), distance.push_back(std::move(d));
     }
     std::vector<int>& from = (*segments)[f.label];
@@ -348,15 +356,18 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
       continue;
     }
     // A fragment along the sides of several objects (their coplanar side faces, which LCCP joins)
-    // is split among them, each point to the nearest outline.
+    // is split among them, each point to the nearest outline it may flank.
     const double share_any = static_cast<double>(std::count(in_any.begin(), in_any.end(), 1)) / std::max<std::size_t>(1, f.flat.size());
     if (flanked.size() < 2 || share_any < config.fragment_min_share) {
       roots.push_back(&f);
       continue;
     }
+    std::size_t tallest = 0;
+    for (std::size_t r = 1; r < flanked.size(); ++r)
+      if (flanked[r]->top_m > flanked[tallest]->top_m) tallest = r;
     for (std::size_t i = 0; i < f.flat.size(); ++i) {
-      std::size_t best = 0;
-      for (std::size_t r = 1; r < flanked.size(); ++r)
+      std::size_t best = tallest;  // a point above every root's reach goes to the tallest
+      for (std::size_t r = 0; r < flanked.size(); ++r)
         if (distance[r][i] < distance[best][i]) best = r;
       (*segments)[flanked[best]->label].push_back(from[i]);
     }

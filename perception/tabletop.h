@@ -58,7 +58,7 @@ struct SegmentationConfig {
   double top_max_tilt_deg = 25.0;         ///< a supervoxel is flat if its normal is this close to the table normal
   double top_step_m = 0.01;               ///< adjacent flat supervoxels join one top if their heights differ less
   int top_min_points = 20;                ///< smaller tops are ignored (chosen on bench perception seeds 1-2)
-  double top_height_tolerance_m = 0.01;   ///< a point may lie this much above the top it is given to
+  double top_height_tolerance_m = 0.005;  ///< a point may lie this much above the top it is given to (about the sensor's depth step at 1 m; chosen on bench seeds 1, 2, 5)
   // Objects of one height side by side: VCCS joins their tops across a narrow gap and LCCP their
   // segments. Two flat supervoxels (or two tops of one segment) of similar height are one surface
   // only if the depth image shows no gap between them: walking the image line between their
@@ -67,7 +67,7 @@ struct SegmentationConfig {
   // table or a side face down in the gap) or have no measurement (the projector's shadow in the
   // gap). An object standing on a surface is higher and does not count, nor does its shadow, so a
   // top partly hidden by what stands on it stays one (not in the thesis).
-  double top_gap_m = 0.01;                ///< height below both tops that marks a gap pixel (0 = off)
+  double top_gap_m = 0.007;               ///< height below both tops that marks a gap pixel (0 = off; chosen on bench seeds 1, 2, 5)
   int top_gap_min_pixels = 2;             ///< gap pixels that separate two surfaces
   // Ledges: the visible rim of a box under a box of nearly its size is too narrow for a flat
   // supervoxel (each straddles the rim and the upper box's side), so it is found in the image
