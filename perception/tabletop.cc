@@ -317,21 +317,24 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
     prints.push_back(std::move(f));
   }
   std::stable_sort(prints.begin(), prints.end(), [](const Footprint& a, const Footprint& b) { return a.area > b.area; });
-  std::vector<const Footprint*> roots;
-  int merged = 0;
-  for (const Footprint& f : prints) {
+  // A segment with a top of its own is an object, not a side fragment.
+  const auto has_top = [&](const Footprint& f) {
+    return f.flat_points >= config.top_min_points && 2 * f.flat_points >= static_cast<int>(f.flat.size());
+  };
+  // Visits fragment f against `roots`: merges it into the root whose band holds most of it, or splits
+  // it among several roots it flanks; returns false if it stays (a root itself). With `split_only`,
+  // only a fragment that reaches above the lowest root it flanks (see below) is split.
+  const auto visit = [&](const Footprint& f, const std::vector<const Footprint*>& roots, bool split_only) {
     const Footprint* parent = nullptr;
     double best_share = 0;
-    // A segment with a top of its own is an object, not a side fragment.
-    const bool has_top = f.flat_points >= config.top_min_points && 2 * f.flat_points >= static_cast<int>(f.flat.size());
     std::vector<const Footprint*> flanked;          // roots it may flank
     std::vector<std::vector<double>> distance;      // per flanked root, per point: distance to its outline
     std::vector<char> in_any(f.flat.size(), 0);
     // A point may flank a root no lower than itself (less fragment_max_rise_m): a side face that
     // LCCP joined across two objects of different heights reaches above the lower one only where it
     // is the taller one's.
-    for (const Footprint* root : has_top ? std::vector<const Footprint*>{} : roots) {
-      if (root->hull.size() < 3) continue;
+    for (const Footprint* root : has_top(f) ? std::vector<const Footprint*>{} : roots) {
+      if (root == &f || root->hull.size() < 3) continue;
       std::vector<double> d(f.flat.size());
       std::size_t in_band = 0;
       for (std::size_t i = 0; i < f.flat.size(); ++i) {
@@ -347,24 +350,27 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
       if (in_band > 0) flanked.push_back(root), distance.push_back(std::move(d));
     }
     std::vector<int>& from = (*segments)[f.label];
-    if (parent != nullptr) {
+    if (parent != nullptr && !split_only) {
       std::vector<int>& into = (*segments)[parent->label];
       into.insert(into.end(), from.begin(), from.end());
       std::sort(into.begin(), into.end());
       segments->erase(f.label);
-      ++merged;
-      continue;
+      return true;
     }
     // A fragment along the sides of several objects (their coplanar side faces, which LCCP joins)
     // is split among them, each point to the nearest outline it may flank.
     const double share_any = static_cast<double>(std::count(in_any.begin(), in_any.end(), 1)) / std::max<std::size_t>(1, f.flat.size());
-    if (flanked.size() < 2 || share_any < config.fragment_min_share) {
-      roots.push_back(&f);
-      continue;
-    }
-    std::size_t tallest = 0;
-    for (std::size_t r = 1; r < flanked.size(); ++r)
+    if (flanked.size() < 2 || share_any < config.fragment_min_share) return false;
+    std::size_t tallest = 0, lowest = 0;
+    for (std::size_t r = 1; r < flanked.size(); ++r) {
       if (flanked[r]->top_m > flanked[tallest]->top_m) tallest = r;
+      if (flanked[r]->top_m < flanked[lowest]->top_m) lowest = r;
+    }
+    if (split_only) {
+      int higher = 0;
+      for (float h : f.h) higher += h > flanked[lowest]->top_m + config.fragment_max_rise_m;
+      if (higher < config.top_min_points) return false;
+    }
     for (std::size_t i = 0; i < f.flat.size(); ++i) {
       std::size_t best = tallest;  // a point above every root's reach goes to the tallest
       for (std::size_t r = 0; r < flanked.size(); ++r)
@@ -376,8 +382,24 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
       std::sort(into.begin(), into.end());
     }
     segments->erase(f.label);
-    ++merged;
+    return true;
+  };
+  std::vector<const Footprint*> roots;
+  int merged = 0;
+  for (const Footprint& f : prints) {
+    if (visit(f, roots, false)) ++merged;
+    else roots.push_back(&f);
   }
+  // A fragment with no top that came before the tops it flanks (a side face seen at grazing
+  // incidence scatters over a footprint wider than its top) is split among the objects with tops
+  // that it flanks if it reaches above the lowest of them by at least top_min_points points: the
+  // side faces of a short and a tall object in one plane, which LCCP joined. One that stays below
+  // them all is left alone: it may as well be the side of a box under another of its width.
+  std::vector<const Footprint*> topped;
+  for (const Footprint* r : roots)
+    if (has_top(*r)) topped.push_back(r);
+  for (const Footprint* r : roots)
+    if (!has_top(*r) && visit(*r, topped, true)) ++merged;
   return merged;
 }
 

@@ -106,3 +106,10 @@ TEST_CASE("Rendered: adjacent boxes of different heights off the optical axis", 
                      Box(2, 0.80, 0.30, {0.05, 0.05, 0.12}), Box(3, 0.80, 0.3505, {0.05, 0.05, 0.06})},
                     9);
 }
+
+TEST_CASE("Rendered: a short and a tall box side by side with their side faces in one plane", "[perception][rendered]") {
+  // Off the optical axis the camera sees the two boxes' common side face (x = 0.421 m), which LCCP
+  // returns as one fragment with no top, wider in footprint than either top: it is split between
+  // the boxes, the part above the short box's top going to the tall one.
+  CheckSegmentation({Box(0, 0.40, -0.10, {0.042, 0.06, 0.094}), Box(1, 0.40, -0.1605, {0.042, 0.06, 0.147})}, 3);
+}
