@@ -131,10 +131,16 @@ std::string EnvironmentXml(const WorldSpec& w) {
     << Num(t.friction) << " 0.005 0.0001\" rgba=\"0.62 0.5 0.36 1\"" << env << "/>";
   const BinSpec& b = w.bin;
   const double th = b.wall_thickness_m;
-  // Dropped objects hit the bin at 2-3 m/s: a stiffer contact than MuJoCo's default (time constant
-  // 5 ms instead of 20 ms, still above 2 time steps) and a 5 cm floor slab keep them from sinking
-  // through it and out under the walls.
-  const double slab = std::max(th, 0.05);
+  // Dropped objects hit the bin at about 3 m/s: a stiffer contact than MuJoCo's default (time
+  // constant 5 ms instead of 20 ms, still above 2 time steps), and a floor block about as thick as
+  // the bin is wide. MuJoCo 2.2.2 collides cylinders with boxes by MPR, which measures the
+  // penetration along the line between the two geoms' centres: on a thin slab hit away from its
+  // centre that line is nearly horizontal, the contact normal tilts sideways and a light cylinder
+  // landing on its rim is pushed into the slab and out through its underside (with a 5 cm slab, 26
+  // of 96 drops of a 50 g cylinder at the four drop points fell through; tests/sim/world_test.cc).
+  // Under a block whose centre lies well below its top face the line stays close to the normal.
+  const double inner_width = std::min(b.outer_size_m.x(), b.outer_size_m.y()) - 2 * th;
+  const double slab = std::max({th, 0.05, std::min(inner_width, b.floor_z_m - w.floor_z_m - 0.05)});
   const double bottom = b.floor_z_m - slab;  // underside of the bin's floor slab
   const double hx = 0.5 * b.outer_size_m.x(), hy = 0.5 * b.outer_size_m.y();
   const double wall_z = b.floor_z_m + 0.5 * (b.wall_height_m - slab);  // walls from the slab's underside to the rim

@@ -282,3 +282,45 @@ TEST_CASE("Settle is bounded in time and reports whether objects came to rest", 
   CHECK(full.max_speed_mps < 0.005);
   CHECK(world.ObjectPose(0).translation().z() == Approx(0.025).margin(0.002));
 }
+
+TEST_CASE("Light objects released over the bin stay in it", "[sim][world]") {
+  // The bench's lightest objects (50 g) released at the TCP drop height over each of the bin's drop
+  // points hit its floor at about 3 m/s. Nearly upright cylinders land on their rim: with a thin
+  // floor slab MuJoCo's MPR collision pushed a quarter of them through the floor (they then rolled
+  // away across the room). Every drop must come to rest in the bin.
+  const WorldSpec w = DefaultWorldSpec();
+  int dropped = 0, kept = 0;
+  for (int k = 0; k < 4; ++k) {
+    for (int yaw = 0; yaw < 3; ++yaw) {
+      for (int tilt = 0; tilt < 4; ++tilt) {
+        Scene one = EmptyScene();
+        SceneObject o;
+        o.id = ObjectId(0);
+        const bool box = tilt == 3;
+        o.shape = box ? ShapeType::kBox : ShapeType::kCylinder;
+        o.radius_m = 0.021 + 0.0005 * yaw;
+        o.height_m = 0.044 + 0.002 * k;
+        o.size_m = Eigen::Vector3d(0.043, 0.059, 0.071);
+        o.mass_kg = 0.05;
+        o.friction = 0.5 + 0.15 * yaw;
+        const Eigen::Vector2d xy = w.bin.center_m + w.bin.DropOffset(k);
+        // Released 7 mm below the TCP (the object's centre under the fingertip plane), a few
+        // millimetres apart so that the impact falls at different points of a time step.
+        o.position_m = Eigen::Vector3d(xy.x(), xy.y(), w.bin.drop_height_m - 0.007 - 0.0015 * tilt);
+        o.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.1 * yaw + 0.4 * k, Eigen::Vector3d::UnitZ()) *
+                                           Eigen::AngleAxisd(box ? 0.3 : 0.01 + 0.025 * tilt, Eigen::Vector3d::UnitX()));
+        one.objects.push_back(o);
+        SimWorld world(one);
+        world.Step(750);  // 1.5 s; the fall takes 0.32 s
+        const Eigen::Vector3d p = world.ObjectPose(0).translation();
+        INFO("drop point " << k << ", yaw " << yaw << ", tilt " << tilt << (box ? " (box)" : " (cylinder)")
+                           << ": ended at " << p.transpose());
+        CHECK(world.status() == SimStatus::kOk);
+        CHECK(w.bin.Contains(p));
+        ++dropped;
+        kept += w.bin.Contains(p) && p.z() > w.bin.floor_z_m - 0.005;
+      }
+    }
+  }
+  CHECK(kept == dropped);
+}
