@@ -74,7 +74,7 @@ struct SegmentationConfig {
   // instead: points whose 4 image neighbours lie within ledge_tolerance_m of their height, joined
   // 4-connected, not already in a top, with top_min_points points, are tops too (not in the thesis).
   bool find_ledges = true;                ///< look for narrow tops in the image
-  double ledge_tolerance_m = 0.005;       ///< height difference of image neighbours on a ledge
+  double ledge_tolerance_m = 0.007;       ///< height difference of image neighbours on a ledge (chosen on bench seeds 1, 2, 5, checked on 4, 6, 8)
   // A top split by an object standing on it: LCCP returns the visible pieces around the upper object
   // as separate segments. Two segments with tops of their own at one height (95th percentiles within
   // occluded_top_max_step_m: about one depth step of the sensor, pieces of one surface) are joined if the image line between their tops crosses something higher (at least
