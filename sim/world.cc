@@ -77,6 +77,15 @@ tinyxml2::XMLElement* ChildOrNew(tinyxml2::XMLElement* parent, const char* name)
   return e;
 }
 
+/// Contact softness of the finger pads. MuJoCo's soft contacts let a held object creep along the
+/// pads at a speed proportional to its load and to the square of the contact's time constant: with
+/// the pads' parameters averaged with the object's defaults (time constant 15 ms), 50 g objects
+/// held by their top 2 cm crept 1-1.5 cm toward the fingertips while the arm swung them to the bin
+/// and fell out (bench seeds 2, 45, 58, 82). solmix makes the pads' own values govern their
+/// contacts; a 5 ms time constant (2.5 time steps, as the bin's) cuts the creep about fourfold
+/// (tests/control/motion_sim_test.cc). Friction stays that of gripper.json.
+constexpr const char* kPadContact = "solref=\"0.005 1\" solimp=\"0.95 0.99 0.001\" solmix=\"1000\"";
+
 std::string GripperXml(const GripperDimensions& g, const char* pos, const char* quat) {
   const double palm_h = g.palm_height_m();
   const double stroke = 0.5 * (g.opening_width_m - g.closed_width_m);
@@ -99,7 +108,7 @@ std::string GripperXml(const GripperDimensions& g, const char* pos, const char* 
       << "<geom name=\"gripper_finger_" << names[side] << "\" type=\"box\" size=\""
       << Vec({0.5 * g.finger_thickness_m, 0.5 * g.finger_depth_m, 0.5 * g.finger_length_m}) << "\" mass=\""
       << Num(g.finger_mass_kg) << "\" friction=\"" << Num(g.finger_friction)
-      << " " << Num(g.finger_torsional_friction_m) << " 0.0001\" condim=\"4\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.2 0.2 0.22 1\"/>"
+      << " " << Num(g.finger_torsional_friction_m) << " 0.0001\" condim=\"4\" " << kPadContact << " rgba=\"0.2 0.2 0.22 1\"/>"
       << "</body>";
   }
   x << "</body>";

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "common/error.h"
 #include "common/rng.h"
@@ -209,6 +210,85 @@ TEST_CASE("A light, narrow cylinder released at each of the bin's four drop poin
     CHECK(ex.held_after_close);
     world.Settle(2.0, 0.01);
     CHECK(scene.world.bin.Contains(world.ObjectPose(0).translation()));
+  }
+}
+
+namespace {
+
+/// Where a grasped object sits in the TCP frame.
+Eigen::Vector3d ObjectInTcp(const sim::SimWorld& world) {
+  return world.X_BTcp().inverse() * world.ObjectPose(0).translation();
+}
+
+/// Grasps `o` (alone on the table) with the top grasp and plays the motion step by step; returns how
+/// far the object moved in the fingers between the end of the lift and the release over the bin [m],
+/// and sets *in_bin.
+double CarrySlip(const sim::SceneObject& o, const MotionConfig& cfg, bool* in_bin) {
+  const Kinematics kin;
+  sim::Scene scene = EmptyScene();
+  scene.objects.push_back(o);
+  sim::SimWorld world(scene);
+  world.Settle(1.0, 0.01);
+  sim::SimBackend backend(&world);
+  const GraspTarget g = tools::TopGrasp(o, world.ObjectPose(0), world.gripper());
+  const MotionResult m = PlanGrasp(kin, scene.world, g, backend.joints(), cfg);
+  REQUIRE(m.ok());
+  Eigen::Vector3d lifted = Eigen::Vector3d::Zero();
+  double slip = 0;
+  for (const MotionStep& s : m.motion.steps) {
+    if (s.kind == MotionStep::Kind::kGripper) {
+      if (s.segment == "release") slip = (ObjectInTcp(world) - lifted).norm();
+      backend.gripper(s.gripper);
+      continue;
+    }
+    REQUIRE(backend.execute(s.trajectory).reached);
+    if (s.segment == "lift") lifted = ObjectInTcp(world);
+  }
+  world.Settle(2.0, 0.01);
+  *in_bin = scene.world.bin.Contains(world.ObjectPose(0).translation());
+  return slip;
+}
+
+sim::SceneObject LightObject(sim::ShapeType shape, const Eigen::Vector3d& p, double yaw_rad, double friction) {
+  sim::SceneObject o;
+  o.id = ObjectId(0);
+  o.shape = shape;
+  o.mass_kg = 0.05;
+  o.friction = friction;
+  o.position_m = p;
+  o.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("Light objects grasped at the far side of the table are carried to the bin without slipping", "[control][sim]") {
+  // Objects of the bench's episodes (seeds 82, 58, 45, 2) that the fingers closed on and lost on the
+  // way: 50 g, held by their top 2 cm, carried 2.4 rad around J1 to the bin. With the pads' contact
+  // softness averaged with the objects' (15 ms) they crept 3-12 mm toward the fingertips during the
+  // carry (and in the episodes, grasped a little higher, slid out); with the pads' own 5 ms, < 3 mm.
+  std::vector<sim::SceneObject> objects;
+  sim::SceneObject c82 = LightObject(sim::ShapeType::kCylinder, {0.340, 0.399, 0.020}, 1.70, 0.79);
+  c82.radius_m = 0.021;
+  c82.height_m = 0.040;
+  objects.push_back(c82);
+  sim::SceneObject c58 = LightObject(sim::ShapeType::kCylinder, {0.323, 0.464, 0.0375}, 1.28, 0.53);
+  c58.radius_m = 0.022;
+  c58.height_m = 0.075;
+  objects.push_back(c58);
+  sim::SceneObject c45 = LightObject(sim::ShapeType::kCylinder, {0.378, 0.406, 0.024}, 2.76, 0.64);
+  c45.radius_m = 0.022;
+  c45.height_m = 0.048;
+  objects.push_back(c45);
+  sim::SceneObject b2 = LightObject(sim::ShapeType::kBox, {0.357, 0.413, 0.0355}, 1.00, 0.91);
+  b2.size_m = Eigen::Vector3d(0.043, 0.059, 0.071);
+  objects.push_back(b2);
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    bool in_bin = false;
+    const double slip = CarrySlip(objects[i], MotionConfig{}, &in_bin);
+    INFO("object " << i << ": slipped " << slip << " m in the fingers");
+    CHECK(slip < 0.005);
+    CHECK(in_bin);
   }
 }
 
