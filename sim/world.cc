@@ -77,6 +77,15 @@ tinyxml2::XMLElement* ChildOrNew(tinyxml2::XMLElement* parent, const char* name)
   return e;
 }
 
+/// Contact softness of the finger pads. MuJoCo's soft contacts let a held object creep along the
+/// pads at a speed proportional to its load and to the square of the contact's time constant: with
+/// the pads' parameters averaged with the object's defaults (time constant 15 ms), 50 g objects
+/// held by their top 2 cm crept 1-1.5 cm toward the fingertips while the arm swung them to the bin
+/// and fell out (bench seeds 2, 45, 58, 82). solmix makes the pads' own values govern their
+/// contacts; a 5 ms time constant (2.5 time steps, as the bin's) cuts the creep about fourfold
+/// (tests/control/motion_sim_test.cc). Friction stays that of gripper.json.
+constexpr const char* kPadContact = "solref=\"0.005 1\" solimp=\"0.95 0.99 0.001\" solmix=\"1000\"";
+
 std::string GripperXml(const GripperDimensions& g, const char* pos, const char* quat) {
   const double palm_h = g.palm_height_m();
   const double stroke = 0.5 * (g.opening_width_m - g.closed_width_m);
@@ -99,7 +108,7 @@ std::string GripperXml(const GripperDimensions& g, const char* pos, const char* 
       << "<geom name=\"gripper_finger_" << names[side] << "\" type=\"box\" size=\""
       << Vec({0.5 * g.finger_thickness_m, 0.5 * g.finger_depth_m, 0.5 * g.finger_length_m}) << "\" mass=\""
       << Num(g.finger_mass_kg) << "\" friction=\"" << Num(g.finger_friction)
-      << " " << Num(g.finger_torsional_friction_m) << " 0.0001\" condim=\"4\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.2 0.2 0.22 1\"/>"
+      << " " << Num(g.finger_torsional_friction_m) << " 0.0001\" condim=\"4\" " << kPadContact << " rgba=\"0.2 0.2 0.22 1\"/>"
       << "</body>";
   }
   x << "</body>";
@@ -131,10 +140,16 @@ std::string EnvironmentXml(const WorldSpec& w) {
     << Num(t.friction) << " 0.005 0.0001\" rgba=\"0.62 0.5 0.36 1\"" << env << "/>";
   const BinSpec& b = w.bin;
   const double th = b.wall_thickness_m;
-  // Dropped objects hit the bin at 2-3 m/s: a stiffer contact than MuJoCo's default (time constant
-  // 5 ms instead of 20 ms, still above 2 time steps) and a 5 cm floor slab keep them from sinking
-  // through it and out under the walls.
-  const double slab = std::max(th, 0.05);
+  // Dropped objects hit the bin at about 3 m/s: a stiffer contact than MuJoCo's default (time
+  // constant 5 ms instead of 20 ms, still above 2 time steps), and a floor block about as thick as
+  // the bin is wide. MuJoCo 2.2.2 collides cylinders with boxes by MPR, which measures the
+  // penetration along the line between the two geoms' centres: on a thin slab hit away from its
+  // centre that line is nearly horizontal, the contact normal tilts sideways and a light cylinder
+  // landing on its rim is pushed into the slab and out through its underside (with a 5 cm slab, 26
+  // of 96 drops of a 50 g cylinder at the four drop points fell through; tests/sim/world_test.cc).
+  // Under a block whose centre lies well below its top face the line stays close to the normal.
+  const double inner_width = std::min(b.outer_size_m.x(), b.outer_size_m.y()) - 2 * th;
+  const double slab = std::max({th, 0.05, std::min(inner_width, b.floor_z_m - w.floor_z_m - 0.05)});
   const double bottom = b.floor_z_m - slab;  // underside of the bin's floor slab
   const double hx = 0.5 * b.outer_size_m.x(), hy = 0.5 * b.outer_size_m.y();
   const double wall_z = b.floor_z_m + 0.5 * (b.wall_height_m - slab);  // walls from the slab's underside to the rim
