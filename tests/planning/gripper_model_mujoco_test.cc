@@ -87,7 +87,7 @@ TEST_CASE("GripperModel's wrist box holds the WAM's wrist links of top-down pose
   const control::JointVector home = control::HomeJoints(scene.world);
   int checked = 0;
   // Top-down TCP poses near and far on the table, turned about the tool axis.
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(0.40, -0.20, 0.05), Eigen::Vector3d(0.60, 0.10, 0.10),
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.40, -0.20, 0.05), Eigen::Vector3d(0.60, 0.10, 0.10),
                                   Eigen::Vector3d(0.80, 0.30, 0.05), Eigen::Vector3d(0.50, 0.40, 0.15)}) {
     for (const double yaw : {0.0, 0.8, 1.6, 2.4}) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
