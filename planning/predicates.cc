@@ -299,8 +299,7 @@ void ChoosePusherPlacement(FrameGeometry* f, const GripperModel& gripper, int j,
   const double side_m = g.frame.ExtentAlong(k < 2 ? 2 : 0);
   const double depth_m = g.frame.ExtentAlong(k);
   const double cutoff = 0.05;
-  auto clearance = [&](const Eigen::Isometry3d& X, double gap_m, bool across) {
-    const std::vector<ConvexSolid> path = ClosedGripperPath(gripper, gap_m + push->length_m, across);
+  auto clearance = [&](const Eigen::Isometry3d& X, const std::vector<ConvexSolid>& path) {
     double worst = cutoff;
     for (int i = 0; i < n; ++i) {
       if (i == j) continue;
@@ -321,7 +320,7 @@ void ChoosePusherPlacement(FrameGeometry* f, const GripperModel& gripper, int j,
     Eigen::Isometry3d X;
     double offset_m, gap_m, tcp_height_m;
     bool across;
-    int rank;  // 2: clear (within the contact tolerance) and not tipping the object over; 1: clear; 0: blocked
+    int rank;  // 2: clear of every neighbour (the block_dir test) and not tipping the object over; 1: clear; 0: blocked
   };
   const double thesis_height_m = f->table.Height(push->X_BG_start.translation());
   Placement best{push->X_BG_start, 0.0, push->gap_m, thesis_height_m, false, -1};
@@ -334,13 +333,13 @@ void ChoosePusherPlacement(FrameGeometry* f, const GripperModel& gripper, int j,
     if (rank == 1 && std::abs(height_m - best.tcp_height_m) > 0.001) return height_m < best.tcp_height_m;
     return cl > best_clearance + 0.001;
   };
+  // The closed fingers' box: its extents along the push (behind the TCP) and across it (the contact face).
+  Eigen::AlignedBox3d fingers;
+  for (const auto& part : gripper.closed())
+    if (part.name.rfind("finger", 0) == 0) fingers.extend(part.box_G);
   for (const double gap : gaps) {
     for (const bool across : {false, true}) {
       if (across && !geo.push_across) continue;
-      // The fingers' extents along the push (behind the TCP) and across it (the contact face).
-      Eigen::AlignedBox3d fingers;
-      for (const auto& part : gripper.closed())
-        if (part.name.rfind("finger", 0) == 0) fingers.extend(part.box_G);
       const double behind_m = 0.5 * fingers.sizes()[across ? 1 : 0];
       const double face_m = fingers.sizes()[across ? 0 : 1];
       const double reach_m = std::min(0.5 * std::abs(face_m - side_m), geo.push_max_offset_m);
@@ -359,8 +358,8 @@ void ChoosePusherPlacement(FrameGeometry* f, const GripperModel& gripper, int j,
       }
       for (const double o : offsets) {
         const Eigen::Isometry3d X = Shift(o * lateral + (push->gap_m - gap) * d) * X0;
-        const double cl = clearance(X, gap, across);
         const std::vector<ConvexSolid> path = ClosedGripperPath(gripper, gap + push->length_m, across);
+        const double cl = clearance(X, path);
         bool clear = true;
         for (int i = 0; i < n && clear; ++i)
           clear = i == j || PusherCollisions(f, gripper, X, path, gap + push->length_m, i, pen0[i], c).empty();
