@@ -424,6 +424,28 @@ struct TopSurface {
   Eigen::Vector3d centroid_B = Eigen::Vector3d::Zero();  // mean of the members
 };
 
+/// Fills a surface's centroid, hull and height from its members; false (the surface is dropped)
+/// when it has fewer than top_min_points members or its footprint is degenerate.
+bool FinishTopSurface(const std::vector<int>& above, const std::vector<Eigen::Vector3f>& points,
+                      const std::vector<float>& height, const PlaneBasis& basis, const SegmentationConfig& config,
+                      TopSurface* top) {
+  if (static_cast<int>(top->members.size()) < config.top_min_points) return false;
+  std::vector<Eigen::Vector2d> flat;
+  std::vector<double> h;
+  for (int j : top->members) {
+    flat.push_back(basis.Flat(points[above[j]]));
+    h.push_back(height[above[j]]);
+    top->centroid_B += points[above[j]].cast<double>();
+  }
+  top->centroid_B /= static_cast<double>(top->members.size());
+  top->hull = ConvexHull2d(flat);
+  if (top->hull.size() < 3) return false;
+  const std::size_t k = std::min(h.size() - 1, static_cast<std::size_t>(0.95 * h.size()));
+  std::nth_element(h.begin(), h.begin() + k, h.end());
+  top->height_m = h[k];
+  return true;
+}
+
 /// True if the depth image shows a gap between the surface points a_B and b_B (see
 /// SegmentationConfig::top_gap_m): walking the image line between their pixels, at least
 /// top_gap_min_pixels pixels (on the line or on one of two parallel lines 2 px to either side) either measure a point lower than both a and b by more than top_gap_m (the
@@ -518,23 +540,8 @@ std::vector<TopSurface> FindTops(const std::map<std::uint32_t, pcl::Supervoxel<p
     if (parent.count(sv_of_point[j])) by_root[find(sv_of_point[j])].members.push_back(static_cast<int>(j));
   const PlaneBasis basis(table);
   std::vector<TopSurface> tops;
-  for (auto& [root, top] : by_root) {
-    if (static_cast<int>(top.members.size()) < config.top_min_points) continue;
-    std::vector<Eigen::Vector2d> flat;
-    std::vector<double> h;
-    for (int j : top.members) {
-      flat.push_back(basis.Flat(points[above[j]]));
-      h.push_back(height[above[j]]);
-      top.centroid_B += points[above[j]].cast<double>();
-    }
-    top.centroid_B /= static_cast<double>(top.members.size());
-    top.hull = ConvexHull2d(flat);
-    if (top.hull.size() < 3) continue;
-    const std::size_t k = std::min(h.size() - 1, static_cast<std::size_t>(0.95 * h.size()));
-    std::nth_element(h.begin(), h.begin() + k, h.end());
-    top.height_m = h[k];
-    tops.push_back(std::move(top));
-  }
+  for (auto& [root, top] : by_root)
+    if (FinishTopSurface(above, points, height, basis, config, &top)) tops.push_back(std::move(top));
   return tops;
 }
 
@@ -591,23 +598,8 @@ std::vector<TopSurface> FindLedges(const CameraIntrinsics& k, const std::vector<
     if (flat[j]) by_root[find(static_cast<int>(j))].members.push_back(static_cast<int>(j));
   const PlaneBasis basis(table);
   std::vector<TopSurface> ledges;
-  for (auto& [root, top] : by_root) {
-    if (static_cast<int>(top.members.size()) < config.top_min_points) continue;
-    std::vector<Eigen::Vector2d> flat2;
-    std::vector<double> h;
-    for (int j : top.members) {
-      flat2.push_back(basis.Flat(points[above[j]]));
-      h.push_back(height[above[j]]);
-      top.centroid_B += points[above[j]].cast<double>();
-    }
-    top.centroid_B /= static_cast<double>(top.members.size());
-    top.hull = ConvexHull2d(flat2);
-    if (top.hull.size() < 3) continue;
-    const std::size_t q = std::min(h.size() - 1, static_cast<std::size_t>(0.95 * h.size()));
-    std::nth_element(h.begin(), h.begin() + q, h.end());
-    top.height_m = h[q];
-    ledges.push_back(std::move(top));
-  }
+  for (auto& [root, top] : by_root)
+    if (FinishTopSurface(above, points, height, basis, config, &top)) ledges.push_back(std::move(top));
   return ledges;
 }
 

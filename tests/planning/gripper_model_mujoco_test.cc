@@ -51,14 +51,19 @@ void CheckParts(const mjModel* m, const mjData* d, const std::vector<planning::G
   }
 }
 
+// The world without objects.
+sim::Scene EmptyScene() {
+  sim::Scene scene;
+  scene.name = "empty";
+  scene.world = DefaultWorldSpec();
+  return scene;
+}
+
 }  // namespace
 
 TEST_CASE("GripperModel's open and closed boxes are the MuJoCo gripper's geoms in the TCP frame",
           "[planning][gripper][mujoco]") {
-  sim::Scene scene;
-  scene.name = "empty";
-  scene.world = DefaultWorldSpec();
-  sim::SimWorld world(scene);
+  sim::SimWorld world(EmptyScene());
   const mjModel* m = world.model();
   mjData* d = world.data();
   const GripperDimensions dims = DefaultGripperDimensions();
@@ -74,17 +79,14 @@ TEST_CASE("GripperModel's open and closed boxes are the MuJoCo gripper's geoms i
 }
 
 TEST_CASE("GripperModel's wrist box holds the WAM's wrist links of top-down poses", "[planning][gripper][mujoco]") {
-  sim::Scene scene;
-  scene.name = "empty";
-  scene.world = DefaultWorldSpec();
-  sim::SimWorld world(scene);
+  sim::SimWorld world(EmptyScene());
   const mjModel* m = world.model();
   mjData* d = world.data();
   const planning::GripperModel gripper(DefaultGripperDimensions());
   const planning::GripperPart& wrist = gripper.open().back();
   REQUIRE(wrist.name == "wrist");
   const control::Kinematics kin;
-  const control::JointVector home = control::HomeJoints(scene.world);
+  const control::JointVector home = control::HomeJoints(DefaultWorldSpec());
   int checked = 0;
   // Top-down TCP poses near and far on the table, turned about the tool axis.
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.40, -0.20, 0.05), Eigen::Vector3d(0.60, 0.10, 0.10),
