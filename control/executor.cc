@@ -62,6 +62,17 @@ void ExecutorConfig::Validate() const {
   perception::ValidateSegmentationConfig(segmentation, "executor config: segmentation");
   planning::Validate(predicates);
   motion.Validate();
+  double tolerance = predicates.contact_tolerance_m, clearance = predicates.grasp_clearance_m;
+  for (std::size_t i = 0; i < relaxations.size(); ++i) {
+    const Relaxation& r = relaxations[i];
+    const std::string field = "relaxations[" + std::to_string(i) + "]";
+    if (!(r.contact_tolerance_m >= tolerance))
+      fail(field + ".contact_tolerance_m", "must be >= the rung before (" + std::to_string(tolerance) + " m)");
+    if (!(r.grasp_clearance_m >= 0 && r.grasp_clearance_m <= clearance))
+      fail(field + ".grasp_clearance_m", "must be in [0, the rung before (" + std::to_string(clearance) + " m)]");
+    tolerance = r.contact_tolerance_m;
+    clearance = r.grasp_clearance_m;
+  }
 }
 
 ExecutorConfig ExecutorConfig::FromJson(const nlohmann::json& json, const std::string& source) {
@@ -97,6 +108,16 @@ ExecutorConfig ExecutorConfig::FromJson(const nlohmann::json& json, const std::s
   if (r.Has("predicates"))
     c.predicates = planning::PredicateConfigFromJson(json["predicates"], source + ": $.predicates", ExecutorPredicateDefaults());
   if (r.Has("motion")) c.motion = MotionConfig::FromJson(r.Child("motion"));
+  if (r.Has("relaxations")) {
+    c.relaxations.clear();
+    for (const JsonReader& e : r.Elements("relaxations")) {
+      Relaxation x;
+      e.Required("contact_tolerance_m", &x.contact_tolerance_m);
+      e.Required("grasp_clearance_m", &x.grasp_clearance_m);
+      e.RejectUnknownKeys();
+      c.relaxations.push_back(x);
+    }
+  }
   r.RejectUnknownKeys();
   c.Validate();
   return c;
@@ -117,6 +138,10 @@ nlohmann::json ExecutorConfig::ToJson() const {
                       {"disturbance_translation_m", disturbance_translation_m},
                       {"disturbance_rotation_rad", disturbance_rotation_rad},
                       {"segmentation", perception::ToJson(segmentation)}};
+  nlohmann::json rungs = nlohmann::json::array();
+  for (const Relaxation& x : relaxations)
+    rungs.push_back({{"contact_tolerance_m", x.contact_tolerance_m}, {"grasp_clearance_m", x.grasp_clearance_m}});
+  j["relaxations"] = rungs;
   // Components without a ToJson are stored as the JSON they were read from (their defaults apply
   // to every field not listed there).
   for (const char* key : {"predicates", "motion"})
@@ -235,7 +260,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
   for (const auto& t : truth_start) objects_start += t.place == ObjectPlace::kOnTable;
 
   int grasps = 0, pushes = 0, failed_grasps = 0, backtracks = 0, disturbances = 0, toppled = 0, loop_breaks = 0,
-      failed_executions = 0;
+      failed_executions = 0, relaxed_actions = 0;
   std::map<std::string, double> stage_time_s = {{"sense", 0},    {"segmentation", 0}, {"predicates", 0},
                                                 {"planning", 0}, {"motion", 0},       {"execution", 0}};
   const double sim_t0 = ground_truth_ ? ground_truth_->sim_time_s() : 0.0;
@@ -247,7 +272,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
                         {"pushes", pushes},               {"failed_grasps", failed_grasps},
                         {"backtracks", backtracks},       {"disturbances", disturbances},
                         {"toppled", toppled},             {"loop_breaks", loop_breaks},
-                        {"failed_executions", failed_executions},
+                        {"failed_executions", failed_executions}, {"relaxed_actions", relaxed_actions},
                         {"wall_time_s", Since(t_episode)}};
     m["sim_time_s"] = ground_truth_ ? ground_truth_->sim_time_s() - sim_t0 : 0.0;
     m["stage_time_s"] = stage_time_s;
@@ -337,11 +362,141 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
         break;
       }
 
-      // Symbolic state.
-      t0 = Clock::now();
-      const planning::SymbolicState state = planning::ComputeSymbolicState(scene, gripper, predicate_config);
-      AddTime("predicates", "predicates_s", Since(t0), &stage_time_s, &sj);
+      // Push loops (thesis §3.4): an object pushed since the last grasp that is back where an earlier
+      // push of it started has gone round a cycle. Forbid the directions it was pushed in from there
+      // (until the next grasp), so the memoryless planner cannot send it round again.
+      nlohmann::json loops = nlohmann::json::array();
+      for (const auto& o : scene.objects)
+        for (const Eigen::Vector3d& d : loop_guard.Check(o.id, o.centroid_B))
+          loops.push_back({{"object", planning::ObjectName(o.id)}, {"direction_m", ToJson(d)}});
+      loop_breaks = loop_guard.breaks();
+      if (!loops.empty()) sj["push_loops_broken"] = loops;
+
+      // Symbolic state and plan, first with the predicates as configured, then down the fallback
+      // ladder (ExecutorConfig::relaxations) while no plan is found. The last rung tried stands.
+      const JointVector q_now = backend_->joints();
+      std::unique_ptr<planning::SymbolicState> state_ptr;
+      planning::TableClearingProblem problem;
+      planning::BacktrackingResult plan;
+      std::map<std::string, MotionResult> motions;
+      double predicates_s = 0, planning_s = 0, motion_time_s = 0;
+      nlohmann::json unclearable;
+      std::size_t rung = 0;
+      for (;; ++rung) {
+        planning::PredicateConfig rung_config = predicate_config;
+        if (rung > 0) {
+          rung_config.contact_tolerance_m = config_.relaxations[rung - 1].contact_tolerance_m;
+          rung_config.grasp_clearance_m = config_.relaxations[rung - 1].grasp_clearance_m;
+        }
+        t0 = Clock::now();
+        state_ptr = std::make_unique<planning::SymbolicState>(planning::ComputeSymbolicState(scene, gripper, rung_config));
+        predicates_s += Since(t0);
+        const planning::SymbolicState& state = *state_ptr;
+
+        problem = planning::ToProblem(state, "step_" + std::to_string(step));
+        // Push-loop breaking: directions forbidden for an object become ik_unfeasible_dir facts.
+        for (const auto& so : state.objects) {
+          for (int k = 0; k < 4; ++k) {
+            const bool forbid = config_.push == PushMode::kOff || loop_guard.Forbidden(so.id, so.geometry.frame.directions_B[k]);
+            if (forbid) problem.init.push_back({"ik_unfeasible_dir", {so.name, planning::DirectionNames()[k]}});
+          }
+        }
+
+        // Plan with IK backtracking; the oracle builds (and caches) the motion of an action.
+        motions.clear();
+        auto oracle = [&](const planning::PlanStep& action) -> planning::Feasibility {
+          const auto t_oracle = Clock::now();
+          planning::Feasibility verdict;
+          const planning::SymbolicObject* object = action.args.empty() ? nullptr : state.FindObject(action.args[0]);
+          if (!object) {
+            verdict = {false, "unknown object"};
+          } else if (action.action == "grasp") {
+            const planning::GraspGeometry& g = object->geometry.grasp;
+            if (!g.graspable) {
+              verdict = {false, "not graspable: " + g.reason};
+            } else {
+              // The two fingers are interchangeable: the grasp turned by 180 deg about the approach axis
+              // is the same grasp, and the arm may reach one and not the other (wrist limits).
+              GraspTarget target;
+              target.X_BG = g.X_BG;
+              target.pregrasp_distance_m = (g.X_BG.translation() - g.X_BG_pregrasp.translation()).norm();
+              target.drop_offset_m = world_.bin.DropOffset(grasps);
+              MotionResult m = PlanGrasp(*kinematics_, world_, target, q_now, config_.motion);
+              if (!m.ok()) {
+                GraspTarget turned = target;
+                turned.X_BG.linear() = g.X_BG.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+                MotionResult m2 = PlanGrasp(*kinematics_, world_, turned, q_now, config_.motion);
+                if (m2.ok()) m = std::move(m2);
+              }
+              verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
+              motions[action.Text()] = std::move(m);
+            }
+          } else if (action.action == "push" && action.args.size() == 2) {
+            const int k = DirectionIndex(action.args[1]);
+            if (k < 0 || config_.push == PushMode::kOff) {
+              verdict = {false, config_.push == PushMode::kOff ? "pushes are off" : "unknown direction"};
+            } else {
+              const planning::PushGeometry& p = object->geometry.push[k];
+              PushTarget target;
+              target.X_BG_start = p.X_BG_start;
+              target.direction_B = p.direction_B;
+              target.push_length_m = p.length_m;
+              target.gap_m = p.gap_m;
+              if (object->geometry.grasp.graspable) {
+                GraspTarget future;
+                Eigen::Isometry3d X = object->geometry.grasp.X_BG;
+                X.translation() += p.length_m * p.direction_B;
+                future.X_BG = X;
+                future.pregrasp_distance_m = rung_config.geometry.pregrasp_distance_m;
+                target.future_grasp = future;
+              }
+              MotionResult m = PlanPush(*kinematics_, world_, target, q_now, config_.motion);
+              verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
+              motions[action.Text()] = std::move(m);
+            }
+          } else {
+            verdict = {false, "unknown action " + action.action};
+          }
+          motion_time_s += Since(t_oracle);
+          return verdict;
+        };
+        t0 = Clock::now();
+        plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+        unclearable = nlohmann::json();
+        if (plan.outcome == planning::BacktrackingOutcome::kNoPlan && plan.planner_status == planning::PlanStatus::kUnsolvable &&
+            problem.goal_removed.size() > 1) {
+          // Proven: not every object can be cleared, whatever the order (e.g. two too-wide objects that
+          // block each other's neighbours). Keep in the goal only the objects that can be removed on
+          // their own, and clear those; the others are reported with what blocks them.
+          std::vector<std::string> clearable, left;
+          for (const auto& o : problem.goal_removed) {
+            planning::TableClearingProblem single = problem;
+            single.goal_removed = {o};
+            planning::PlanningInput input;
+            input.domain_text = domain;
+            input.problem_text = planning::WriteProblemPddl(single);
+            (planner->Solve(input, limits).status == planning::PlanStatus::kSolved ? clearable : left).push_back(o);
+          }
+          unclearable = left;
+          if (!clearable.empty()) {
+            problem.goal_removed = clearable;
+            plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+          }
+        }
+        planning_s += Since(t0);
+        const bool found = plan.outcome == planning::BacktrackingOutcome::kFeasible && !plan.plan.empty();
+        if (found || rung == config_.relaxations.size()) break;
+      }
+      const planning::SymbolicState& state = *state_ptr;
+      AddTime("predicates", "predicates_s", predicates_s, &stage_time_s, &sj);
       artifacts.state = &state;
+      artifacts.relaxation_rung = static_cast<int>(rung);
+      if (rung > 0) {
+        sj["relaxation"] = {{"rung", rung},
+                            {"contact_tolerance_m", config_.relaxations[rung - 1].contact_tolerance_m},
+                            {"grasp_clearance_m", config_.relaxations[rung - 1].grasp_clearance_m}};
+      }
+      if (!unclearable.is_null()) sj["unclearable_objects"] = unclearable;
       nlohmann::json facts = nlohmann::json::array();
       for (const auto& f : state.facts) {
         std::string text = "(" + f.atom.predicate;
@@ -366,110 +521,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
       }
       sj["geometry"] = geometry;
       sj["fcl_queries"] = state.stats.fcl_queries;
-
-      // Push loops (thesis §3.4): an object pushed since the last grasp that is back where an earlier
-      // push of it started has gone round a cycle. Forbid the directions it was pushed in from there
-      // (until the next grasp), so the memoryless planner cannot send it round again.
-      nlohmann::json loops = nlohmann::json::array();
-      for (const auto& o : scene.objects)
-        for (const Eigen::Vector3d& d : loop_guard.Check(o.id, o.centroid_B))
-          loops.push_back({{"object", planning::ObjectName(o.id)}, {"direction_m", ToJson(d)}});
-      loop_breaks = loop_guard.breaks();
-      if (!loops.empty()) sj["push_loops_broken"] = loops;
-
-      planning::TableClearingProblem problem = planning::ToProblem(state, "step_" + std::to_string(step));
-      // Push-loop breaking: directions forbidden for an object become ik_unfeasible_dir facts.
-      for (const auto& so : state.objects) {
-        for (int k = 0; k < 4; ++k) {
-          const bool forbid = config_.push == PushMode::kOff || loop_guard.Forbidden(so.id, so.geometry.frame.directions_B[k]);
-          if (forbid) problem.init.push_back({"ik_unfeasible_dir", {so.name, planning::DirectionNames()[k]}});
-        }
-      }
-
-      // Plan with IK backtracking; the oracle builds (and caches) the motion of an action.
-      std::map<std::string, MotionResult> motions;
-      double motion_time_s = 0;
-      const JointVector q_now = backend_->joints();
-      auto oracle = [&](const planning::PlanStep& action) -> planning::Feasibility {
-        const auto t_oracle = Clock::now();
-        planning::Feasibility verdict;
-        const planning::SymbolicObject* object = action.args.empty() ? nullptr : state.FindObject(action.args[0]);
-        if (!object) {
-          verdict = {false, "unknown object"};
-        } else if (action.action == "grasp") {
-          const planning::GraspGeometry& g = object->geometry.grasp;
-          if (!g.graspable) {
-            verdict = {false, "not graspable: " + g.reason};
-          } else {
-            // The two fingers are interchangeable: the grasp turned by 180 deg about the approach axis
-            // is the same grasp, and the arm may reach one and not the other (wrist limits).
-            GraspTarget target;
-            target.X_BG = g.X_BG;
-            target.pregrasp_distance_m = (g.X_BG.translation() - g.X_BG_pregrasp.translation()).norm();
-            target.drop_offset_m = world_.bin.DropOffset(grasps);
-            MotionResult m = PlanGrasp(*kinematics_, world_, target, q_now, config_.motion);
-            if (!m.ok()) {
-              GraspTarget turned = target;
-              turned.X_BG.linear() = g.X_BG.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-              MotionResult m2 = PlanGrasp(*kinematics_, world_, turned, q_now, config_.motion);
-              if (m2.ok()) m = std::move(m2);
-            }
-            verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
-            motions[action.Text()] = std::move(m);
-          }
-        } else if (action.action == "push" && action.args.size() == 2) {
-          const int k = DirectionIndex(action.args[1]);
-          if (k < 0 || config_.push == PushMode::kOff) {
-            verdict = {false, config_.push == PushMode::kOff ? "pushes are off" : "unknown direction"};
-          } else {
-            const planning::PushGeometry& p = object->geometry.push[k];
-            PushTarget target;
-            target.X_BG_start = p.X_BG_start;
-            target.direction_B = p.direction_B;
-            target.push_length_m = p.length_m;
-            target.gap_m = p.gap_m;
-            if (object->geometry.grasp.graspable) {
-              GraspTarget future;
-              Eigen::Isometry3d X = object->geometry.grasp.X_BG;
-              X.translation() += p.length_m * p.direction_B;
-              future.X_BG = X;
-              future.pregrasp_distance_m = predicate_config.geometry.pregrasp_distance_m;
-              target.future_grasp = future;
-            }
-            MotionResult m = PlanPush(*kinematics_, world_, target, q_now, config_.motion);
-            verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
-            motions[action.Text()] = std::move(m);
-          }
-        } else {
-          verdict = {false, "unknown action " + action.action};
-        }
-        motion_time_s += Since(t_oracle);
-        return verdict;
-      };
-      t0 = Clock::now();
-      planning::BacktrackingResult plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
-      if (plan.outcome == planning::BacktrackingOutcome::kNoPlan && plan.planner_status == planning::PlanStatus::kUnsolvable &&
-          problem.goal_removed.size() > 1) {
-        // Proven: not every object can be cleared, whatever the order (e.g. two too-wide objects that
-        // block each other's neighbours). Keep in the goal only the objects that can be removed on
-        // their own, and clear those; the others are reported with what blocks them.
-        std::vector<std::string> clearable, unclearable;
-        for (const auto& o : problem.goal_removed) {
-          planning::TableClearingProblem single = problem;
-          single.goal_removed = {o};
-          planning::PlanningInput input;
-          input.domain_text = domain;
-          input.problem_text = planning::WriteProblemPddl(single);
-          (planner->Solve(input, limits).status == planning::PlanStatus::kSolved ? clearable : unclearable).push_back(o);
-        }
-        sj["unclearable_objects"] = unclearable;
-        if (!clearable.empty()) {
-          problem.goal_removed = clearable;
-          plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
-        }
-      }
-      const double plan_total_s = Since(t0);
-      AddTime("planning", "planning_s", plan_total_s - motion_time_s, &stage_time_s, &sj);
+      AddTime("planning", "planning_s", planning_s - motion_time_s, &stage_time_s, &sj);
       AddTime("motion", "motion_s", motion_time_s, &stage_time_s, &sj);
       artifacts.problem_pddl = planning::WriteProblemPddl(plan.problem);
       backtracks += static_cast<int>(plan.rejected.size());
@@ -539,6 +591,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
         backend_->home();
       }
       record->executed.push_back(action.Text());
+      relaxed_actions += rung > 0;
 
       const bool is_grasp = action.action == "grasp";
       if (is_grasp) {

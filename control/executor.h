@@ -43,6 +43,19 @@ inline planning::PredicateConfig ExecutorPredicateDefaults() {
   return c;
 }
 
+/// One rung of the executor's fallback ladder. Where no plan exists under the predicates as
+/// configured (a dense cluster: every grasp has a neighbour within the grasp clearance, every push
+/// would brush one), the executor recomputes the symbolic state with these tolerances and plans
+/// again, rung after rung, before it gives up: a careful person first looks for an action that
+/// touches nothing, then for one that touches a neighbour least. Each rung must be at least as
+/// permissive as the one before. The predicates' collisions at the grasp pose and at the push start
+/// (and on its descent) are never relaxed; only how close a grasp may come to a neighbour and how
+/// much deeper a push may drive into one than it already is.
+struct Relaxation {
+  double contact_tolerance_m = 0.015;  ///< replaces PredicateConfig::contact_tolerance_m
+  double grasp_clearance_m = 0.0;      ///< replaces PredicateConfig::grasp_clearance_m
+};
+
 /// How pushes are used (issue 8, the thesis' planned experiments).
 enum class PushMode {
   kUntilGraspable,  ///< push length: until the object's grasp is clear (the thesis' final rule)
@@ -75,6 +88,9 @@ struct ExecutorConfig {
   /// value, the grasp clearance: 1 cm instead of 2 cm (see ExecutorPredicateDefaults).
   planning::PredicateConfig predicates = ExecutorPredicateDefaults();
   MotionConfig motion;                                 ///< JSON "motion"
+  /// JSON "relaxations": [{"contact_tolerance_m": .., "grasp_clearance_m": ..}, ...]; [] = plan
+  /// with the predicates as configured only (the thesis' behaviour).
+  std::vector<Relaxation> relaxations = {{0.015, 0.0}, {0.03, 0.0}};
   nlohmann::json source_json = nlohmann::json::object();  ///< the JSON this config was read from
 
   /// Throws BadInput naming the bad field.
@@ -120,6 +136,7 @@ struct StepArtifacts {
   const perception::TabletopScene* scene = nullptr;    ///< the objects of this step
   const planning::SymbolicState* state = nullptr;      ///< the symbolic state
   std::string chosen_action;                           ///< the executed action ("" if none)
+  int relaxation_rung = 0;                             ///< the rung of the fallback ladder it was planned on (0: none)
   std::string problem_pddl;                            ///< the PDDL problem of this step
 };
 

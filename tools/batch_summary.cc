@@ -31,6 +31,7 @@ void AddEpisode(const nlohmann::json& line, BatchSummary* s) {
   s->backtracks += get("backtracks");
   s->disturbances += get("disturbances");
   s->loop_breaks += get("loop_breaks");
+  s->relaxed_actions += get("relaxed_actions");
   s->wall_time_s += m.value("wall_time_s", 0.0);
   if (m.contains("stage_time_s") && m["stage_time_s"].is_object()) {
     for (auto it = m["stage_time_s"].begin(); it != m["stage_time_s"].end(); ++it) {
@@ -88,6 +89,7 @@ std::string FormatSummary(const BatchSummary& s) {
   row("failed grasps", std::to_string(s.failed_grasps));
   row("backtracks", std::to_string(s.backtracks));
   row("push loops broken", std::to_string(s.loop_breaks));
+  row("actions on a relaxed rung", std::to_string(s.relaxed_actions));
   row("episodes crashed or killed", std::to_string(s.crashed));
   row("mean wall time per action", num("%.2f s", Ratio(s.wall_time_s, s.actions)));
   for (const auto& [name, t] : s.stage_time_s)
@@ -102,7 +104,8 @@ nlohmann::json SummaryJson(const BatchSummary& s) {
                       {"actions", s.actions},       {"grasps", s.grasps},
                       {"pushes", s.pushes},         {"failed_grasps", s.failed_grasps},
                       {"backtracks", s.backtracks}, {"disturbances", s.disturbances},
-                      {"loop_breaks", s.loop_breaks}, {"wall_time_s", s.wall_time_s},
+                      {"loop_breaks", s.loop_breaks}, {"relaxed_actions", s.relaxed_actions},
+                      {"wall_time_s", s.wall_time_s},
                       {"removed_fraction", Ratio(s.removed, s.objects)},
                       {"cleared_fraction", Ratio(s.cleared, s.episodes)},
                       {"actions_per_object", Ratio(s.actions, s.objects)},

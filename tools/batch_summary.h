@@ -26,6 +26,7 @@ struct BatchSummary {
   int backtracks = 0;           ///< infeasible first actions replanned
   int disturbances = 0;         ///< non-target objects moved > 2 cm or turned > 15 deg by an action
   int loop_breaks = 0;          ///< push loops detected and broken
+  int relaxed_actions = 0;      ///< actions planned on a relaxed rung of the fallback ladder
   double wall_time_s = 0;       ///< total wall time of all episodes
   std::vector<std::pair<std::string, double>> stage_time_s;  ///< total time per stage, in stage order
   std::vector<std::string> outcomes;  ///< outcome of each episode, in order

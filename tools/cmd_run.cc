@@ -64,6 +64,11 @@ constexpr const char* kRunHelp =
     "                        metrics; --scene, --random, --seed and --noise belong to the simulator\n"
     "                        (give them to `declutter sim-bridge`)\n"
     "  --ros-config FILE     with --backend ros: the same as --config\n\n"
+    "fallback ladder: where the predicates as configured leave no plan (a dense cluster), each step\n"
+    "plans again with looser tolerances before it gives up: rung 1 lets a grasp pass a neighbour\n"
+    "without clearance and a push drive 1.5 cm deeper into one than it already is, rung 2 3 cm\n"
+    "(executor config \"relaxations\"; [] turns the ladder off). Such actions are counted as\n"
+    "relaxed_actions and marked in the images.\n\n"
     "exit codes: 0 table cleared; 3 objects left (no plan, budget, repeated state); 4 time budget;\n"
     "            5 backend failure or perception failure (with --backend ros also: no master, no joint\n"
     "            states, the master went away); 2 bad input; 6 --backend ros in a build without ROS;\n"
@@ -267,14 +272,17 @@ int RunRun(const std::vector<std::string>& tokens) {
     outcome = RunEpisode(spec, output, command_line, &record);
   }
   const auto& m = record.metrics;
+  const int relaxed = m.value("relaxed_actions", 0);
+  const std::string relaxed_note = relaxed > 0 ? ", " + std::to_string(relaxed) + " on a relaxed rung" : "";
   if (m.contains("removed")) {
-    std::printf("%s: %s after %d actions (%d grasps, %d pushes); removed %d of %d objects; %d disturbances; %.1f s\n",
+    std::printf("%s: %s after %d actions (%d grasps, %d pushes%s); removed %d of %d objects; %d disturbances; %.1f s\n",
                 output.dir.c_str(), record.outcome.c_str(), m.value("actions", 0), m.value("grasps", 0),
-                m.value("pushes", 0), m.value("removed", 0), m.value("objects_start", 0), m.value("disturbances", 0),
-                m.value("wall_time_s", 0.0));
+                m.value("pushes", 0), relaxed_note.c_str(), m.value("removed", 0), m.value("objects_start", 0),
+                m.value("disturbances", 0), m.value("wall_time_s", 0.0));
   } else {  // --backend ros: no ground truth
-    std::printf("%s: %s after %d actions (%d grasps, %d pushes); %.1f s\n", output.dir.c_str(), record.outcome.c_str(),
-                m.value("actions", 0), m.value("grasps", 0), m.value("pushes", 0), m.value("wall_time_s", 0.0));
+    std::printf("%s: %s after %d actions (%d grasps, %d pushes%s); %.1f s\n", output.dir.c_str(), record.outcome.c_str(),
+                m.value("actions", 0), m.value("grasps", 0), m.value("pushes", 0), relaxed_note.c_str(),
+                m.value("wall_time_s", 0.0));
   }
   std::printf("record: %s/episode.json%s\n", output.dir.c_str(), output.images ? " (images: contact_sheet.png)" : "");
   return ExitCodeFor(outcome);

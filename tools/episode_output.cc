@@ -95,7 +95,9 @@ void EpisodeWriter::OnStep(const control::EpisodeRecord& record, const control::
   RgbImage tile(cam_small.width + top_small.width, tile_h + 20, 255, 255, 255);
   Paste(&tile, cam_small, 0, 20);
   Paste(&tile, top_small, cam_small.width, 20);
-  DrawText(&tile, 4, 4, std::to_string(index) + ": " + artifacts.chosen_action, colors::kBlack, 1);
+  const std::string rung =
+      artifacts.relaxation_rung > 0 ? " (relaxed, rung " + std::to_string(artifacts.relaxation_rung) + ")" : "";
+  DrawText(&tile, 4, 4, std::to_string(index) + ": " + artifacts.chosen_action + rung, colors::kBlack, 1);
   sheet_tiles_.push_back(tile);
   const std::string frame_file = name + "_tile.png";
   WritePngRgb(frame_file, tile);

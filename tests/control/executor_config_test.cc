@@ -28,3 +28,39 @@ TEST_CASE("The executor keeps its own grasp clearance unless the JSON sets one",
     CHECK(std::string(e.what()).find("c.json") != std::string::npos);
   }
 }
+
+TEST_CASE("The fallback ladder reads, validates and round-trips", "[control][config]") {
+  // Default: two rungs, each more permissive than the predicates as configured.
+  const ExecutorConfig d;
+  REQUIRE(d.relaxations.size() == 2);
+  CHECK(d.relaxations[0].contact_tolerance_m > d.predicates.contact_tolerance_m);
+  CHECK(d.relaxations[0].grasp_clearance_m < d.predicates.grasp_clearance_m);
+  CHECK(d.relaxations[1].contact_tolerance_m > d.relaxations[0].contact_tolerance_m);
+  // [] turns it off; a list replaces the default; ToJson writes what FromJson reads.
+  CHECK(ExecutorConfig::FromJson(nlohmann::json::parse(R"({"relaxations": []})"), "a.json").relaxations.empty());
+  const ExecutorConfig one = ExecutorConfig::FromJson(
+      nlohmann::json::parse(R"({"relaxations": [{"contact_tolerance_m": 0.02, "grasp_clearance_m": 0.005}]})"), "b.json");
+  REQUIRE(one.relaxations.size() == 1);
+  CHECK(one.relaxations[0].contact_tolerance_m == Approx(0.02));
+  CHECK(one.relaxations[0].grasp_clearance_m == Approx(0.005));
+  const ExecutorConfig back = ExecutorConfig::FromJson(one.ToJson(), "round trip");
+  REQUIRE(back.relaxations.size() == 1);
+  CHECK(back.relaxations[0].contact_tolerance_m == Approx(0.02));
+  // A rung stricter than the one before, a missing field and an unknown one are named.
+  auto error = [](const char* text) {
+    try {
+      ExecutorConfig::FromJson(nlohmann::json::parse(text), "c.json");
+    } catch (const BadInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(error(R"({"relaxations": [{"contact_tolerance_m": 0.001, "grasp_clearance_m": 0.0}]})").find("relaxations[0].contact_tolerance_m") !=
+        std::string::npos);
+  CHECK(error(R"({"relaxations": [{"contact_tolerance_m": 0.02, "grasp_clearance_m": 0.0},
+                                  {"contact_tolerance_m": 0.03, "grasp_clearance_m": 0.005}]})")
+            .find("relaxations[1].grasp_clearance_m") != std::string::npos);
+  CHECK(error(R"({"relaxations": [{"contact_tolerance_m": 0.02}]})").find("grasp_clearance_m") != std::string::npos);
+  CHECK(error(R"({"relaxations": [{"contact_tolerance_m": 0.02, "grasp_clearance_m": 0.0, "depth": 1}]})").find("depth") !=
+        std::string::npos);
+}

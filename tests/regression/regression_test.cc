@@ -72,6 +72,22 @@ void CheckScenario(const std::string& expect_path) {
   if (expect.contains("max_pushes")) CHECK(m.at("pushes").get<int>() <= expect.at("max_pushes").get<int>());
   if (expect.contains("min_pushes")) CHECK(m.at("pushes").get<int>() >= expect.at("min_pushes").get<int>());
   if (expect.contains("min_removed")) CHECK(m.at("removed").get<int>() >= expect.at("min_removed").get<int>());
+  if (expect.contains("min_relaxed_actions"))
+    CHECK(m.at("relaxed_actions").get<int>() >= expect.at("min_relaxed_actions").get<int>());
+  if (expect.contains("strict_outcome")) {
+    // The same scene without the fallback ladder: what the predicates as configured allow.
+    const std::string strict_out = out + "_strict";
+    const std::string config = strict_out + "/strict.json";
+    std::system(("mkdir -p '" + strict_out + "'").c_str());
+    WriteTextFile(config, R"({"relaxations": []})");
+    const std::string strict_cmd = std::string(DECLUTTER_BINARY_DIR) + "/declutter run --scene '" + scene +
+                                   "' --seed 0 --config '" + config + "' --out '" + strict_out + "' > '" + strict_out +
+                                   ".log' 2>&1";
+    INFO("without relaxations: " << strict_cmd);
+    const int strict_status = std::system(strict_cmd.c_str());
+    REQUIRE(WIFEXITED(strict_status));
+    CHECK(LoadJsonFile(strict_out + "/episode.json").at("outcome") == expect.at("strict_outcome"));
+  }
   if (expect.value("unreachable_reported", false)) {
     const nlohmann::json& last = record.at("steps").back();
     REQUIRE(last.contains("no_plan"));
@@ -113,7 +129,7 @@ void CheckScenario(const std::string& expect_path) {
 }  // namespace
 
 // One test case per scenario, so that CTest runs them in parallel.
-const char* const kScenarios[] = {"separated", "stack", "unreachable", "blocked_pair"};
+const char* const kScenarios[] = {"separated", "stack", "unreachable", "blocked_pair", "corner_cluster"};
 
 TEST_CASE("Every regression expectation file has a test case", "[regression]") {
   for (const auto& f : ExpectationFiles()) {
@@ -134,4 +150,7 @@ TEST_CASE("Regression: the unreachable object is reported", "[regression]") {
 }
 TEST_CASE("Regression: mutually blocked grasps are freed by a push", "[regression]") {
   CheckScenario(DataPath("scenes/regression/blocked_pair.expect.json"));
+}
+TEST_CASE("Regression: a touching cluster with no careful action is cleared down the fallback ladder", "[regression]") {
+  CheckScenario(DataPath("scenes/regression/corner_cluster.expect.json"));
 }
