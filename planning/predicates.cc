@@ -239,8 +239,8 @@ namespace {
 // The object's penetration of neighbour i before the push: its hull and the neighbour's touch or
 // overlap by a few millimetres where the two stand flush (sensor noise). The object's sweep and the
 // pusher's path beside the object's side are judged against it.
-double StartPenetration(FrameGeometry* f, int i, int j) {
-  return std::max(0.0, -SignedDistance(At(f->hulls[j]), At(f->hulls[i]), 0.0, &f->stats));
+double StartPenetration(FrameGeometry* f, int i, int j, const Eigen::Isometry3d& X_i = Eigen::Isometry3d::Identity()) {
+  return std::max(0.0, -SignedDistance(At(f->hulls[j]), At(f->hulls[i], X_i), 0.0, &f->stats));
 }
 
 // Where the closed gripper placed at X (the push start) hits neighbour i: at the start, on the
@@ -249,22 +249,23 @@ double StartPenetration(FrameGeometry* f, int i, int j) {
 // touching neighbour as the object itself does). Empty when it is clear.
 std::vector<std::string> PusherCollisions(FrameGeometry* f, const GripperModel& gripper, const Eigen::Isometry3d& X,
                                           const std::vector<ConvexSolid>& path_G, double travel_m, int i, double pen0,
-                                          const PredicateConfig& c) {
+                                          const PredicateConfig& c,
+                                          const Eigen::Isometry3d& X_i = Eigen::Isometry3d::Identity()) {
   const auto& parts = gripper.closed();
   std::vector<std::string> why;
   for (std::size_t p = 0; p < parts.size(); ++p) {
-    const double d = SignedDistance(At(parts[p].solid, X), At(f->hulls[i]), 0.0, &f->stats);
+    const double d = SignedDistance(At(parts[p].solid, X), At(f->hulls[i], X_i), 0.0, &f->stats);
     if (d < 0) {
       why.push_back("closed gripper " + parts[p].name + " at the push start collides" + Fmt(" (depth %.3f m)", -d));
       break;
     }
   }
   for (std::size_t p = 0; p < parts.size() && why.empty(); ++p) {
-    const double d = SignedDistance(At(f->push_descent_G[p], X), At(f->hulls[i]), 0.0, &f->stats);
+    const double d = SignedDistance(At(f->push_descent_G[p], X), At(f->hulls[i], X_i), 0.0, &f->stats);
     if (d < 0) why.push_back("closed gripper " + parts[p].name + Fmt(" collides on the descent from %.2f m above", c.push_descent_height_m));
   }
   for (std::size_t p = 0; p < parts.size(); ++p) {
-    const double d = SignedDistance(At(path_G[p], X), At(f->hulls[i]), 0.0, &f->stats);
+    const double d = SignedDistance(At(path_G[p], X), At(f->hulls[i], X_i), 0.0, &f->stats);
     if (-d > pen0 + c.contact_tolerance_m) {
       why.push_back("closed gripper " + parts[p].name + Fmt(" collides along its %.3f m path (depth %.3f m)", travel_m, -d));
       break;
@@ -387,7 +388,8 @@ void ChoosePusherPlacement(FrameGeometry* f, const GripperModel& gripper, int j,
 
 }  // namespace
 
-void ComputePushes(FrameGeometry* f, const GripperModel& gripper, int j, const PredicateConfig& c) {
+void ComputePushes(FrameGeometry* f, const GripperModel& gripper, int j, const PredicateConfig& c,
+                   const std::function<bool(int, double)>& frees_pushes) {
   ObjectGeometry& g = f->objects[j];
   const int n = static_cast<int>(f->objects.size());
   // The graspable neighbours whose grasp approach object j's hull blocks now.
@@ -407,9 +409,11 @@ void ComputePushes(FrameGeometry* f, const GripperModel& gripper, int j, const P
     const Eigen::Vector3d d = push.direction_B;
     // The push isolates the object (the domain's push effect drops every block fact involving it):
     // after s its own grasp (if it has one) is clear of the others, and its hull is clear of the
-    // grasps of the others that it blocks now. A pushed object that is too wide to be grasped
-    // itself is pushed until it frees its neighbours' grasps.
+    // grasps of the others that it blocks now (and, where the caller asks, the pushes it blocks:
+    // `frees_pushes`). A pushed object that is too wide to be grasped itself is pushed until it
+    // frees its neighbours.
     auto clear_after = [&](double s) {
+      if (frees_pushes && !frees_pushes(k, s)) return false;
       if (g.grasp.graspable) {
         const Eigen::Isometry3d X = Shift(s * d) * g.grasp.X_BG;
         for (int i = 0; i < n; ++i) {
@@ -434,7 +438,7 @@ void ComputePushes(FrameGeometry* f, const GripperModel& gripper, int j, const P
       return TableViolation(*f, j, k, s, margin) <= start_violation + 1e-9;
     };
     const PushLengthChoice choice = ChoosePushLength(g.frame, k, c.geometry, clear_after, on_table);
-    SetPushLength(choice.length_m, choice.reason, c.geometry, &push);
+    SetPushLength(choice.length_m, choice.reason + (frees_pushes ? " (and the pushes it blocked)" : ""), c.geometry, &push);
     push.off_table = choice.off_table;
     ChoosePusherPlacement(f, gripper, j, k, c, &push);
     // Cost: clearance of the closed gripper at the push start to the nearest other object.
@@ -465,13 +469,14 @@ PushSweeps BuildPushSweeps(FrameGeometry* f, const GripperModel& gripper, int j,
 }
 
 Verdict BlockDirPredicate(FrameGeometry* f, const GripperModel& gripper, const PushSweeps& s, int i, int j, int k,
-                          const PredicateConfig& c) {
+                          const PredicateConfig& c, const Eigen::Isometry3d& X_blocker) {
   Verdict v;
   const PushGeometry& push = f->objects[j].push[k];
-  const double pen0 = StartPenetration(f, i, j);
-  std::vector<std::string> why = PusherCollisions(f, gripper, push.X_BG_start, s.path_G, push.gap_m + push.length_m, i, pen0, c);
+  const double pen0 = StartPenetration(f, i, j, X_blocker);
+  std::vector<std::string> why =
+      PusherCollisions(f, gripper, push.X_BG_start, s.path_G, push.gap_m + push.length_m, i, pen0, c, X_blocker);
   if (push.length_m > 0) {
-    const double d1 = SignedDistance(At(s.object), At(f->hulls[i]), 0.0, &f->stats);
+    const double d1 = SignedDistance(At(s.object), At(f->hulls[i], X_blocker), 0.0, &f->stats);
     const double pen1 = std::max(0.0, -d1);
     if (pen1 > pen0 + c.contact_tolerance_m) {
       why.push_back(Fmt("swept hull over %.3f m penetrates %.3f m", push.length_m, pen1) +

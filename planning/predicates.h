@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -89,8 +90,11 @@ Verdict BlockGraspPredicate(FrameGeometry* frame, const GripperModel& gripper, i
 /// neighbour does not block, else the one that comes closest to free (called by BuildFrameGeometry).
 void ChooseGrasps(FrameGeometry* frame, const GripperModel& gripper, const PredicateConfig& config);
 /// Sets the push length (config rule), the off-table flag, the clearance and the cost of each push of
-/// object j.
-void ComputePushes(FrameGeometry* frame, const GripperModel& gripper, int j, const PredicateConfig& config);
+/// object j. With the until-graspable rule a push is as long as it takes to clear j's own grasp and
+/// the grasps j blocks; `frees_pushes(k, s)`, where given, must hold too (ComputeSymbolicState asks
+/// a too-wide object that blocks no grasp to free the pushes it blocks).
+void ComputePushes(FrameGeometry* frame, const GripperModel& gripper, int j, const PredicateConfig& config,
+                   const std::function<bool(int k, double s)>& frees_pushes = {});
 
 /// Swept solids of one push, built once and shared by the checks against every other object.
 struct PushSweeps {
@@ -100,8 +104,10 @@ struct PushSweeps {
 /// Builds the sweeps of push k of object j (after ComputePushes).
 PushSweeps BuildPushSweeps(FrameGeometry* frame, const GripperModel& gripper, int j, int k,
                            const PredicateConfig& config);
-/// block_dir(blocker, pushed, k) given the push's sweeps.
+/// block_dir(blocker, pushed, k) given the push's sweeps; `X_blocker` moves the blocker's hull (to
+/// ask whether a push of the blocker would free the push).
 Verdict BlockDirPredicate(FrameGeometry* frame, const GripperModel& gripper, const PushSweeps& sweeps, int blocker,
-                          int pushed, int k, const PredicateConfig& config);
+                          int pushed, int k, const PredicateConfig& config,
+                          const Eigen::Isometry3d& X_blocker = Eigen::Isometry3d::Identity());
 
 }  // namespace declutter::planning

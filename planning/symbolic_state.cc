@@ -59,8 +59,8 @@ SymbolicState ComputeSymbolicState(const perception::TabletopScene& scene, const
       if (v.holds) st.facts.push_back({{"block_grasp", {names[i], names[j]}}, v.reason});
     }
   }
-  for (int j = 0; j < n; ++j) {
-    ComputePushes(&f, gripper, j, config);
+  // The block_dir facts of object j's pushes (j pushed), and their notes.
+  auto add_push_facts = [&](int j) {
     for (int k = 0; k < 4; ++k) {
       const PushGeometry& push = f.objects[j].push[k];
       if (push.off_table)
@@ -76,6 +76,58 @@ SymbolicState ComputeSymbolicState(const perception::TabletopScene& scene, const
                          push.length_reason + "), clearance " +
                          (std::isfinite(push.clearance_m) ? Fmt("%.3f m", push.clearance_m) : std::string("none")) +
                          ", cost " + std::to_string(push.cost));
+    }
+  };
+  for (int j = 0; j < n; ++j) {
+    ComputePushes(&f, gripper, j, config);
+    add_push_facts(j);
+  }
+  // An object too wide to be grasped stays on the table: it is pushed only for its neighbours'
+  // sake, and the domain takes a push as isolating it (afterwards it blocks nobody). Its pushes go
+  // on until the grasps it blocks are clear; where it blocks no grasp but a neighbour's push, that
+  // rule stops after one step and the planner would push it again and again by a step, the push
+  // it blocks still blocked. So such pushes go on until the pushes it blocks are free (each judged
+  // against its hull moved along; the pushed neighbour may find a placement that is free sooner),
+  // and their own facts are computed again.
+  if (config.geometry.push_length_rule == PushLengthRule::kUntilGraspable) {
+    auto index_of = [&](const std::string& name) {
+      return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+    };
+    auto direction_of = [&](const std::string& dir) {
+      return static_cast<int>(std::find(dirs.begin(), dirs.end(), dir) - dirs.begin());
+    };
+    for (int j = 0; j < n; ++j) {
+      if (f.objects[j].grasp.graspable) continue;
+      std::vector<std::pair<int, int>> blocked;  // (pushed object, direction) that j blocks
+      bool blocks_grasp = false;
+      for (const auto& fact : st.facts) {
+        if (fact.atom.args.size() < 2 || fact.atom.args[0] != names[j] || fact.atom.args[1] == names[j]) continue;
+        if (fact.atom.predicate == "block_grasp") blocks_grasp = true;
+        if (fact.atom.predicate == "block_dir")
+          blocked.emplace_back(index_of(fact.atom.args[1]), direction_of(fact.atom.args[2]));
+      }
+      if (blocks_grasp || blocked.empty()) continue;
+      std::vector<PushSweeps> sweeps;
+      for (const auto& [i, k] : blocked) sweeps.push_back(BuildPushSweeps(&f, gripper, i, k, config));
+      auto frees_pushes = [&](int k, double s) {
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+        X.translation() = s * f.objects[j].push[k].direction_B;
+        for (std::size_t b = 0; b < blocked.size(); ++b)
+          if (BlockDirPredicate(&f, gripper, sweeps[b], j, blocked[b].first, blocked[b].second, config, X).holds)
+            return false;
+        return true;
+      };
+      ComputePushes(&f, gripper, j, config, frees_pushes);
+      const std::string pushed_note = names[j] + " push ";
+      st.facts.erase(std::remove_if(st.facts.begin(), st.facts.end(),
+                                    [&](const Fact& x) {
+                                      return x.atom.predicate == "block_dir" && x.atom.args[1] == names[j];
+                                    }),
+                     st.facts.end());
+      st.notes.erase(std::remove_if(st.notes.begin(), st.notes.end(),
+                                    [&](const std::string& note) { return note.rfind(pushed_note, 0) == 0; }),
+                     st.notes.end());
+      add_push_facts(j);
     }
   }
   std::stable_sort(st.facts.begin(), st.facts.end(), [](const Fact& a, const Fact& b) { return a.atom < b.atom; });

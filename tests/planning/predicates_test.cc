@@ -426,3 +426,39 @@ TEST_CASE("Pushes of tall objects: fingertips low, across the push, so the objec
     CHECK(p.X_BG_start.translation().z() == Approx(0.11 - c.geometry.push_cover_depth_m));
   }
 }
+
+TEST_CASE("A blocker too wide to be grasped is pushed until the push it blocks is free", "[planning][predicates]") {
+  // o1: a graspable 4 x 6 cm box. o0: 10 x 10 cm, too wide, 3 cm beyond o1's +y face, where the
+  // pusher must stand to push o1 along -y. o0 blocks no grasp, so freeing grasps alone would send
+  // it off by one 3 cm step, after which the push of o1 would still be blocked.
+  const double y0 = 0.03 + 0.03 + 0.05;
+  const auto scene = MakeScene({Box(0, 0.50, y0, {0.10, 0.10, 0.06}), Box(1, 0.50, 0.0, kSize)});
+  const auto st = Compute(scene);
+  std::cout << FormatState(st);
+  REQUIRE(st.Holds({"block_grasp", {"o0", "o0"}}));
+  REQUIRE_FALSE(st.Holds({"block_grasp", {"o0", "o1"}}));
+  const std::string blocked_dir = Dir(st, "o1", -kY);
+  REQUIRE(st.Holds(BlockDir("o0", "o1", blocked_dir)));
+  // o0's pushes away from o1 (+y) and along its side (+-x) go on until that push is free: moved by
+  // its push, o0 no longer blocks it (the blocked push judged again against the moved scene).
+  for (const Eigen::Vector3d& v : {Eigen::Vector3d(kY), Eigen::Vector3d(kX), Eigen::Vector3d(-kX)}) {
+    const std::string d = Dir(st, "o0", v);
+    const PushGeometry* push = nullptr;
+    for (int k = 0; k < 4; ++k)
+      if (DirectionNames()[k] == d) push = &st.FindObject("o0")->geometry.push[k];
+    REQUIRE(push != nullptr);
+    INFO("o0 pushed along " << v.transpose() << ": " << push->length_reason);
+    CHECK(push->length_m > 0.03 + 1e-9);
+    CHECK(push->length_reason.find("until clear") != std::string::npos);
+    sim::Scene moved = scene;
+    moved.objects[0].position_m += push->length_m * push->direction_B;
+    const auto after = Compute(moved);
+    CHECK_FALSE(after.Holds(BlockDir("o0", "o1", Dir(after, "o1", -kY))));
+    CHECK(push->length_reason.find("and the pushes it blocked") != std::string::npos);
+    // The one 3 cm step that frees the grasps would not have done.
+    sim::Scene one_step = scene;
+    one_step.objects[0].position_m += 0.03 * push->direction_B;
+    const auto stepped = Compute(one_step);
+    CHECK(stepped.Holds(BlockDir("o0", "o1", Dir(stepped, "o1", -kY))));
+  }
+}
