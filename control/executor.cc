@@ -238,6 +238,63 @@ std::string LayoutSignature(const perception::TabletopScene& scene) {
 
 }  // namespace
 
+planning::Feasibility Executor::CheckAction(const planning::SymbolicState& state, const planning::PlanStep& action,
+                                            const JointVector& q_now, int drops, double pregrasp_distance_m,
+                                            std::map<std::string, MotionResult>* motions) const {
+  planning::Feasibility verdict;
+  const planning::SymbolicObject* object = action.args.empty() ? nullptr : state.FindObject(action.args[0]);
+  if (!object) {
+    verdict = {false, "unknown object"};
+  } else if (action.action == "grasp") {
+    const planning::GraspGeometry& g = object->geometry.grasp;
+    if (!g.graspable) {
+      verdict = {false, "not graspable: " + g.reason};
+    } else {
+      // The two fingers are interchangeable: the grasp turned by 180 deg about the approach axis
+      // is the same grasp, and the arm may reach one and not the other (wrist limits).
+      GraspTarget target;
+      target.X_BG = g.X_BG;
+      target.pregrasp_distance_m = (g.X_BG.translation() - g.X_BG_pregrasp.translation()).norm();
+      target.drop_offset_m = world_.bin.DropOffset(drops);
+      MotionResult m = PlanGrasp(*kinematics_, world_, target, q_now, config_.motion);
+      if (!m.ok()) {
+        GraspTarget turned = target;
+        turned.X_BG.linear() = g.X_BG.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        MotionResult m2 = PlanGrasp(*kinematics_, world_, turned, q_now, config_.motion);
+        if (m2.ok()) m = std::move(m2);
+      }
+      verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
+      (*motions)[action.Text()] = std::move(m);
+    }
+  } else if (action.action == "push" && action.args.size() == 2) {
+    const int k = DirectionIndex(action.args[1]);
+    if (k < 0 || config_.push == PushMode::kOff) {
+      verdict = {false, config_.push == PushMode::kOff ? "pushes are off" : "unknown direction"};
+    } else {
+      const planning::PushGeometry& p = object->geometry.push[k];
+      PushTarget target;
+      target.X_BG_start = p.X_BG_start;
+      target.direction_B = p.direction_B;
+      target.push_length_m = p.length_m;
+      target.gap_m = p.gap_m;
+      if (object->geometry.grasp.graspable) {
+        GraspTarget future;
+        Eigen::Isometry3d X = object->geometry.grasp.X_BG;
+        X.translation() += p.length_m * p.direction_B;
+        future.X_BG = X;
+        future.pregrasp_distance_m = pregrasp_distance_m;
+        target.future_grasp = future;
+      }
+      MotionResult m = PlanPush(*kinematics_, world_, target, q_now, config_.motion);
+      verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
+      (*motions)[action.Text()] = std::move(m);
+    }
+  } else {
+    verdict = {false, "unknown action " + action.action};
+  }
+  return verdict;
+}
+
 EpisodeOutcome Executor::Run(EpisodeRecord* record) {
   DECLUTTER_THROW_UNLESS(record != nullptr);
   const auto t_episode = Clock::now();
@@ -405,59 +462,10 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
 
         // Plan with IK backtracking; the oracle builds (and caches) the motion of an action.
         motions.clear();
-        auto oracle = [&](const planning::PlanStep& action) -> planning::Feasibility {
+        auto oracle = [&](const planning::PlanStep& action) {
           const auto t_oracle = Clock::now();
-          planning::Feasibility verdict;
-          const planning::SymbolicObject* object = action.args.empty() ? nullptr : state.FindObject(action.args[0]);
-          if (!object) {
-            verdict = {false, "unknown object"};
-          } else if (action.action == "grasp") {
-            const planning::GraspGeometry& g = object->geometry.grasp;
-            if (!g.graspable) {
-              verdict = {false, "not graspable: " + g.reason};
-            } else {
-              // The two fingers are interchangeable: the grasp turned by 180 deg about the approach axis
-              // is the same grasp, and the arm may reach one and not the other (wrist limits).
-              GraspTarget target;
-              target.X_BG = g.X_BG;
-              target.pregrasp_distance_m = (g.X_BG.translation() - g.X_BG_pregrasp.translation()).norm();
-              target.drop_offset_m = world_.bin.DropOffset(grasps);
-              MotionResult m = PlanGrasp(*kinematics_, world_, target, q_now, config_.motion);
-              if (!m.ok()) {
-                GraspTarget turned = target;
-                turned.X_BG.linear() = g.X_BG.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-                MotionResult m2 = PlanGrasp(*kinematics_, world_, turned, q_now, config_.motion);
-                if (m2.ok()) m = std::move(m2);
-              }
-              verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
-              motions[action.Text()] = std::move(m);
-            }
-          } else if (action.action == "push" && action.args.size() == 2) {
-            const int k = DirectionIndex(action.args[1]);
-            if (k < 0 || config_.push == PushMode::kOff) {
-              verdict = {false, config_.push == PushMode::kOff ? "pushes are off" : "unknown direction"};
-            } else {
-              const planning::PushGeometry& p = object->geometry.push[k];
-              PushTarget target;
-              target.X_BG_start = p.X_BG_start;
-              target.direction_B = p.direction_B;
-              target.push_length_m = p.length_m;
-              target.gap_m = p.gap_m;
-              if (object->geometry.grasp.graspable) {
-                GraspTarget future;
-                Eigen::Isometry3d X = object->geometry.grasp.X_BG;
-                X.translation() += p.length_m * p.direction_B;
-                future.X_BG = X;
-                future.pregrasp_distance_m = rung_config.geometry.pregrasp_distance_m;
-                target.future_grasp = future;
-              }
-              MotionResult m = PlanPush(*kinematics_, world_, target, q_now, config_.motion);
-              verdict = {m.ok(), m.ok() ? "" : m.segment + ": " + m.reason};
-              motions[action.Text()] = std::move(m);
-            }
-          } else {
-            verdict = {false, "unknown action " + action.action};
-          }
+          const planning::Feasibility verdict =
+              CheckAction(state, action, q_now, grasps, rung_config.geometry.pregrasp_distance_m, &motions);
           motion_time_s += Since(t_oracle);
           return verdict;
         };

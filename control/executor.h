@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "control/kinematics.h"
 #include "control/motion.h"
 #include "perception/tabletop.h"
+#include "planning/backtracking.h"
 #include "planning/object_geometry.h"
 #include "planning/predicates.h"
 #include "planning/symbolic_state.h"
@@ -154,6 +156,14 @@ class Executor {
   EpisodeOutcome Run(EpisodeRecord* record);
 
  private:
+  /// The IK backtracking's oracle (thesis Algorithm 1): builds the motion of `action` in `state`
+  /// from `q_now` (a grasp also turned by 180 deg, the fingers being interchangeable), stores it in
+  /// `*motions` under the action's text and says whether it is feasible. `drops` is the number of
+  /// grasps so far (which bin quadrant the drop goes to).
+  planning::Feasibility CheckAction(const planning::SymbolicState& state, const planning::PlanStep& action,
+                                    const JointVector& q_now, int drops, double pregrasp_distance_m,
+                                    std::map<std::string, MotionResult>* motions) const;
+
   Backend* backend_;
   const GroundTruth* ground_truth_;
   const Kinematics* kinematics_;
