@@ -1,6 +1,7 @@
 #include "planning/symbolic_state.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -59,17 +60,19 @@ SymbolicState ComputeSymbolicState(const perception::TabletopScene& scene, const
       if (v.holds) st.facts.push_back({{"block_grasp", {names[i], names[j]}}, v.reason});
     }
   }
-  // The block_dir facts of object j's pushes (j pushed), and their notes.
+  // The block_dir facts of object j's pushes (j pushed), and their notes; the pushes' sweeps are
+  // kept for the second pass below.
+  std::vector<std::array<PushSweeps, 4>> sweeps(n);
   auto add_push_facts = [&](int j) {
     for (int k = 0; k < 4; ++k) {
       const PushGeometry& push = f.objects[j].push[k];
       if (push.off_table)
         st.facts.push_back({{"block_dir", {names[j], names[j], dirs[k]}},
                             "off the table: " + push.length_reason});
-      const PushSweeps sweeps = BuildPushSweeps(&f, gripper, j, k, config);
+      sweeps[j][k] = BuildPushSweeps(&f, gripper, j, k, config);
       for (int i = 0; i < n; ++i) {
         if (i == j) continue;
-        const Verdict v = BlockDirPredicate(&f, gripper, sweeps, i, j, k, config);
+        const Verdict v = BlockDirPredicate(&f, gripper, sweeps[j][k], i, j, k, config);
         if (v.holds) st.facts.push_back({{"block_dir", {names[i], names[j], dirs[k]}}, v.reason});
       }
       st.notes.push_back(names[j] + " push " + dirs[k] + ": length " + Fmt("%.3f m (", push.length_m) +
@@ -107,14 +110,11 @@ SymbolicState ComputeSymbolicState(const perception::TabletopScene& scene, const
           blocked.emplace_back(index_of(fact.atom.args[1]), direction_of(fact.atom.args[2]));
       }
       if (blocks_grasp || blocked.empty()) continue;
-      std::vector<PushSweeps> sweeps;
-      for (const auto& [i, k] : blocked) sweeps.push_back(BuildPushSweeps(&f, gripper, i, k, config));
       auto frees_pushes = [&](int k, double s) {
         Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
         X.translation() = s * f.objects[j].push[k].direction_B;
-        for (std::size_t b = 0; b < blocked.size(); ++b)
-          if (BlockDirPredicate(&f, gripper, sweeps[b], j, blocked[b].first, blocked[b].second, config, X).holds)
-            return false;
+        for (const auto& [i, ki] : blocked)
+          if (BlockDirPredicate(&f, gripper, sweeps[i][ki], j, i, ki, config, X).holds) return false;
         return true;
       };
       ComputePushes(&f, gripper, j, config, frees_pushes);

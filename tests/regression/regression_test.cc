@@ -50,19 +50,26 @@ std::string Explain(const std::vector<std::string>& golden, const std::vector<st
   return os.str();
 }
 
+// `declutter run` on `scene` with sensor-noise seed 0 and `options`, recorded in `out` (its output
+// in out.log); returns the record.
+nlohmann::json RunScene(const std::string& scene, const std::string& out, const std::string& options) {
+  const std::string cmd = std::string(DECLUTTER_BINARY_DIR) + "/declutter run --scene '" + scene + "' --seed 0" + options +
+                          " --out '" + out + "' > '" + out + ".log' 2>&1";
+  std::system(("mkdir -p '" + out + "'").c_str());
+  INFO(cmd);
+  const int status = std::system(cmd.c_str());
+  REQUIRE(WIFEXITED(status));
+  return LoadJsonFile(out + "/episode.json");
+}
+
 void CheckScenario(const std::string& expect_path) {
   const nlohmann::json expect = LoadJsonFile(expect_path);
   const std::string base = expect_path.substr(0, expect_path.size() - std::string(".expect.json").size());
   const std::string name = base.substr(base.rfind('/') + 1);
   const std::string scene = DataPath("scenes/regression/" + expect.at("scene").get<std::string>());
   const std::string out = std::string(DECLUTTER_BINARY_DIR) + "/regression_episodes/" + name;
-  const std::string cmd = std::string(DECLUTTER_BINARY_DIR) + "/declutter run --scene '" + scene + "' --seed 0 --out '" +
-                          out + "' > '" + out + ".log' 2>&1";
-  std::system(("mkdir -p '" + out + "'").c_str());
-  INFO("scenario " << name << ": " << cmd);
-  const int status = std::system(cmd.c_str());
-  REQUIRE(WIFEXITED(status));
-  const nlohmann::json record = LoadJsonFile(out + "/episode.json");
+  INFO("scenario " << name);
+  const nlohmann::json record = RunScene(scene, out, "");
   const nlohmann::json& m = record.at("metrics");
   std::vector<std::string> executed = record.at("executed");
   INFO("outcome " << record.at("outcome") << ", executed " << nlohmann::json(executed).dump() << ", metrics " << m.dump());
@@ -76,17 +83,10 @@ void CheckScenario(const std::string& expect_path) {
     CHECK(m.at("relaxed_actions").get<int>() >= expect.at("min_relaxed_actions").get<int>());
   if (expect.contains("strict_outcome")) {
     // The same scene without the fallback ladder: what the predicates as configured allow.
-    const std::string strict_out = out + "_strict";
-    const std::string config = strict_out + "/strict.json";
-    std::system(("mkdir -p '" + strict_out + "'").c_str());
+    const std::string config = out + "_strict.json";
     WriteTextFile(config, R"({"relaxations": []})");
-    const std::string strict_cmd = std::string(DECLUTTER_BINARY_DIR) + "/declutter run --scene '" + scene +
-                                   "' --seed 0 --config '" + config + "' --out '" + strict_out + "' > '" + strict_out +
-                                   ".log' 2>&1";
-    INFO("without relaxations: " << strict_cmd);
-    const int strict_status = std::system(strict_cmd.c_str());
-    REQUIRE(WIFEXITED(strict_status));
-    CHECK(LoadJsonFile(strict_out + "/episode.json").at("outcome") == expect.at("strict_outcome"));
+    INFO("without relaxations");
+    CHECK(RunScene(scene, out + "_strict", " --config '" + config + "'").at("outcome") == expect.at("strict_outcome"));
   }
   if (expect.value("unreachable_reported", false)) {
     const nlohmann::json& last = record.at("steps").back();
