@@ -16,7 +16,8 @@ endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  # Paths under the source tree are hashed relative to it, so clones and worktrees share the cache.
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CMAKE_COMMAND};-E;env;CCACHE_BASEDIR=${CMAKE_SOURCE_DIR};${CCACHE_PROGRAM}")
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
@@ -32,19 +33,6 @@ find_package(tinyxml2 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(Catch2 2 REQUIRED)
-
-# The build's revision, stored in every episode record.
-set(DECLUTTER_GIT_REVISION "unknown")
-find_package(Git QUIET)
-if(GIT_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/.git")
-  execute_process(COMMAND "${GIT_EXECUTABLE}" describe --always --dirty --abbrev=12
-                  WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}"
-                  OUTPUT_VARIABLE DECLUTTER_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                  ERROR_QUIET)
-  if(NOT DECLUTTER_GIT_REVISION)
-    set(DECLUTTER_GIT_REVISION "unknown")
-  endif()
-endif()
 
 # declutter_module(NAME DIR DEPS...): one static library from every .cc file in DIR.
 function(declutter_module name dir)

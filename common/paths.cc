@@ -3,6 +3,9 @@
 #include <cstdlib>
 
 namespace declutter {
+namespace build_info {
+extern const char* const kRevision;  // generated: build/generated/build_info.cc
+}  // namespace build_info
 
 std::string DataRoot() {
   const char* env = std::getenv("DECLUTTER_DATA_DIR");
@@ -12,6 +15,6 @@ std::string DataRoot() {
 
 std::string DataPath(const std::string& relative) { return DataRoot() + "/" + relative; }
 
-std::string BuildRevision() { return DECLUTTER_GIT_REVISION; }
+std::string BuildRevision() { return build_info::kRevision; }
 
 }  // namespace declutter

@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(
-  build-essential cmake pkg-config git ca-certificates
+  build-essential cmake pkg-config git ca-certificates ccache
   libmujoco-dev libosmesa6-dev
   libpcl-dev libfcl-dev libccd-dev libeigen3-dev
   liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev
@@ -27,8 +27,8 @@ if [ "${DECLUTTER_SKIP_APT:-0}" != "1" ]; then
     echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
     SUDO=""
     [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-    $SUDO apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+    $SUDO apt-get -o DPkg::Lock::Timeout=900 update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get -o DPkg::Lock::Timeout=900 install -y -qq --no-install-recommends "${missing[@]}"
   fi
 fi
 

@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "common/paths.h"
 #include "tests/tools/declutter_cli.h"
 
 #include <cstdio>
@@ -19,7 +20,7 @@ using Run = declutter::testing::CliRun;
 using declutter::testing::Slurp;
 
 std::string Tmp(const std::string& name) { return std::string(DECLUTTER_BINARY_DIR) + "/test_tmp_" + name; }
-std::string Scene(const std::string& name) { return std::string(DECLUTTER_SOURCE_DIR) + "/scenes/" + name; }
+std::string Scene(const std::string& name) { return declutter::DataPath("scenes/" + name); }
 
 }  // namespace
 
