@@ -32,6 +32,8 @@ find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# Episode images: cairo (raster and SVG surfaces; text in DejaVu Sans through fontconfig).
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(Catch2 2 REQUIRED)
 
 # declutter_module(NAME DIR DEPS...): one static library from every .cc file in DIR.

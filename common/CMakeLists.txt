@@ -1,4 +1,4 @@
-declutter_module(declutter_common common Eigen3::Eigen nlohmann_json::nlohmann_json PNG::PNG)
+declutter_module(declutter_common common Eigen3::Eigen nlohmann_json::nlohmann_json PNG::PNG PkgConfig::CAIRO)
 # Where the data files are when no DECLUTTER_DATA_DIR is set: one translation unit knows it.
 set_source_files_properties("${CMAKE_SOURCE_DIR}/common/paths.cc" PROPERTIES
   COMPILE_DEFINITIONS "DECLUTTER_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")

@@ -102,6 +102,106 @@ RgbImage DrawCameraView(const DepthFrame& frame, const SegmentationResult& r) {
   return img;
 }
 
+namespace {
+constexpr Color kPanelMuted{110, 110, 110};
+constexpr Color kPanelInk{25, 25, 25};
+// Where object i is drawn in the camera image: the mean of its pixels, else its projected centroid.
+Eigen::Vector2d ObjectPixel(const DepthFrame& frame, const SegmentationResult* seg,
+                            const TabletopScene& scene, std::size_t i) {
+  const int w = frame.intrinsics.width;
+  if (seg && i < seg->object_pixels.size() && !seg->object_pixels[i].empty()) {
+    Eigen::Vector2d sum(0, 0);
+    for (int px : seg->object_pixels[i]) sum += Eigen::Vector2d(px % w, px / w);
+    return sum / static_cast<double>(seg->object_pixels[i].size());
+  }
+  const Eigen::Vector3d p_C = frame.X_BC.inverse() * scene.objects[i].centroid_B;
+  if (!(p_C.z() > 1e-3)) return {-1, -1};
+  return {frame.intrinsics.fx * p_C.x() / p_C.z() + frame.intrinsics.cx,
+          frame.intrinsics.fy * p_C.y() / p_C.z() + frame.intrinsics.cy};
+}
+
+}  // namespace
+
+CameraPanelMap DrawCameraPanel(const DepthFrame& frame, const SegmentationResult* seg,
+                               const TabletopScene& scene, Canvas* canvas, double x, double y, double w,
+                               double h) {
+  CameraPanelMap map;
+  const int W = frame.intrinsics.width, H = frame.intrinsics.height;
+  if (W <= 0 || H <= 0 || frame.rgb.size() != 3 * static_cast<std::size_t>(W) * H) {
+    const Color grey{200, 200, 200};
+    canvas->Rect(x, y, w, h, &grey, nullptr);
+    canvas->Text(x + w / 2, y + h / 2 - 8, "no camera image", 13, kPanelMuted, TextAlign::kCenter);
+    return map;
+  }
+  RgbImage img(W, H);
+  img.data = frame.rgb;
+  // Segments blended over the colour image in their id colour.
+  if (seg) {
+    for (std::size_t i = 0; i < seg->object_pixels.size() && i < scene.objects.size(); ++i) {
+      const Color c = IdColor(scene.objects[i].id.value());
+      for (int px : seg->object_pixels[i]) {
+        std::uint8_t* q = &img.data[3 * static_cast<std::size_t>(px)];
+        q[0] = static_cast<std::uint8_t>(0.4 * q[0] + 0.6 * c.r);
+        q[1] = static_cast<std::uint8_t>(0.4 * q[1] + 0.6 * c.g);
+        q[2] = static_cast<std::uint8_t>(0.4 * q[2] + 0.6 * c.b);
+      }
+    }
+  }
+  // Crop to the table: its outline and every object pixel, with a margin, at the panel's aspect.
+  double u0 = W, v0 = H, u1 = 0, v1 = 0;
+  auto extend = [&](double u, double v) {
+    u0 = std::min(u0, u), v0 = std::min(v0, v), u1 = std::max(u1, u), v1 = std::max(v1, v);
+  };
+  const Eigen::Isometry3d X_CB = frame.X_BC.inverse();
+  for (const auto& p : scene.table_hull_B) {
+    const Eigen::Vector3d p_C = X_CB * p;
+    if (p_C.z() > 1e-3)
+      extend(frame.intrinsics.fx * p_C.x() / p_C.z() + frame.intrinsics.cx, frame.intrinsics.fy * p_C.y() / p_C.z() + frame.intrinsics.cy);
+  }
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    if (seg && i < seg->object_pixels.size()) {
+      for (int px : seg->object_pixels[i]) extend(px % W, px / W);
+    } else {
+      const Eigen::Vector2d p = ObjectPixel(frame, seg, scene, i);
+      extend(p.x() - 30, p.y() - 30), extend(p.x() + 30, p.y() + 30);
+    }
+  }
+  if (!(u1 > u0 && v1 > v0)) u0 = 0, v0 = 0, u1 = W, v1 = H;
+  u0 -= 10, v0 -= 10, u1 += 10, v1 += 10;
+  u0 = std::max(0.0, u0), v0 = std::max(0.0, v0), u1 = std::min<double>(W, u1), v1 = std::min<double>(H, v1);
+  double cw = u1 - u0, ch = v1 - v0;
+  const double aspect = w / h;
+  if (cw / ch < aspect) {
+    const double grow = ch * aspect - cw;
+    cw = std::min<double>(W, ch * aspect);
+    u0 = std::clamp(u0 - grow / 2, 0.0, W - cw);
+  } else {
+    const double grow = cw / aspect - ch;
+    ch = std::min<double>(H, cw / aspect);
+    v0 = std::clamp(v0 - grow / 2, 0.0, H - ch);
+  }
+  const int iu0 = static_cast<int>(std::floor(u0)), iv0 = static_cast<int>(std::floor(v0));
+  const int icw = std::max(1, static_cast<int>(std::lround(cw))), ich = std::max(1, static_cast<int>(std::lround(ch)));
+  // Fit the crop into the panel without distortion (it may still differ from the aspect at the border).
+  const double s = std::min(w / icw, h / ich);
+  const double dx = x + (w - icw * s) / 2, dy = y + (h - ich * s) / 2;
+  const Color bg{60, 60, 60};
+  canvas->Rect(x, y, w, h, &bg, nullptr);
+  canvas->Image(img, iu0, iv0, icw, ich, dx, dy, icw * s, ich * s);
+  map.u0 = iu0, map.v0 = iv0, map.x = dx, map.y = dy, map.scale = s;
+  canvas->PushClip(x, y, w, h);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Eigen::Vector2d p = ObjectPixel(frame, seg, scene, i);
+    if (p.x() < 0) continue;
+    const Eigen::Vector2d q = map.ToCanvas(p);
+    const double px = q.x(), py = q.y();
+    canvas->Text(px, py - Canvas::LineHeight(12) / 2, "o" + std::to_string(scene.objects[i].id.value()), 12, kPanelInk,
+                 TextAlign::kCenter, true, true);
+  }
+  canvas->PopClip();
+  return map;
+}
+
 RgbImage DrawTopView(const SegmentationResult& r, double pixel_m) {
   const Eigen::Vector3d n = r.scene.table.normal_B;
   Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - n.x() * n;

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 
+#include "common/canvas.h"
 #include "common/png_io.h"
 #include "perception/depth_frame.h"
 #include "perception/tabletop.h"
@@ -30,5 +31,25 @@ RgbImage DrawCameraView(const DepthFrame& frame, const SegmentationResult& resul
 /// The top view, looking down the table normal at `pixel_m` per pixel over the table outline: the
 /// table outline in grey, object points in their segment colour, each object's box outline in white.
 RgbImage DrawTopView(const SegmentationResult& result, double pixel_m = 0.002);
+
+/// Where the camera panel put the image: canvas position of image pixel (u, v).
+struct CameraPanelMap {
+  double u0 = 0, v0 = 0;     ///< the crop's top-left image pixel corner
+  double x = 0, y = 0;       ///< ... drawn here on the canvas
+  double scale = 1;          ///< canvas px per image px
+  Eigen::Vector2d ToCanvas(const Eigen::Vector2d& uv) const {
+    return {x + (uv.x() + 0.5 - u0) * scale, y + (uv.y() + 0.5 - v0) * scale};
+  }
+};
+
+/// The camera panel of a step: the part of the Kinect RGB image that shows the table, scaled into
+/// the rectangle (x, y, w, h) of `canvas`, object segments blended over it in their id colour
+/// (IdColor of the tracked id) with their ids. `scene.objects` is parallel to the segmentation's
+/// objects; without a segmentation (ground-truth perception) the ids are placed at the projected
+/// centroids. Draws a grey box with a note when the frame has no RGB image. Returns where it drew
+/// the image.
+CameraPanelMap DrawCameraPanel(const DepthFrame& frame, const SegmentationResult* segmentation,
+                              const TabletopScene& scene, Canvas* canvas, double x, double y,
+                               double w, double h);
 
 }  // namespace declutter::perception

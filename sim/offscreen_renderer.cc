@@ -165,7 +165,8 @@ Eigen::Isometry3d OffscreenRenderer::CameraPose(const mjData& data) const {
   return X_BC;
 }
 
-void OffscreenRenderer::Prepare(mjData* data, const Eigen::Isometry3d& X_BC, const CameraIntrinsics& K, bool segment) {
+void OffscreenRenderer::Prepare(mjData* data, const Eigen::Isometry3d& X_BC, const CameraIntrinsics& K, bool segment,
+                                bool shadows) {
   CheckIntrinsics(K, buffer_width_, buffer_height_);
   if (!OSMesaMakeCurrent(gl_->osmesa, gl_->osmesa_buffer.data(), GL_UNSIGNED_BYTE, buffer_width_, buffer_height_))
     throw Error("OffscreenRenderer: OSMesaMakeCurrent failed");
@@ -197,7 +198,7 @@ void OffscreenRenderer::Prepare(mjData* data, const Eigen::Isometry3d& X_BC, con
   gl_->scene.enabletransform = 0;
 
   mjvScene& s = gl_->scene;
-  s.flags[mjRND_SHADOW] = 0;
+  s.flags[mjRND_SHADOW] = shadows ? 1 : 0;
   s.flags[mjRND_REFLECTION] = 0;
   s.flags[mjRND_SKYBOX] = 0;
   s.flags[mjRND_FOG] = 0;
@@ -240,6 +241,17 @@ void OffscreenRenderer::RenderDepth(mjData* data, const Eigen::Isometry3d& X_BC,
       std::copy_n(&rgb_scratch_[3 * static_cast<std::size_t>(H - 1 - v) * W], 3 * W,
                   &(*rgb)[3 * static_cast<std::size_t>(v) * W]);
   }
+}
+
+void OffscreenRenderer::RenderRgb(mjData* data, const Eigen::Isometry3d& X_BC, const CameraIntrinsics& K,
+                                  std::vector<std::uint8_t>* rgb, bool shadows) {
+  DECLUTTER_THROW_UNLESS(rgb != nullptr, "RenderRgb: null output");
+  Prepare(data, X_BC, K, /*segment=*/false, shadows);
+  ReadBack(K, /*rgb=*/true, /*depth=*/false);
+  const int W = K.width, H = K.height;
+  rgb->resize(3 * static_cast<std::size_t>(W) * H);
+  for (int v = 0; v < H; ++v)
+    std::copy_n(&rgb_scratch_[3 * static_cast<std::size_t>(H - 1 - v) * W], 3 * W, &(*rgb)[3 * static_cast<std::size_t>(v) * W]);
 }
 
 void OffscreenRenderer::RenderLabels(mjData* data, const Eigen::Isometry3d& X_BC, const CameraIntrinsics& K,

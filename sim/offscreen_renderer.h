@@ -83,6 +83,12 @@ class OffscreenRenderer {
   void RenderDepth(mjData* data, const Eigen::Isometry3d& X_BC, const perception::CameraIntrinsics& K,
                    std::vector<float>* depth_m, std::vector<std::uint8_t>* rgb = nullptr);
 
+  /// Renders only the colour of the same view (3 bytes per pixel, row-major, top row first) into
+  /// `*rgb`, without reading depth back: for pictures (the rollout video). `shadows` turns on the
+  /// lights' shadows (off for the sensor). Throws BadInput for bad intrinsics.
+  void RenderRgb(mjData* data, const Eigen::Isometry3d& X_BC, const perception::CameraIntrinsics& K,
+                 std::vector<std::uint8_t>* rgb, bool shadows = false);
+
   /// Renders the label image (see `GeomLabel`) of the same view: one int32 per pixel, row-major.
   void RenderLabels(mjData* data, const Eigen::Isometry3d& X_BC, const perception::CameraIntrinsics& K,
                     std::vector<std::int32_t>* labels);
@@ -102,7 +108,7 @@ class OffscreenRenderer {
  private:
   struct Gl;  // OSMesa and MuJoCo rendering state (keeps GL headers out of this header)
   void Prepare(mjData* data, const Eigen::Isometry3d& X_BC, const perception::CameraIntrinsics& K,
-               bool segment);
+               bool segment, bool shadows = false);
   void ReadBack(const perception::CameraIntrinsics& K, bool rgb, bool depth);
 
   const mjModel* model_;

@@ -422,6 +422,7 @@ SimStatus SimWorld::Step(int n) {
       d->ctrl[i] = std::isfinite(tau) ? std::clamp(tau, lo, hi) : 0.0;
     }
     mj_step2(m, d);
+    if (step_observer_) step_observer_(*d);
   }
   mj_kinematics(m, d);
   CheckState();

@@ -33,6 +33,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -164,6 +165,12 @@ class SimWorld {
   /// Recomputes the kinematics and contacts for the current qpos/qvel (mj_forward).
   void Forward();
 
+  /// Called with the state after every physics step of Step() (and so of Settle()), for recording
+  /// (the rollout video's trace). The observer only reads: with or without one, the simulation is
+  /// the same bit for bit. An empty function removes it.
+  using StepObserver = std::function<void(const mjData& data)>;
+  void set_step_observer(StepObserver observer) { step_observer_ = std::move(observer); }
+
   /// Status of the last steps and a description of the first bad state ("" while kOk).
   SimStatus status() const { return status_; }
   const std::string& status_message() const { return status_message_; }
@@ -208,6 +215,7 @@ class SimWorld {
   int bad_qacc_count_ = 0;
   SimStatus status_ = SimStatus::kOk;
   std::string status_message_;
+  StepObserver step_observer_;
 };
 
 }  // namespace declutter::sim

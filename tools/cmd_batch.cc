@@ -47,7 +47,8 @@ constexpr const char* kBatchHelp =
     "                         (e.g. Slurm: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT);\n"
     "                         combine the shards' outputs with `declutter merge`\n"
     "  --episode-timeout SEC  kill an episode's process after SEC wall seconds (default 900)\n"
-    "run options passed to every episode: --planner, --perception, --push, --config, --too-wide, --images\n\n"
+    "run options passed to every episode: --planner, --perception, --push, --config, --too-wide, --images,\n"
+    "--video (then `declutter report DIR` shows each episode's sheet and video)\n\n"
     "example:\n"
     "  declutter batch --count 100 --objects 3..10 --seed 0 --jobs 2 --out batches/b0\n";
 
@@ -189,7 +190,7 @@ namespace {
 int RunBatch(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"count"}, {"objects"}, {"seed"}, {"out"}, {"jobs"}, {"shard"}, {"episode-timeout"}, {"planner"},
-             {"perception"}, {"push"}, {"config"}, {"too-wide"}, {"images", false}},
+             {"perception"}, {"push"}, {"config"}, {"too-wide"}, {"images", false}, {"video", false}},
             "batch");
   args.RequirePositional(0, "no positional arguments");
   if (!args.Has("count")) throw BadInput("declutter batch: missing required option --count (see 'declutter batch --help')");
@@ -208,6 +209,7 @@ int RunBatch(const std::vector<std::string>& tokens) {
   }
   for (const char* opt : {"planner", "perception", "push", "config", "too-wide"})
     if (args.Has(opt)) o.run_options.insert(o.run_options.end(), {std::string("--") + opt, args.Str(opt, "")});
+  if (args.Has("video")) o.run_options.push_back("--video");
   if (args.Has("images")) o.run_options.push_back("--images");
   const BatchSummary summary = RunEpisodesBatch(o);
   std::printf("%s", FormatSummary(summary).c_str());

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "common/canvas.h"
 #include "common/draw.h"
 #include "common/error.h"
 #include "common/gripper_dimensions.h"
@@ -24,7 +25,7 @@ namespace declutter::tools {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: declutter predicates SCENE [--ground-truth] --out DIR [--config FILE] [--pixel-m M]\n"
+    "usage: declutter predicates SCENE [--ground-truth] --out DIR [--config FILE] [--view-px N]\n"
     "                            [--seed N] [--no-noise] [--seg-config FILE] [--true-ids]\n"
     "\n"
     "Computes the symbolic state of a scene file (thesis §3.3): the facts on, block_grasp and\n"
@@ -46,7 +47,7 @@ constexpr const char* kHelp =
     "                   and DIR/top_view.png; DIR is created if missing (required)\n"
     "  --config FILE    predicate parameters (JSON, planning/predicates.h PredicateConfig;\n"
     "                   default: the built-in thesis values)\n"
-    "  --pixel-m M      top-view resolution in metres per pixel (default 0.001)\n"
+    "  --view-px N      top view image size, N x N pixels (default 800; also written as top_view.svg)\n"
     "\n"
     "top view (x of the robot base up, y to the left): the table hull, each object's footprint\n"
     "with its name, its grasp (the open gripper's outline: green, red when blocked), and its four\n"
@@ -62,13 +63,12 @@ constexpr const char* kHelp =
 
 int RunPredicates(const std::vector<std::string>& tokens) {
   Args args(tokens,
-            {{"ground-truth", false}, {"out", true}, {"config", true}, {"pixel-m", true}, {"seed", true},
+            {{"ground-truth", false}, {"out", true}, {"config", true}, {"view-px", true}, {"seed", true},
              {"no-noise", false}, {"seg-config", true}, {"true-ids", false}},
             "predicates");
   args.RequirePositional(1, "one scene file");
   const std::string out = args.RequiredStr("out");
-  const double pixel_m = args.Double("pixel-m", 0.001);
-  if (!(pixel_m >= 1e-4 && pixel_m <= 0.05)) throw BadInput("predicates: --pixel-m must be in [0.0001, 0.05]");
+  const int view_px = static_cast<int>(args.IntInRange("view-px", 800, 100, 4000));
   planning::PredicateConfig config;
   if (args.Has("config")) {
     const std::string path = args.Str("config", "");
@@ -109,8 +109,16 @@ int RunPredicates(const std::vector<std::string>& tokens) {
   std::filesystem::create_directories(out);
   WriteTextFile(out + "/facts.txt", listing);
   WriteTextFile(out + "/problem.pddl", planning::WriteProblemPddl(planning::ToProblem(st, scene.name.empty() ? "table_clearing" : scene.name)));
-  WritePngRgb(out + "/top_view.png", planning::DrawStateTopView(tabletop, st, gripper, pixel_m));
-  std::printf("wrote %s/facts.txt, %s/problem.pddl, %s/top_view.png\n", out.c_str(), out.c_str(), out.c_str());
+  planning::TopViewOptions view;
+  view.font_px = 14;
+  WritePngRgb(out + "/top_view.png", planning::DrawStateTopView(tabletop, st, gripper, view_px, view_px, view));
+  {
+    Canvas svg = Canvas::Svg(out + "/top_view.svg", view_px, view_px);
+    planning::DrawStateTopView(tabletop, st, gripper, &svg, 0, 0, view_px, view_px, view);
+    svg.Finish();
+  }
+  std::printf("wrote %s/facts.txt, %s/problem.pddl, %s/top_view.png, %s/top_view.svg\n", out.c_str(), out.c_str(),
+              out.c_str(), out.c_str());
   return 0;
 }
 

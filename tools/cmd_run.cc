@@ -12,6 +12,7 @@
 #include "control/executor.h"
 #include "control/kinematics.h"
 #include "sim/kinect.h"
+#include "sim/rollout_video.h"
 #include "sim/scene_generator.h"
 #include "sim/scene_io.h"
 #include "sim/sim_backend.h"
@@ -32,7 +33,9 @@ constexpr const char* kRunHelp =
     "       declutter run --backend ros --config ROBOT.json [options]\n\n"
     "Runs one clearing episode in the simulator, headless: sense (synthetic Kinect) -> segment ->\n"
     "predicates -> plan -> IK backtracking -> execute the first action -> sense again, until the\n"
-    "table is clear or a stop rule fires. Everything is recorded in the output directory:\n"
+    "table is clear or a stop rule fires. One line per step goes to stderr as it happens (step,\n"
+    "action, plan cost, rung, stage times, disturbed objects; --quiet silences it), the summary to\n"
+    "stdout. Everything is recorded in the output directory:\n"
     "episode.json (config and its hash, scene, seeds, build revision, every step's facts, plans,\n"
     "chosen action, timings and outcome, the metrics), step_NNN.pddl, and with --images the\n"
     "per-step camera and top views and contact_sheet.png.\n\n"
@@ -53,8 +56,12 @@ constexpr const char* kRunHelp =
     "  --executor-config FILE  the executor config JSON with either backend (with --backend sim the\n"
     "                        same as --config: give one of them)\n"
     "  --out DIR             output directory (default episodes/<scene name or random_N_seed_S>)\n"
-    "  --images              write per-step images and the contact sheet\n"
-    "  --video               also write episode.mp4 (needs ffmpeg and --images)\n"
+    "  --images              write per-step images (step_NNN_tile.png, step_NNN_top.svg) and\n"
+    "                        contact_sheet.png\n"
+    "  --video               write episode.mp4: a third-person view of the episode rendered from the\n"
+    "                        simulation trace at 10 frames per simulated second, the action as a\n"
+    "                        caption, the Kinect view inset (H.264; needs ffmpeg; --backend sim only)\n"
+    "  --quiet               no per-step progress lines on stderr\n"
     "  --noise off           clean depth instead of the Kinect noise model\n"
     "  --backend B           sim (default) | ros: the same loop on a real robot (or on `declutter\n"
     "                        sim-bridge`) through RosBackend; needs --config FILE, the RosBackend\n"
@@ -105,9 +112,51 @@ int ExitCodeFor(control::EpisodeOutcome outcome) {
   }
 }
 
+// One progress line on stderr for the step just recorded (`declutter run` without --quiet).
+void PrintStepLine(const control::EpisodeRecord& record) {
+  if (record.steps.empty()) return;
+  const nlohmann::json& sj = record.steps.back();
+  std::string line = "step " + std::to_string(sj.value("index", 0)) + ": ";
+  if (sj.contains("action")) {
+    line += sj["action"].get<std::string>();
+  } else if (sj.contains("no_plan")) {
+    line += "no plan";
+  } else {
+    line += "no action";
+  }
+  char buf[96];
+  if (sj.contains("plan_cost")) {
+    std::snprintf(buf, sizeof buf, "  cost %g", sj.value("plan_cost", 0.0));
+    line += buf;
+  }
+  if (sj.contains("relaxation")) line += "  rung " + std::to_string(sj["relaxation"].value("rung", 0));
+  line += " |";
+  for (const auto& [key, label] : std::vector<std::pair<const char*, const char*>>{{"sense_s", "sense"},
+                                                                                   {"segmentation_s", "segment"},
+                                                                                   {"predicates_s", "predicates"},
+                                                                                   {"planning_s", "plan"},
+                                                                                   {"motion_s", "motion"},
+                                                                                   {"execution_s", "execute"}}) {
+    if (!sj.contains(key)) continue;
+    std::snprintf(buf, sizeof buf, " %s %.2f s", label, sj.value(key, 0.0));
+    line += buf;
+  }
+  if (sj.contains("grasp_succeeded") && sj["grasp_succeeded"].is_boolean())
+    line += sj["grasp_succeeded"].get<bool>() ? " | in the bin" : " | not in the bin";
+  if (sj.contains("disturbed") && sj["disturbed"].is_array() && !sj["disturbed"].empty()) {
+    line += " | disturbed";
+    for (const auto& d : sj["disturbed"]) {
+      std::snprintf(buf, sizeof buf, " #%d (%.0f mm)", d.value("id", -1), 1000 * d.value("moved_m", 0.0));
+      line += buf;
+    }
+  }
+  std::fprintf(stderr, "%s\n", line.c_str());
+  std::fflush(stderr);
+}
+
 // Runs one episode and writes its directory; returns the outcome and fills `*record`.
 control::EpisodeOutcome RunEpisode(const EpisodeSpec& spec, const EpisodeOutputOptions& output,
-                                   const std::string& command_line, control::EpisodeRecord* record) {
+                                   const std::string& command_line, control::EpisodeRecord* record, bool quiet = true) {
   sim::SimWorld world(spec.scene);
   sim::KinectConfig kinect_config;
   kinect_config.noise.enabled = spec.noise;
@@ -131,15 +180,28 @@ control::EpisodeOutcome RunEpisode(const EpisodeSpec& spec, const EpisodeOutputO
                     {"scene", spec.scene_json},
                     {"scene_hash", HashHex(spec.scene_json.dump())}};
   EpisodeWriter writer(output);
-  executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) { writer.OnStep(r, a); };
+  // The rollout video: the world's state sampled at the frame rate of simulated time while it runs
+  // (the observer only reads, so the episode is the same with and without it).
+  std::unique_ptr<sim::StateTrace> trace;
+  if (output.video) {
+    trace = std::make_unique<sim::StateTrace>(world.model(), output.video_fps);
+    world.set_step_observer([t = trace.get()](const mjData& d) { t->Observe(d); });
+    writer.AttachVideo(world.model(), trace.get());
+  }
+  executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) {
+    writer.OnStep(r, a);
+    if (!quiet && a.state) PrintStepLine(r);
+  };
   control::EpisodeOutcome outcome;
   try {
     outcome = executor.Run(record);
   } catch (...) {
+    world.set_step_observer({});
     record->outcome = "crashed";
     writer.Finish(*record);  // keep what was recorded so far
     throw;
   }
+  world.set_step_observer({});
   const std::string video = writer.Finish(*record);
   if (!video.empty()) std::fprintf(stderr, "%s\n", video.c_str());
   return outcome;
@@ -193,7 +255,7 @@ int RunRun(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
              {"config"}, {"executor-config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"},
-             {"ros-config"}, {"too-wide"}},
+             {"ros-config"}, {"too-wide"}, {"quiet", false}},
             "run");
   args.RequirePositional(0, "no positional arguments");
   const std::string backend = args.Choice("backend", "sim", {"sim", "ros"});
@@ -259,8 +321,11 @@ int RunRun(const std::vector<std::string>& tokens) {
   spec.config = control::ExecutorConfig::FromJson(spec.config_json, !executor_config.empty() ? executor_config : "options");
   EpisodeOutputOptions output;
   output.dir = args.Str("out", "episodes/" + name);
-  output.images = args.Has("images") || args.Has("video");
+  output.images = args.Has("images");
   output.video = args.Has("video");
+  if (output.video && backend == "ros")
+    throw BadInput("declutter run: --video renders the simulation trace; with --backend ros there is none");
+  const bool quiet = args.Has("quiet");
   std::string command_line = "declutter run";
   for (const auto& t : tokens) command_line += " " + t;
 
@@ -269,7 +334,7 @@ int RunRun(const std::vector<std::string>& tokens) {
   if (backend == "ros") {
     outcome = RunRosEpisode(ros_config, spec, output, command_line, &record);
   } else {
-    outcome = RunEpisode(spec, output, command_line, &record);
+    outcome = RunEpisode(spec, output, command_line, &record, quiet);
   }
   const auto& m = record.metrics;
   const int relaxed = m.value("relaxed_actions", 0);

@@ -14,6 +14,8 @@ PACKAGES=(
   libpcl-dev libfcl-dev libccd-dev libeigen3-dev
   liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev
   nlohmann-json3-dev libpng-dev catch2
+  # episode images (cairo + DejaVu), the rollout video (ffmpeg, ffprobe), the report's browser test
+  libcairo2-dev fonts-dejavu-core ffmpeg chromium
   # ROS 1 for RosBackend and `declutter sim-bridge` (optional at build time: DECLUTTER_WITH_ROS)
   libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev libstd-msgs-dev python3-rosmaster
 )

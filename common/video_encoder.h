@@ -1,0 +1,46 @@
+#pragma once
+/// @file
+/// H.264 MP4 encoding through ffmpeg (started with common/process.h, no shell): raw RGB frames are
+/// piped into `ffmpeg -f rawvideo ... -c:v libx264 -pix_fmt yuv420p -movflags +faststart`, which
+/// browsers play. ffmpeg encodes in its own process while the caller goes on.
+
+#include <memory>
+#include <string>
+
+#include "common/png_io.h"
+#include "common/process.h"
+
+namespace declutter {
+
+/// Settings of a VideoEncoder.
+struct VideoEncoderConfig {
+  double fps = 10.0;                  ///< frames per second of the video
+  std::string preset = "veryfast";    ///< libx264 preset (speed against file size)
+  int crf = 23;                       ///< libx264 constant rate factor (quality; 18 = near lossless)
+  std::string ffmpeg = "ffmpeg";      ///< the program (a name on PATH or a path)
+};
+
+/// Writes one MP4. Frames must all have the size given at construction (even width and height).
+class VideoEncoder {
+ public:
+  /// Starts ffmpeg writing `path`, its messages going to `log_path`. Throws Error when ffmpeg cannot
+  /// be started (not installed: check with FindProgram first), BadInput for an odd or empty size.
+  VideoEncoder(const std::string& path, int width, int height, const VideoEncoderConfig& config,
+               const std::string& log_path);
+  /// Kills ffmpeg if Finish was not called (the file is then incomplete).
+  ~VideoEncoder();
+
+  /// Sends one frame. Throws BadInput for a frame of another size, Error when ffmpeg has stopped.
+  void Add(const RgbImage& frame);
+  /// Ends the input and waits (at most `timeout_s`) for ffmpeg to finish the file; returns its status.
+  ProcessStatus Finish(double timeout_s = 120.0);
+  /// Frames sent so far.
+  long frames() const { return frames_; }
+
+ private:
+  std::unique_ptr<Process> ffmpeg_;
+  int width_, height_;
+  long frames_ = 0;
+};
+
+}  // namespace declutter
