@@ -15,7 +15,7 @@ namespace declutter {
 /// Settings of a VideoEncoder.
 struct VideoEncoderConfig {
   double fps = 10.0;                  ///< frames per second of the video
-  std::string preset = "veryfast";    ///< libx264 preset (speed against file size)
+  std::string preset = "ultrafast";   ///< libx264 preset (speed against file size)
   int crf = 23;                       ///< libx264 constant rate factor (quality; 18 = near lossless)
   std::string ffmpeg = "ffmpeg";      ///< the program (a name on PATH or a path)
 };

@@ -51,12 +51,12 @@ class StateTrace {
 /// Where the third-person camera stands: it looks from `eye_B` at `target_B` (z up), with a
 /// vertical field of view `fovy_deg`.
 struct ThirdPersonView {
-  Eigen::Vector3d eye_B{1.75, 1.05, 1.15};     ///< camera position in B [m]: in front of the table, to the robot's left
-  Eigen::Vector3d target_B{0.35, -0.25, 0.0};  ///< the point it looks at [m]: between the table and the bin
-  double fovy_deg = 50.0;                      ///< vertical field of view [deg]
-  int width = 640;                             ///< image size [px] (within the model's off-screen buffer)
-  int height = 480;
-  bool shadows = true;                         ///< the lights' shadows
+  Eigen::Vector3d eye_B{1.6, 0.95, 1.05};      ///< camera position in B [m]: in front of the table, to the robot's left
+  Eigen::Vector3d target_B{0.38, -0.22, 0.0};  ///< the point it looks at [m]: between the table and the bin
+  double fovy_deg = 48.0;                      ///< vertical field of view [deg]
+  int width = 480;                             ///< image size [px] (within the model's off-screen buffer; software
+  int height = 360;                            ///< rendering costs about linearly in the pixels)
+  bool shadows = false;                        ///< the lights' shadows (a second render pass per light)
 };
 
 /// The optical frame X_BC (x right, y down, z forward) of a camera at `eye_B` looking at `target_B`

@@ -93,12 +93,18 @@ std::vector<std::pair<std::string, int>> DisturbedNames(const control::EpisodeRe
 
 }  // namespace
 
+struct EpisodeWriter::VideoJob {
+  std::vector<sim::StateSample> samples;
+  std::string caption;
+  std::shared_ptr<const RgbImage> inset;
+};
+
 EpisodeWriter::EpisodeWriter(EpisodeOutputOptions options) : options_(std::move(options)) {
   MakeDirectories(options_.dir);
   if (options_.video) video_note_ = "no video: this backend has no simulation trace";
 }
 
-EpisodeWriter::~EpisodeWriter() = default;
+EpisodeWriter::~EpisodeWriter() { StopVideoThread(); }
 
 void EpisodeWriter::AttachVideo(const mjModel* model, sim::StateTrace* trace) {
   if (!options_.video) return;
@@ -106,54 +112,103 @@ void EpisodeWriter::AttachVideo(const mjModel* model, sim::StateTrace* trace) {
     video_note_ = "no video: ffmpeg is not installed (tools/setup.sh installs it)";
     return;
   }
-  renderer_ = std::make_unique<sim::RolloutRenderer>(model);
+  const sim::ThirdPersonView view;
+  video_width_ = view.width;
+  video_height_ = view.height;
   VideoEncoderConfig vc;
   vc.fps = options_.video_fps;
-  encoder_ = std::make_unique<VideoEncoder>(options_.dir + "/episode.mp4", renderer_->view().width,
-                                            renderer_->view().height, vc, options_.dir + "/ffmpeg.log");
+  encoder_ = std::make_unique<VideoEncoder>(options_.dir + "/episode.mp4", video_width_, video_height_, vc,
+                                            options_.dir + "/ffmpeg.log");
   trace_ = trace;
   video_note_.clear();
+  video_thread_ = std::thread([this, model] { VideoThread(model); });
 }
 
 void EpisodeWriter::VideoFrames(const std::string& caption) {
-  if (!encoder_ || !trace_) return;
-  const auto t0 = Clock::now();
-  const std::vector<sim::StateSample> samples = trace_->Take();
-  RgbImage view;
-  const double W = renderer_->view().width, H = renderer_->view().height;
+  if (!encoder_ || !trace_ || !video_thread_.joinable()) return;
+  auto job = std::make_unique<VideoJob>();
+  job->samples = trace_->Take();
+  job->caption = caption;
+  job->inset = inset_;
+  {
+    std::lock_guard<std::mutex> lock(video_mutex_);
+    video_jobs_.push_back(std::move(job));
+  }
+  video_cv_.notify_one();
+}
+
+void EpisodeWriter::StopVideoThread() {
+  if (!video_thread_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(video_mutex_);
+    video_stop_ = true;
+  }
+  video_cv_.notify_one();
+  video_thread_.join();
+}
+
+void EpisodeWriter::VideoThread(const mjModel* model) {
+  // The renderer's OSMesa context is made here, so it is only ever current in this thread.
   try {
-    for (const auto& s : samples) {
-      if (video_sim_t0_s_ < 0) video_sim_t0_s_ = s.t_s;
-      video_sim_t1_s_ = s.t_s;
-      const auto tr = Clock::now();
-      renderer_->Render(s.qpos, &view);
-      const auto tc = Clock::now();
-      video_stage_s_[0] += std::chrono::duration<double>(tc - tr).count();
-      Canvas c = Canvas::Raster(static_cast<int>(W), static_cast<int>(H));
-      c.Image(view, 0, 0, view.width, view.height, 0, 0, W, H);
-      if (inset_.width > 0) {
-        const double iw = 192, ih = 144, ix = W - iw - 8, iy = 8;
-        const Color white = colors::kWhite;
-        c.Rect(ix - 2, iy - 2, iw + 4, ih + 4, &white, nullptr);
-        c.Image(inset_, 0, 0, inset_.width, inset_.height, ix, iy, iw, ih);
-        c.Text(ix + 4, iy + 2, "Kinect", 11, colors::kWhite, TextAlign::kLeft, true);
-      }
-      const Color black = colors::kBlack;
-      c.Rect(0, H - 34, W, 34, &black, nullptr, 1.0, 0.62);
-      c.Text(10, H - 31, caption, 16, colors::kWhite, TextAlign::kLeft, true);
-      char t[32];
-      std::snprintf(t, sizeof t, "t = %.1f s", s.t_s);
-      c.Text(W - 10, H - 31, t, 14, colors::kWhite, TextAlign::kRight);
-      const RgbImage frame = c.ToRgbImage();
-      const auto te = Clock::now();
-      video_stage_s_[1] += std::chrono::duration<double>(te - tc).count();
-      encoder_->Add(frame);
-      video_stage_s_[2] += std::chrono::duration<double>(Clock::now() - te).count();
-    }
+    renderer_ = std::make_unique<sim::RolloutRenderer>(model);
   } catch (const Error& e) {
-    // ffmpeg went away (its log says why): keep the episode, drop the video.
-    video_note_ = std::string("no video: ") + e.what() + " (see " + options_.dir + "/ffmpeg.log)";
-    encoder_.reset();
+    std::lock_guard<std::mutex> lock(video_mutex_);
+    video_failed_ = true;
+    video_note_ = std::string("no video: ") + e.what();
+  }
+  RgbImage view;
+  for (;;) {
+    std::unique_ptr<VideoJob> job;
+    {
+      std::unique_lock<std::mutex> lock(video_mutex_);
+      video_cv_.wait(lock, [&] { return video_stop_ || !video_jobs_.empty(); });
+      if (video_jobs_.empty()) break;  // stopped and drained
+      job = std::move(video_jobs_.front());
+      video_jobs_.pop_front();
+      if (video_failed_) continue;  // drain without rendering
+    }
+    try {
+      RenderJob(*job, &view);
+    } catch (const Error& e) {
+      // ffmpeg went away (its log says why): keep the episode, drop the video.
+      std::lock_guard<std::mutex> lock(video_mutex_);
+      video_failed_ = true;
+      video_note_ = std::string("no video: ") + e.what() + " (see " + options_.dir + "/ffmpeg.log)";
+    }
+  }
+  renderer_.reset();
+}
+
+void EpisodeWriter::RenderJob(const VideoJob& job, RgbImage* view) {
+  const auto t0 = Clock::now();
+  const double W = video_width_, H = video_height_;
+  for (const auto& s : job.samples) {
+    if (video_sim_t0_s_ < 0) video_sim_t0_s_ = s.t_s;
+    video_sim_t1_s_ = s.t_s;
+    const auto tr = Clock::now();
+    renderer_->Render(s.qpos, view);
+    const auto tc = Clock::now();
+    video_stage_s_[0] += std::chrono::duration<double>(tc - tr).count();
+    Canvas c = Canvas::Raster(static_cast<int>(W), static_cast<int>(H));
+    c.Image(*view, 0, 0, view->width, view->height, 0, 0, W, H);
+    if (job.inset && job.inset->width > 0) {
+      const double iw = 144, ih = 108, ix = W - iw - 6, iy = 6;
+      const Color white = colors::kWhite;
+      c.Rect(ix - 2, iy - 2, iw + 4, ih + 4, &white, nullptr);
+      c.Image(*job.inset, 0, 0, job.inset->width, job.inset->height, ix, iy, iw, ih);
+      c.Text(ix + 4, iy + 2, "Kinect", 11, colors::kWhite, TextAlign::kLeft, true);
+    }
+    const Color black = colors::kBlack;
+    c.Rect(0, H - 28, W, 28, &black, nullptr, 1.0, 0.62);
+    c.Text(8, H - 26, job.caption, 14, colors::kWhite, TextAlign::kLeft, true);
+    char t[32];
+    std::snprintf(t, sizeof t, "t = %.1f s", s.t_s);
+    c.Text(W - 8, H - 25, t, 12, colors::kWhite, TextAlign::kRight);
+    const RgbImage frame = c.ToRgbImage();
+    const auto te = Clock::now();
+    video_stage_s_[1] += std::chrono::duration<double>(te - tc).count();
+    encoder_->Add(frame);
+    video_stage_s_[2] += std::chrono::duration<double>(Clock::now() - te).count();
   }
   video_render_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -276,8 +331,9 @@ void EpisodeWriter::OnStep(const control::EpisodeRecord& record, const control::
   if (!artifacts.problem_pddl.empty()) WriteTextFile(name + ".pddl", artifacts.problem_pddl);
   if (encoder_) {
     if (artifacts.frame && !artifacts.frame->rgb.empty()) {
-      inset_ = RgbImage(artifacts.frame->intrinsics.width, artifacts.frame->intrinsics.height);
-      inset_.data = artifacts.frame->rgb;
+      auto inset = std::make_shared<RgbImage>(artifacts.frame->intrinsics.width, artifacts.frame->intrinsics.height);
+      inset->data = artifacts.frame->rgb;
+      inset_ = std::move(inset);
     }
     VideoFrames("step " + std::to_string(index) + ": " + (artifacts.chosen_action.empty() ? "no action" : artifacts.chosen_action));
   }
@@ -331,28 +387,34 @@ std::string EpisodeWriter::Finish(const control::EpisodeRecord& record) {
   if (!options_.video) return "";
   if (!encoder_) return video_note_.empty() ? "no video" : video_note_;
   VideoFrames(record.outcome == "running" ? "end" : record.outcome);
-  if (!encoder_) return video_note_;
-  const long frames = encoder_->frames();
   const auto t0 = Clock::now();
+  StopVideoThread();
+  if (video_failed_) {
+    encoder_.reset();
+    return video_note_;
+  }
+  const long frames = encoder_->frames();
   const ProcessStatus status = encoder_->Finish(120.0);
-  video_render_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
+  const double finish_s = std::chrono::duration<double>(Clock::now() - t0).count();
   encoder_.reset();
   if (!status.Succeeded())
     return "no video: ffmpeg " + status.Describe() + " (see " + options_.dir + "/ffmpeg.log)";
   const nlohmann::json info = {{"file", "episode.mp4"},
                                {"frames", frames},
                                {"fps", options_.video_fps},
-                               {"width", renderer_->view().width},
-                               {"height", renderer_->view().height},
+                               {"width", video_width_},
+                               {"height", video_height_},
                                {"simulated_s", frames > 0 ? video_sim_t1_s_ - video_sim_t0_s_ : 0.0},
                                {"render_encode_wall_s", video_render_s_},
+                               {"wait_at_end_s", finish_s},
                                {"render_s", video_stage_s_[0]},
                                {"compose_s", video_stage_s_[1]},
                                {"pipe_s", video_stage_s_[2]}};
   WriteTextFile(options_.dir + "/video.json", info.dump(1) + "\n");
   char note[256];
-  std::snprintf(note, sizeof note, "video: %s/episode.mp4 (%ld frames at %g fps, %.1f s to render and encode)",
-                options_.dir.c_str(), frames, options_.video_fps, video_render_s_);
+  std::snprintf(note, sizeof note,
+                "video: %s/episode.mp4 (%ld frames at %g fps; %.1f s rendering in its own thread, %.1f s waited for at the end)",
+                options_.dir.c_str(), frames, options_.video_fps, video_render_s_, finish_s);
   return note;
 }
 

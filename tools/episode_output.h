@@ -7,8 +7,12 @@
 
 #include <mujoco/mujoco.h>
 
+#include <condition_variable>
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/canvas.h"
@@ -62,7 +66,13 @@ class EpisodeWriter {
 
  private:
   void DrawTile(const control::EpisodeRecord& record, const control::StepArtifacts& artifacts, int index);
+  /// Hands the trace's samples since the last call, with their caption and the current Kinect inset,
+  /// to the video thread.
   void VideoFrames(const std::string& caption);
+  struct VideoJob;
+  void VideoThread(const mjModel* model);
+  void RenderJob(const VideoJob& job, RgbImage* view);
+  void StopVideoThread();
 
   EpisodeOutputOptions options_;
   int steps_written_ = 0;
@@ -72,9 +82,18 @@ class EpisodeWriter {
   // Video.
   std::string video_note_;             ///< why there is no video ("" while recording)
   sim::StateTrace* trace_ = nullptr;
-  std::unique_ptr<sim::RolloutRenderer> renderer_;
-  std::unique_ptr<VideoEncoder> encoder_;
-  RgbImage inset_;                     ///< the last Kinect frame (RGB), shown in the corner
+  std::unique_ptr<sim::RolloutRenderer> renderer_;  ///< made and used by the video thread only
+  std::unique_ptr<VideoEncoder> encoder_;           ///< fed by the video thread until it is joined
+  std::shared_ptr<const RgbImage> inset_;           ///< the last Kinect frame (RGB), shown in the corner
+  // The video thread renders and encodes while the episode goes on (its own OSMesa context and
+  // mjData); jobs come in order from OnStep.
+  std::thread video_thread_;
+  std::mutex video_mutex_;
+  std::condition_variable video_cv_;
+  std::deque<std::unique_ptr<VideoJob>> video_jobs_;
+  bool video_stop_ = false;
+  bool video_failed_ = false;
+  int video_width_ = 0, video_height_ = 0;
   double video_render_s_ = 0;          ///< wall time spent rendering and encoding frames
   double video_stage_s_[3] = {0, 0, 0};  ///< ... of which rendering, composing, writing to ffmpeg
   double video_sim_t0_s_ = -1, video_sim_t1_s_ = 0;

@@ -85,8 +85,8 @@ TEST_CASE("run --video writes an H.264 MP4 at 10 fps of simulated time", "[tools
   CHECK(s.value("codec_name", "") == "h264");
   CHECK(s.value("pix_fmt", "") == "yuv420p");
   CHECK(s.value("r_frame_rate", "") == "10/1");
-  CHECK(s.value("width", 0) == 640);
-  CHECK(s.value("height", 0) == 480);
+  CHECK(s.value("width", 0) == info.at("width").get<int>());
+  CHECK(s.value("height", 0) == info.at("height").get<int>());
   CHECK(std::stol(s.value("nb_read_frames", std::string("0"))) == frames);
 
   // The episode's record is the same with and without the video (the trace only reads the world).
