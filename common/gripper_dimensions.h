@@ -27,6 +27,10 @@ struct GripperDimensions {
   /// centred on the tool axis, reaching this far above the tool plate.
   double wrist_envelope_width_m = 0.15;
   double wrist_envelope_height_m = 0.11;  ///< see wrist_envelope_width_m
+  /// Clearance the open fingers physically need around an object: an object whose narrow side is
+  /// at most opening_width_m minus this is held by a grasp at its perceived pose (measured with
+  /// `declutter bench grasp-width`). Defines which objects are removable (sim::IsRemovable).
+  double grasp_fit_clearance_m = 0.002;
 
   /// Palm height along z: from the top of the fingers to the tool plate.
   double palm_height_m() const { return tcp_from_mount_m - finger_length_m; }

@@ -18,4 +18,19 @@ int LevenshteinDistance(const std::vector<std::string>& a, const std::vector<std
   return prev[b.size()];
 }
 
+std::vector<Disturbance> FindDisturbances(const std::vector<TrueObject>& before, const std::vector<TrueObject>& after,
+                                          ObjectId target, double translation_m, double rotation_rad) {
+  std::vector<Disturbance> out;
+  for (std::size_t i = 0; i < after.size() && i < before.size(); ++i) {
+    if (after[i].id == target || before[i].place != ObjectPlace::kOnTable) continue;
+    Disturbance d;
+    d.id = after[i].id;
+    d.moved_m = (after[i].X_BO.translation() - before[i].X_BO.translation()).norm();
+    d.turned_rad = Eigen::AngleAxisd(before[i].X_BO.linear().transpose() * after[i].X_BO.linear()).angle();
+    d.toppled = before[i].upright && !after[i].upright;
+    if (d.moved_m > translation_m || d.turned_rad > rotation_rad || d.toppled) out.push_back(d);
+  }
+  return out;
+}
+
 }  // namespace declutter::control

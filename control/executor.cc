@@ -35,6 +35,7 @@ const char* ToString(PerceptionMode mode) { return mode == PerceptionMode::kDept
 const char* ToString(EpisodeOutcome outcome) {
   switch (outcome) {
     case EpisodeOutcome::kCleared: return "cleared";
+    case EpisodeOutcome::kMissedObjects: return "missed_objects";
     case EpisodeOutcome::kNoPlan: return "no_plan";
     case EpisodeOutcome::kActionBudget: return "action_budget";
     case EpisodeOutcome::kRepeatedState: return "repeated_state";
@@ -206,10 +207,6 @@ void AddTime(const char* stage, const char* key, double seconds, std::map<std::s
   (*step)[key] = seconds;
 }
 
-double RotationAngle(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
-}
-
 nlohmann::json TrueStateJson(const std::vector<TrueObject>& truth) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& t : truth) {
@@ -314,8 +311,12 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
   PushLoopGuard loop_guard(config_.loop_return_distance_m);
 
   const std::vector<TrueObject> truth_start = ground_truth_ ? ground_truth_->Objects() : std::vector<TrueObject>{};
-  int objects_start = 0;
-  for (const auto& t : truth_start) objects_start += t.place == ObjectPlace::kOnTable;
+  int objects_start = 0, removable_start = 0;
+  for (const auto& t : truth_start) {
+    objects_start += t.place == ObjectPlace::kOnTable;
+    removable_start += t.place == ObjectPlace::kOnTable && t.removable;
+  }
+  int perceived_start = -1;  // objects perception counted at the first frame (-1: no frame yet)
 
   int grasps = 0, pushes = 0, failed_grasps = 0, backtracks = 0, disturbances = 0, toppled = 0, loop_breaks = 0,
       failed_executions = 0, relaxed_actions = 0;
@@ -326,22 +327,27 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
   int budget = config_.max_actions;
 
   auto update_metrics = [&]() {
-    nlohmann::json m = {{"objects_start", objects_start}, {"actions", grasps + pushes}, {"grasps", grasps},
+    nlohmann::json m = {{"actions", grasps + pushes}, {"grasps", grasps},
                         {"pushes", pushes},               {"failed_grasps", failed_grasps},
                         {"backtracks", backtracks},       {"disturbances", disturbances},
                         {"toppled", toppled},             {"loop_breaks", loop_breaks},
                         {"failed_executions", failed_executions}, {"relaxed_actions", relaxed_actions},
                         {"wall_time_s", Since(t_episode)}};
+    if (perceived_start >= 0) m["perceived_start"] = perceived_start;
     m["sim_time_s"] = ground_truth_ ? ground_truth_->sim_time_s() - sim_t0 : 0.0;
     m["stage_time_s"] = stage_time_s;
     if (ground_truth_) {
-      int removed = 0, on_table = 0, dropped = 0;
+      int removed = 0, removed_removable = 0, on_table = 0, dropped = 0;
       for (const auto& t : ground_truth_->Objects()) {
         removed += t.place == ObjectPlace::kInBin;
+        removed_removable += t.place == ObjectPlace::kInBin && t.removable;
         on_table += t.place == ObjectPlace::kOnTable;
         dropped += t.place == ObjectPlace::kOffTable;
       }
+      m["objects_start"] = objects_start;
+      m["removable_start"] = removable_start;
       m["removed"] = removed;
+      m["removed_removable"] = removed_removable;
       m["left_on_table"] = on_table;
       m["dropped"] = dropped;
     }
@@ -349,10 +355,15 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
     record->metrics = m;
   };
 
+  // The start counts are in the record before anything moves, so an episode whose process dies
+  // early still says what was on its table.
+  update_metrics();
+  if (on_step) on_step(*record, StepArtifacts{});
   {
     const ExecutionReport home = backend_->home();
     if (!home.reached) {
       record->outcome = ToString(EpisodeOutcome::kBackendFailure);
+      update_metrics();
       record->metrics["error"] = "could not reach home: " + home.message;
       return EpisodeOutcome::kBackendFailure;
     }
@@ -404,14 +415,28 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
       }
       AddTime("segmentation", "segmentation_s", Since(t0), &stage_time_s, &sj);
       artifacts.scene = &scene;
-      if (budget == 0) budget = 3 * static_cast<int>(objects_start > 0 ? objects_start : scene.objects.size()) + 5;
+      // The budget comes from what perception counts at the first frame, as on the real robot: no
+      // decision of the loop reads the simulator's ground truth.
+      if (perceived_start < 0) perceived_start = static_cast<int>(scene.objects.size());
+      if (budget == 0) budget = 3 * perceived_start + 5;
       nlohmann::json seen = nlohmann::json::array();
       for (const auto& o : scene.objects)
         seen.push_back({{"id", o.id.value()}, {"centroid_m", ToJson(o.centroid_B)}, {"points", o.points_B.size()}});
       sj["objects"] = seen;
       if (scene.objects.empty()) {
-        record->steps.push_back(sj);
+        // Cleared only if the simulator agrees: objects perception did not see (missed, merged into
+        // the table, fallen among others) are a failure of their own.
         outcome = EpisodeOutcome::kCleared;
+        if (ground_truth_) {
+          nlohmann::json left = nlohmann::json::array();
+          for (const auto& t : ground_truth_->Objects())
+            if (t.place == ObjectPlace::kOnTable) left.push_back(t.id.value());
+          if (!left.empty()) {
+            sj["missed_objects"] = left;
+            outcome = EpisodeOutcome::kMissedObjects;
+          }
+        }
+        record->steps.push_back(sj);
         break;
       }
       if (++layout_seen[LayoutSignature(scene)] > config_.max_state_repeats) {
@@ -615,20 +640,13 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
         const std::vector<TrueObject> after = ground_truth_->Objects();
         nlohmann::json disturbed = nlohmann::json::array();
         bool target_in_bin = false;
-        for (std::size_t i = 0; i < after.size() && i < before.size(); ++i) {
-          if (after[i].id == true_target) {
-            target_in_bin = after[i].place == ObjectPlace::kInBin;
-            continue;
-          }
-          if (before[i].place != ObjectPlace::kOnTable) continue;
-          const double moved = (after[i].X_BO.translation() - before[i].X_BO.translation()).norm();
-          const double turned = RotationAngle(before[i].X_BO, after[i].X_BO);
-          const bool topple = before[i].upright && !after[i].upright;
-          if (moved > config_.disturbance_translation_m || turned > config_.disturbance_rotation_rad || topple) {
-            ++disturbances;
-            toppled += topple;
-            disturbed.push_back({{"id", after[i].id.value()}, {"moved_m", moved}, {"turned_rad", turned}, {"toppled", topple}});
-          }
+        for (const auto& t : after)
+          if (t.id == true_target) target_in_bin = t.place == ObjectPlace::kInBin;
+        for (const Disturbance& d :
+             FindDisturbances(before, after, true_target, config_.disturbance_translation_m, config_.disturbance_rotation_rad)) {
+          ++disturbances;
+          toppled += d.toppled;
+          disturbed.push_back({{"id", d.id.value()}, {"moved_m", d.moved_m}, {"turned_rad", d.turned_rad}, {"toppled", d.toppled}});
         }
         if (is_grasp && !target_in_bin) ++failed_grasps;
         sj["true_target"] = true_target.value();

@@ -78,7 +78,7 @@ struct ExecutorConfig {
   std::string search = "astar";                        ///< built-in search: "astar" | "gbfs" | "anytime"
   double planner_time_limit_s = 10.0;                  ///< per planner call
   std::string fast_downward_path;                      ///< fast-downward.py (empty: PATH / DECLUTTER_FAST_DOWNWARD)
-  int max_actions = 0;                                 ///< action budget; 0 = 3 x objects at start + 5
+  int max_actions = 0;                                 ///< action budget; 0 = 3 x objects perceived at the first frame + 5
   double wall_time_budget_s = 900.0;                   ///< stop after this much wall time
   double sim_time_budget_s = 3600.0;                   ///< stop after this much backend (simulated) time
   int max_state_repeats = 3;                           ///< stop when the same object layout is seen this often
@@ -108,7 +108,8 @@ const char* ToString(PerceptionMode mode);
 
 /// Why an episode ended.
 enum class EpisodeOutcome {
-  kCleared,         ///< the table is clear
+  kCleared,         ///< the table is clear (perception sees no object, and the ground truth, where there is one, agrees)
+  kMissedObjects,   ///< perception sees an empty table but the ground truth has objects left on it (missed, merged into the table)
   kNoPlan,          ///< objects remain but no feasible plan exists (reasons recorded)
   kActionBudget,    ///< the action budget ran out
   kRepeatedState,   ///< the same layout came back too often

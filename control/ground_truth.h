@@ -21,12 +21,18 @@ enum class ObjectPlace {
   kOffTable,   ///< anywhere else (fell to the floor, held in the gripper, lost)
 };
 
+/// An object is toppled when its body z axis has turned more than this from where it was at the
+/// start of the episode (45 deg): the one threshold of the `toppled` metric and of
+/// TrueObject::upright.
+constexpr double kToppledTiltRad = 0.7853981633974483;
+
 /// The true state of one object.
 struct TrueObject {
   ObjectId id;                                               ///< scene id
   Eigen::Isometry3d X_BO = Eigen::Isometry3d::Identity();    ///< body pose in B
   ObjectPlace place = ObjectPlace::kOnTable;
-  bool upright = true;  ///< the body's z axis is within 30 deg of where it started (not toppled)
+  bool upright = true;     ///< the body's z axis is within kToppledTiltRad of where it started (not toppled)
+  bool removable = true;   ///< at the start of the episode its narrow side fitted the gripper (sim::IsRemovable)
 };
 
 /// Read access to the simulator's true object states.

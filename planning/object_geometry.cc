@@ -97,7 +97,8 @@ void Validate(const ObjectGeometryConfig& c) {
   need(c.grasp_depth_below_top_m >= 0, "grasp_depth_below_top_m", c.grasp_depth_below_top_m, "must be >= 0");
   need(c.grasp_min_tcp_height_m >= 0, "grasp_min_tcp_height_m", c.grasp_min_tcp_height_m, "must be >= 0");
   need(c.pregrasp_distance_m > 0, "pregrasp_distance_m", c.pregrasp_distance_m, "must be > 0");
-  need(c.grasp_width_margin_m >= 0, "grasp_width_margin_m", c.grasp_width_margin_m, "must be >= 0");
+  need(c.grasp_width_margin_m >= -0.05 && c.grasp_width_margin_m < 0.05, "grasp_width_margin_m", c.grasp_width_margin_m,
+       "must be in [-0.05, 0.05) (negative: accept closing extents wider than the opening)");
   need(c.min_pinch_depth_m >= 0, "min_pinch_depth_m", c.min_pinch_depth_m, "must be >= 0");
   need(c.push_gap_m >= 0, "push_gap_m", c.push_gap_m, "must be >= 0");
   need(c.push_min_gap_m >= 0 && c.push_min_gap_m <= c.push_gap_m, "push_min_gap_m", c.push_min_gap_m,

@@ -29,7 +29,12 @@ struct ObjectGeometryConfig {
   double grasp_depth_below_top_m = 0.0225;  ///< TCP below the object's top (half the finger length)
   double grasp_min_tcp_height_m = 0.01;     ///< lowest TCP height above the table for a grasp
   double pregrasp_distance_m = 0.10;        ///< pre-grasp offset back along the approach axis
-  double grasp_width_margin_m = 0.01;       ///< graspable only if the closing extent <= opening - margin
+  /// Graspable only if the closing extent <= opening - margin. Calibrated (README "Grasp width"): the
+  /// perceived closing extent runs 0.2-2.8 mm (median) over the truth, and the simulated fingers hold
+  /// boxes up to 2 mm narrower than the opening at their perceived pose anywhere on the table, so the
+  /// perception's own overestimate is the margin and none is added (the thesis' 1 cm rejected its
+  /// own 6 cm boxes, measured at 6.0-6.3 cm).
+  double grasp_width_margin_m = 0.0;
   double min_pinch_depth_m = 0.01;          ///< graspable only if the fingers overlap the object this much
   double push_gap_m = 0.03;                 ///< gap between the pusher and the object at the push start
   double push_min_gap_m = 0.01;             ///< smallest such gap, taken where a neighbour behind blocks the pusher at push_gap_m

@@ -17,6 +17,10 @@
 ///       "bin": {"center_m": [0.02, -0.64]},                    (optional override)
 ///       "generator": {"seed": 1, "objects": 6}                 (optional, written by the generator)
 ///     }
+///
+/// Each object written by SceneToText also carries `"removable": true|false`, derived from its
+/// geometry and the gripper (sim::IsRemovable); a file may omit it, and a value that contradicts the
+/// geometry is rejected.
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>

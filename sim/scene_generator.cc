@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <vector>
@@ -29,10 +30,9 @@ struct Slot {
   bool unreachable = false;
 };
 
-// Graspable objects keep their narrow side this far below the gripper's opening (models/gripper.json):
-// the Kinect's footprints come out up to ~1.5 cm wider than the truth at 1.1 m, and the planner's
-// grasp check keeps its own margin, so a narrower side near the opening would read as too wide.
-constexpr double kGraspableClearanceM = 0.025;
+constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+// A box carries another only if its narrow side is at least this wide.
+constexpr double kMinSupportSideM = 0.04;
 
 const Eigen::Vector4d kPalette[] = {
     {0.85, 0.20, 0.20, 1}, {0.20, 0.60, 0.90, 1}, {0.30, 0.70, 0.30, 1}, {0.90, 0.80, 0.20, 1},
@@ -138,7 +138,10 @@ class Generator {
     int next = 0;
     for (int k = 0; k < c_.num_unreachable; ++k) slots_[order[next++]].unreachable = true;
     const int stacked = n >= 3 && c_.stacked_fraction > 0 ? std::max(1, static_cast<int>(std::lround(c_.stacked_fraction * n))) : 0;
-    const int wide = n >= 3 && c_.too_wide_fraction > 0 ? std::max(1, static_cast<int>(std::lround(c_.too_wide_fraction * n))) : 0;
+    // The thesis set's objects come from its catalogue, too-wide ones (8 cm cubes) included.
+    const int wide = c_.object_set == ObjectSet::kDefault && n >= 3 && c_.too_wide_fraction > 0
+                         ? std::max(1, static_cast<int>(std::lround(c_.too_wide_fraction * n)))
+                         : 0;
     // Stacked objects need an earlier object to stand on: never slot 0; reachable ones only.
     std::vector<int> candidates;
     for (int i = 1; i < n; ++i) {
@@ -161,33 +164,16 @@ class Generator {
     for (int i = static_cast<int>(v->size()) - 1; i > 0; --i) std::swap((*v)[i], (*v)[rng_.UniformInt(0, i)]);
   }
 
-  /// Draws shape, size, mass, friction and colour for a slot; `max_side_m` bounds the horizontal size.
-  SceneObject Draw(int slot, double max_side_m) {
-    const Slot& s = slots_[slot];
+  /// Draws shape, size, mass, friction and colour for a slot. `max_side_m` bounds the horizontal
+  /// size (both sides; for a thesis object on a support: its narrow side) and `max_long_m` the
+  /// longer horizontal side of a thesis object placed on a support.
+  SceneObject Draw(int slot, double max_side_m, double max_long_m) {
     SceneObject o;
     o.id = ObjectId(slot);
-    const bool cylinder = rng_.Bernoulli(c_.cylinder_fraction);
-    const double wide_min = opening_m_ + 0.005;          // too wide both ways
-    const double narrow_max = opening_m_ - kGraspableClearanceM;  // graspable across this
-    if (cylinder) {
-      o.shape = ShapeType::kCylinder;
-      double rmin = c_.cylinder_radius_min_m, rmax = c_.cylinder_radius_max_m;
-      if (s.too_wide) rmin = std::max(rmin, 0.5 * wide_min);
-      else rmax = std::min(rmax, 0.5 * narrow_max);
-      rmax = std::min(rmax, 0.5 * max_side_m);
-      o.radius_m = rng_.Uniform(rmin, std::max(rmin, rmax));
-      o.height_m = rng_.Uniform(c_.cylinder_height_min_m, c_.cylinder_height_max_m);
+    if (c_.object_set == ObjectSet::kThesis) {
+      DrawThesis(max_side_m, max_long_m, &o);
     } else {
-      o.shape = ShapeType::kBox;
-      const double hi = std::min(c_.box_side_max_m, max_side_m);
-      double a = rng_.Uniform(c_.box_side_min_m, hi), b = rng_.Uniform(c_.box_side_min_m, hi);
-      if (s.too_wide) {
-        a = rng_.Uniform(std::max(wide_min, c_.box_side_min_m), std::max(wide_min, hi));
-        b = rng_.Uniform(std::max(wide_min, c_.box_side_min_m), std::max(wide_min, hi));
-      } else if (std::min(a, b) > narrow_max) {
-        a = rng_.Uniform(c_.box_side_min_m, std::max(c_.box_side_min_m, narrow_max));
-      }
-      o.size_m = Eigen::Vector3d(a, b, rng_.Uniform(c_.box_side_min_m, c_.box_side_max_m));
+      DrawDefault(slots_[slot], max_side_m, &o);
     }
     // Millimetres, grams and hundredths: readable scene files.
     auto mm = [](double x) { return std::round(x * 1000.0) / 1000.0; };
@@ -200,6 +186,65 @@ class Generator {
     o.friction = std::round(100.0 * rng_.Uniform(c_.friction_min, c_.friction_max)) / 100.0;
     o.rgba = kPalette[rng_.UniformInt(0, static_cast<int>(std::size(kPalette)) - 1)];
     return o;
+  }
+
+  /// The generic mix: the narrow side drawn continuously on its side of the opening (the too-wide
+  /// slots above it, the others below it), the long side from the narrow side up, the height freely.
+  void DrawDefault(const Slot& s, double max_side_m, SceneObject* o) {
+    const double hi = std::min(c_.box_side_max_m, max_side_m);
+    if (rng_.Bernoulli(c_.cylinder_fraction)) {
+      o->shape = ShapeType::kCylinder;
+      const double r_hi = std::min(c_.cylinder_radius_max_m, 0.5 * max_side_m);
+      const double split = std::clamp(0.5 * opening_m_, c_.cylinder_radius_min_m, r_hi);
+      const double lo = s.too_wide ? split : c_.cylinder_radius_min_m, up = s.too_wide ? r_hi : split;
+      o->radius_m = rng_.Uniform(lo, std::max(lo, up));
+      o->height_m = rng_.Uniform(c_.cylinder_height_min_m, c_.cylinder_height_max_m);
+      return;
+    }
+    o->shape = ShapeType::kBox;
+    const double split = std::clamp(opening_m_, c_.box_side_min_m, hi);
+    const double lo = s.too_wide ? split : c_.box_side_min_m, up = s.too_wide ? hi : split;
+    const double narrow = rng_.Uniform(lo, std::max(lo, up));
+    const double wide = rng_.Uniform(narrow, std::max(narrow, hi));
+    const bool narrow_x = rng_.Bernoulli(0.5);
+    o->size_m = Eigen::Vector3d(narrow_x ? narrow : wide, narrow_x ? wide : narrow,
+                                rng_.Uniform(c_.box_side_min_m, c_.box_side_max_m));
+  }
+
+  /// A thesis lab object that fits within max_side_m x max_long_m horizontally (any, if none fits
+  /// the bounds given: the placement then fails and is retried), a box possibly on a side face.
+  void DrawThesis(double max_side_m, double max_long_m, SceneObject* o) {
+    const std::vector<CatalogueObject>& all = ThesisCatalogue();
+    struct Option { CatalogueObject c; Eigen::Vector3d sides; };
+    std::vector<Option> options;
+    for (const CatalogueObject& c : all) {
+      std::vector<Eigen::Vector3d> poses = {Eigen::Vector3d(c.x_m, c.y_m, c.z_m)};
+      if (c.cylinder) poses = {Eigen::Vector3d(2 * c.x_m, 2 * c.x_m, c.z_m)};
+      for (const Eigen::Vector3d& p : poses) {
+        const double narrow = std::min(p.x(), p.y()), wide = std::max(p.x(), p.y());
+        if (narrow <= max_side_m + 1e-9 && wide <= max_long_m + 1e-9) options.push_back({c, p});
+      }
+    }
+    if (options.empty()) {
+      for (const CatalogueObject& c : all) options.push_back({c, Eigen::Vector3d(c.x_m, c.y_m, c.z_m)});
+    }
+    const Option& pick = options[rng_.UniformInt(0, static_cast<int>(options.size()) - 1)];
+    if (pick.c.cylinder) {
+      o->shape = ShapeType::kCylinder;
+      o->radius_m = pick.c.x_m;
+      o->height_m = pick.c.z_m;
+      return;
+    }
+    o->shape = ShapeType::kBox;
+    Eigen::Vector3d size(pick.c.x_m, pick.c.y_m, pick.c.z_m);
+    // On a side face: another side vertical (a box is a box; its footprint and height change).
+    // Only on the table (max_long_m is infinite there): on a support it keeps its flat face down.
+    if (std::isinf(max_long_m) && rng_.Bernoulli(c_.side_face_probability)) {
+      const int up = rng_.Bernoulli(0.5) ? 0 : 1;
+      std::swap(size[up], size[2]);
+    }
+    if (rng_.Bernoulli(0.5)) std::swap(size[0], size[1]);
+    o->size_m = size;
   }
 
   double Height(const SceneObject& o) const { return o.shape == ShapeType::kBox ? o.size_m.z() : o.height_m; }
@@ -247,13 +292,19 @@ class Generator {
           const SceneObject& g = objects[k];
           // A box a little wider than the smallest object (graspable boxes, 4-4.5 cm across, too):
           // what it carries is drawn no wider than its narrow side; unstable stacks are re-placed.
-          if (g.shape == ShapeType::kBox && std::min(g.size_m.x(), g.size_m.y()) >= c_.box_side_min_m + 0.002) supports.push_back(k);
+          if (g.shape == ShapeType::kBox && std::min(g.size_m.x(), g.size_m.y()) >= kMinSupportSideM) supports.push_back(k);
         }
         if (supports.empty()) continue;
         const int k = supports[rng_.UniformInt(0, static_cast<int>(supports.size()) - 1)];
         const SceneObject& g = objects[k];
-        SceneObject o = Draw(slot, std::min(g.size_m.x(), g.size_m.y()));
-        const double yaw = Yaw(g) + rng_.Uniform(-0.3, 0.3);
+        const bool thesis = c_.object_set == ObjectSet::kThesis;
+        const double g_narrow = std::min(g.size_m.x(), g.size_m.y()), g_long = std::max(g.size_m.x(), g.size_m.y());
+        // The default set: no wider than the support's narrow side, any yaw near the support's. A thesis
+        // object: within the support's top, its long side along the support's (a box on a box).
+        SceneObject o = Draw(slot, g_narrow, thesis ? g_long : g_narrow);
+        if (thesis && o.shape == ShapeType::kBox && (o.size_m.x() >= o.size_m.y()) != (g.size_m.x() >= g.size_m.y()))
+          std::swap(o.size_m.x(), o.size_m.y());
+        const double yaw = Yaw(g) + (thesis ? rng_.Uniform(-0.1, 0.1) : rng_.Uniform(-0.3, 0.3));
         o.orientation = YawQuat(yaw);
         const Eigen::Vector3d hg = LocalHalf(g), ho = LocalHalf(o);
         const Eigen::Vector3d offset_G(rng_.Uniform(-0.5, 0.5) * std::max(0.0, hg.x() - ho.x()),
@@ -269,13 +320,14 @@ class Generator {
       } else if (role == Role::kAdjacent && !ground.empty()) {
         const int k = ground[rng_.UniformInt(0, static_cast<int>(ground.size()) - 1)];
         const SceneObject& g = objects[k];
-        SceneObject o = Draw(slot, c_.box_side_max_m);
+        SceneObject o = Draw(slot, c_.box_side_max_m, kUnbounded);
         o.orientation = g.orientation.normalized();  // same yaw (ground objects are upright)
         const int axis = static_cast<int>(rng_.UniformInt(0, 3));  // +x, -x, +y, -y of the neighbour
         const int i = axis / 2, j = 1 - i;
         const double sign = axis % 2 == 0 ? 1.0 : -1.0;
         const Eigen::Vector3d hg = LocalHalf(g), ho = LocalHalf(o);
-        const double gap = rng_.Uniform(0.0, c_.adjacent_gap_max_m);
+        // Touching (a row): 0.2 mm apart, which MuJoCo's contacts close as the scene settles.
+        const double gap = rng_.Bernoulli(c_.touching_probability) ? 0.0002 : rng_.Uniform(0.0, c_.adjacent_gap_max_m);
         Eigen::Vector3d offset_G = Eigen::Vector3d::Zero();
         offset_G[i] = sign * (hg[i] + gap + ho[i]);
         offset_G[j] = rng_.Uniform(-0.7, 0.7) * hg[j];
@@ -287,7 +339,7 @@ class Generator {
           return true;
         }
       } else {
-        SceneObject o = Draw(slot, c_.box_side_max_m);
+        SceneObject o = Draw(slot, c_.box_side_max_m, kUnbounded);
         const double r = s.unreachable ? rng_.Uniform(c_.unreachable_min_m, c_.unreachable_min_m + 0.35)
                                        : rng_.Uniform(c_.reach_min_m + 0.03, c_.reach_max_m - 0.03);
         const double phi = rng_.Uniform(-0.5 * M_PI, 0.5 * M_PI);
@@ -332,6 +384,7 @@ class Generator {
   GeneratorResult Finish(GeneratorResult result, const std::vector<SceneObject>& objects, std::uint64_t seed) const {
     result.scene = MakeScene(objects, seed);
     result.scene.generator = {{"seed", seed},
+                              {"object_set", ToString(c_.object_set)},
                               {"objects", c_.num_objects},
                               {"unreachable", c_.num_unreachable},
                               {"rounds", result.rounds},
@@ -358,9 +411,50 @@ class Generator {
 
 }  // namespace
 
-GeneratorConfig GeneratorConfig::FromJson(const nlohmann::json& json, const std::string& source) {
-  JsonReader r(json, source);
+const char* ToString(ObjectSet set) { return set == ObjectSet::kThesis ? "thesis" : "default"; }
+
+ObjectSet ObjectSetFromString(const std::string& name, const std::string& where) {
+  if (name == "default") return ObjectSet::kDefault;
+  if (name == "thesis") return ObjectSet::kThesis;
+  throw BadInput(where + ": object set must be \"default\" or \"thesis\" (got \"" + name + "\")");
+}
+
+const std::vector<CatalogueObject>& ThesisCatalogue() {
+  static const std::vector<CatalogueObject> kCatalogue = {
+      {"small cube", false, 0.05, 0.05, 0.05},      {"large cube", false, 0.08, 0.08, 0.08},
+      {"long box, tall", false, 0.06, 0.15, 0.07},  {"long box", false, 0.06, 0.15, 0.06},
+      {"flat box", false, 0.05, 0.08, 0.04},        {"flat box", false, 0.06, 0.08, 0.04},
+      {"flat wide box", false, 0.07, 0.10, 0.04},   {"small tall box", false, 0.04, 0.04, 0.07},
+      {"short cylinder", true, 0.03, 0.0, 0.05},    {"short cylinder", true, 0.02, 0.0, 0.05},
+      {"1 L carton", false, 0.064, 0.095, 0.195},
+  };
+  return kCatalogue;
+}
+
+GeneratorConfig GeneratorDefaults(ObjectSet set) {
   GeneratorConfig c;
+  if (set == ObjectSet::kThesis) {
+    c.object_set = ObjectSet::kThesis;
+    c.num_objects = 5;
+    c.adjacent_probability = 1.0;
+    c.adjacent_gap_max_m = 0.03;
+    c.touching_probability = 0.25;
+    c.side_face_probability = 0.25;
+    c.stacked_fraction = 0.2;
+  }
+  return c;
+}
+
+GeneratorConfig GeneratorConfig::FromJson(const nlohmann::json& json, const std::string& source, const GeneratorConfig& base) {
+  JsonReader r(json, source);
+  GeneratorConfig c = base;
+  if (r.Has("object_set")) {
+    std::string set;
+    r.Required("object_set", &set);
+    const int n = c.num_objects;
+    c = GeneratorDefaults(ObjectSetFromString(set, r.Where() + ".object_set"));  // the set's defaults, then the fields given
+    c.num_objects = n;
+  }
   r.Optional("num_objects", &c.num_objects);
   r.Optional("num_unreachable", &c.num_unreachable);
   r.Optional("box_side_min_m", &c.box_side_min_m);
@@ -374,6 +468,8 @@ GeneratorConfig GeneratorConfig::FromJson(const nlohmann::json& json, const std:
   r.Optional("stacked_fraction", &c.stacked_fraction);
   r.Optional("adjacent_probability", &c.adjacent_probability);
   r.Optional("adjacent_gap_max_m", &c.adjacent_gap_max_m);
+  r.Optional("touching_probability", &c.touching_probability);
+  r.Optional("side_face_probability", &c.side_face_probability);
   r.Optional("reach_min_m", &c.reach_min_m);
   r.Optional("reach_max_m", &c.reach_max_m);
   r.Optional("unreachable_min_m", &c.unreachable_min_m);
@@ -398,6 +494,10 @@ GeneratorConfig GeneratorConfig::FromJson(const nlohmann::json& json, const std:
   return c;
 }
 
+GeneratorConfig GeneratorConfig::FromJson(const nlohmann::json& json, const std::string& source) {
+  return FromJson(json, source, GeneratorConfig{});
+}
+
 void GeneratorConfig::Validate() const {
   auto fail = [](const std::string& field, const std::string& why) { throw BadInput("generator." + field + ": " + why); };
   if (num_objects < 1 || num_objects > 20) fail("num_objects", "must be in [1, 20] (got " + std::to_string(num_objects) + ")");
@@ -414,7 +514,9 @@ void GeneratorConfig::Validate() const {
   range("mass_min_kg", mass_min_kg, "mass_max_kg", mass_max_kg);
   range("friction_min", friction_min, "friction_max", friction_max);
   for (const auto& [name, p] : {std::make_pair("cylinder_fraction", cylinder_fraction), std::make_pair("too_wide_fraction", too_wide_fraction),
-                                std::make_pair("stacked_fraction", stacked_fraction), std::make_pair("adjacent_probability", adjacent_probability)}) {
+                                std::make_pair("stacked_fraction", stacked_fraction), std::make_pair("adjacent_probability", adjacent_probability),
+                                std::make_pair("touching_probability", touching_probability),
+                                std::make_pair("side_face_probability", side_face_probability)}) {
     if (!(p >= 0 && p <= 1)) fail(name, "must be in [0, 1]");
   }
   if (!(adjacent_gap_max_m >= 0)) fail("adjacent_gap_max_m", "must be >= 0");

@@ -1,16 +1,24 @@
 #pragma once
 /// @file
-/// Seeded random clutter (issue 2): objects like the thesis' (boxes with sides 4-15 cm, cylinders of
-/// radius 2-4 cm and height 4-12 cm) placed as real clutter — most next to an earlier object with a
-/// 0-3 cm gap, some resting on another, some too wide for the gripper in both horizontal extents —
-/// inside the band of top-down reach (0.3-0.8 m from the J1 axis, facts/mujoco-notes.md) unless asked
+/// Seeded random clutter, in two object sets:
+/// - `default`, the generic mix: boxes whose narrow horizontal side is drawn continuously over
+///   3-15 cm (a share `too_wide_fraction` of the objects above the gripper's opening, the rest below
+///   it, so objects near the opening are common), the long side up to 15 cm, heights 3-15 cm;
+///   cylinders of radius 1.5-5 cm, height 4-12 cm;
+/// - `thesis`, the thesis' lab objects (ThesisCatalogue: 6 x 15 x 6 cm boxes, 8 cm cubes, ...) in its
+///   kinds of clusters: touching rows, a box on a box, boxes standing on a side face.
+/// Objects are placed as real clutter — most next to an earlier object with a small gap, some
+/// resting on another — inside the band of top-down reach (0.3-0.8 m from the J1 axis) unless asked
 /// for unreachable ones; then settled by simulation in the full world (arm at home), with objects
 /// that fell off, toppled, kept moving or ended unsupported re-placed, a bounded number of times.
+/// Which objects are removable is not the generator's business: sim::IsRemovable decides it from
+/// the settled geometry (and scene files record it).
 /// All randomness comes from one Rng seeded with the seed: the same seed gives the same scene, bit
 /// for bit (and SceneToText gives the same bytes).
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,21 +27,47 @@
 
 namespace declutter::sim {
 
+/// Which objects the generator draws.
+enum class ObjectSet {
+  kDefault,  ///< the generic mix (sizes drawn continuously)
+  kThesis,   ///< the thesis' lab objects (ThesisCatalogue)
+};
+const char* ToString(ObjectSet set);
+/// "default" | "thesis"; throws BadInput naming `where` otherwise.
+ObjectSet ObjectSetFromString(const std::string& name, const std::string& where);
+
+/// One object of the thesis' lab (its simulated test worlds' collision geometry).
+struct CatalogueObject {
+  const char* name;
+  bool cylinder;
+  double x_m, y_m, z_m;  ///< box sides; cylinder: x_m = radius, z_m = height
+};
+/// The thesis' lab objects: small cube 5 cm, large cube 8 cm, long box 6 x 15 x 7 and 6 x 15 x 6 cm,
+/// flat boxes 5 x 8 x 4 and 6 x 8 x 4 cm, flat wide box 7 x 10 x 4 cm, small tall box 4 x 4 x 7 cm,
+/// short cylinders of radius 3 and 2 cm (5 cm tall), the 1 L carton 6.4 x 9.5 x 19.5 cm.
+const std::vector<CatalogueObject>& ThesisCatalogue();
+
 /// Parameters of the clutter generator.
 struct GeneratorConfig {
+  ObjectSet object_set = ObjectSet::kDefault;  ///< JSON "object_set": "default" | "thesis"
   int num_objects = 6;                 ///< objects in the scene, 1..20
   int num_unreachable = 0;             ///< of those, placed on the table beyond reach (0..num_objects)
-  double box_side_min_m = 0.04;        ///< box side lengths are drawn from [min, max]
+  double box_side_min_m = 0.03;        ///< default set: box sides (narrow side, long side, height) within [min, max]
   double box_side_max_m = 0.15;
-  double cylinder_radius_min_m = 0.02; ///< cylinder radius range
-  double cylinder_radius_max_m = 0.04;
-  double cylinder_height_min_m = 0.04; ///< cylinder height range
+  double cylinder_radius_min_m = 0.015; ///< default set: cylinder radius range
+  double cylinder_radius_max_m = 0.05;
+  double cylinder_height_min_m = 0.04; ///< default set: cylinder height range
   double cylinder_height_max_m = 0.12;
-  double cylinder_fraction = 0.3;      ///< probability that an object is a cylinder
-  double too_wide_fraction = 0.2;      ///< share of objects wider than the gripper opening both ways (at least 1 if N >= 3 and > 0)
+  double cylinder_fraction = 0.3;      ///< default set: probability that an object is a cylinder
+  /// Default set: share of the table-standing objects whose narrow side is drawn above the gripper's
+  /// opening (up to box_side_max_m; at least 1 if N >= 3 and > 0); the others' narrow side is drawn
+  /// from [box_side_min_m, opening]. Both ranges meet at the opening: no size is left out.
+  double too_wide_fraction = 0.2;
   double stacked_fraction = 0.2;       ///< share of objects placed on another (at least 1 if N >= 3 and > 0)
   double adjacent_probability = 0.8;   ///< probability that a table-standing object is placed next to an earlier one
-  double adjacent_gap_max_m = 0.03;    ///< gap to that neighbour drawn from [0, max]
+  double adjacent_gap_max_m = 0.03;    ///< gap to that neighbour drawn from [0, max] ...
+  double touching_probability = 0.0;   ///< ... or 0 (touching, as in a row) with this probability
+  double side_face_probability = 0.0;  ///< thesis set: a box stands on one of its other faces (e.g. a 6 x 8 x 4 box on its 6 x 4 face)
   double reach_min_m = 0.30;           ///< reachable band: horizontal distance of the centre from the J1 axis
   double reach_max_m = 0.80;
   double unreachable_min_m = 0.90;     ///< unreachable objects: at least this far from the J1 axis
@@ -50,11 +84,18 @@ struct GeneratorConfig {
   int max_rounds = 8;                  ///< settling rounds (re-placing the bad objects between them)
   int max_placement_tries = 200;       ///< random tries to place one object
 
-  /// Reads the fields present in `json` (unknown keys rejected); validates.
+  /// Reads the fields present in `json` (unknown keys rejected) over `base` (over the set's
+  /// GeneratorDefaults where "object_set" is given); validates.
+  static GeneratorConfig FromJson(const nlohmann::json& json, const std::string& source, const GeneratorConfig& base);
   static GeneratorConfig FromJson(const nlohmann::json& json, const std::string& source);
   /// Throws BadInput naming the first bad field.
   void Validate() const;
 };
+
+/// The generator's defaults for an object set: `default` as GeneratorConfig{}; `thesis` with the
+/// thesis' kinds of clusters (every object but the first next to another with a gap of 0-3 cm,
+/// touching in a quarter of the cases, a box on a box, a quarter of the boxes on a side face).
+GeneratorConfig GeneratorDefaults(ObjectSet set);
 
 /// Outcome of a generation.
 struct GeneratorResult {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <utility>
@@ -164,5 +165,31 @@ double BoundingBoxGap(const SceneObject& a, const SceneObject& b) {
 }
 
 double LowestPointZ(const SceneObject& o) { return o.position_m.z() - AabbHalfExtents(o).z(); }
+
+double NarrowHorizontalSideM(const SceneObject& o) {
+  const Eigen::Matrix3d R = o.orientation.normalized().toRotationMatrix();
+  if (o.shape == ShapeType::kCylinder) {
+    // Width along a horizontal unit d: 2 r sqrt(1 - (d.a)^2) + h |d.a|, a the axis; concave in d.a,
+    // so the minimum is at d across the axis's shadow (2 r) or along it.
+    const double t = R.col(2).head<2>().norm();
+    return std::min(2.0 * o.radius_m, 2.0 * o.radius_m * std::sqrt(std::max(0.0, 1.0 - t * t)) + o.height_m * t);
+  }
+  // A box's shadow is a centrally symmetric polygon whose edges are the shadows of its axes; its
+  // minimum width is across one of them. Width along d: sum_k |d.R_k| size_k.
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector2d e = R.col(k).head<2>();
+    if (e.norm() < 1e-9) continue;
+    const Eigen::Vector2d d = Eigen::Vector2d(-e.y(), e.x()).normalized();
+    double w = 0;
+    for (int i = 0; i < 3; ++i) w += std::abs(d.dot(R.col(i).head<2>())) * o.size_m[i];
+    best = std::min(best, w);
+  }
+  return best;
+}
+
+bool IsRemovable(const SceneObject& object, const GripperDimensions& gripper) {
+  return NarrowHorizontalSideM(object) <= gripper.opening_width_m - gripper.grasp_fit_clearance_m + 1e-9;
+}
 
 }  // namespace declutter::sim

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/gripper_dimensions.h"
 #include "sim/scene.h"
 #include "sim/world.h"
 
@@ -63,5 +64,17 @@ double BoundingBoxGap(const SceneObject& a, const SceneObject& b);
 double LowestPointZ(const SceneObject& object);
 /// Half extents of the object's axis-aligned bounding box in B.
 Eigen::Vector3d AabbHalfExtents(const SceneObject& object);
+
+/// The object's narrowest horizontal extent in its current pose: the minimum width of its shadow on
+/// the table plane (exact for boxes and cylinders in any orientation). For an upright box the shorter
+/// of its two horizontal sides, for an upright cylinder its diameter, for a box lying on its side the
+/// shorter side of the face it rests on.
+double NarrowHorizontalSideM(const SceneObject& object);
+
+/// Whether a two-finger grasp from above can physically hold the object: its narrow horizontal side
+/// fits the gripper's opening with the clearance the fingers need
+/// (`NarrowHorizontalSideM <= opening_width_m - grasp_fit_clearance_m`, models/gripper.json). Ground
+/// truth from the geometry alone, never from perception: the denominator of "removable objects removed".
+bool IsRemovable(const SceneObject& object, const GripperDimensions& gripper);
 
 }  // namespace declutter::sim

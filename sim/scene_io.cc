@@ -67,6 +67,20 @@ SceneObject ReadObject(const JsonReader& r, std::map<int, std::string>* ids) {
   r.RequirePositive("friction", o.friction);
   r.Optional("rgba", &o.rgba);
   for (int i = 0; i < 4; ++i) r.RequireRange("rgba[" + std::to_string(i) + "]", o.rgba[i], 0.0, 1.0);
+  if (r.Has("removable")) {
+    // Written by SceneToText for the reader's information; it must agree with the geometry.
+    bool removable = false;
+    r.Required("removable", &removable);
+    const GripperDimensions gripper = DefaultGripperDimensions();
+    if (removable != IsRemovable(o, gripper)) {
+      std::ostringstream m;
+      m.precision(4);
+      m << "is " << (removable ? "true" : "false") << ", but the object's narrow horizontal side is "
+        << NarrowHorizontalSideM(o) << " m against the gripper's opening " << gripper.opening_width_m << " m - fit clearance "
+        << gripper.grasp_fit_clearance_m << " m (it is derived from the geometry: remove the field or fix the size)";
+      r.Fail("removable", m.str());
+    }
+  }
   r.RejectUnknownKeys();
   return o;
 }
@@ -167,6 +181,7 @@ Scene LoadScene(const std::string& path, const WorldSpec& base, const SceneValid
 
 std::string SceneToText(const Scene& scene, const WorldSpec& base) {
   const int kPos = 6, kQuat = 7, kNum = 9;  // decimals
+  const GripperDimensions gripper = DefaultGripperDimensions();
   std::ostringstream out;
   out << "{\n  \"name\": " << nlohmann::json(scene.name).dump() << ",\n  \"objects\": [";
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -188,6 +203,7 @@ std::string SceneToText(const Scene& scene, const WorldSpec& base) {
     j["mass_kg"] = Round(o.mass_kg, kNum);
     j["friction"] = Round(o.friction, kNum);
     j["rgba"] = Array({o.rgba[0], o.rgba[1], o.rgba[2], o.rgba[3]}, 4);
+    j["removable"] = IsRemovable(o, gripper);
     out << (i == 0 ? "\n" : ",\n") << "    " << j.dump();
   }
   out << (scene.objects.empty() ? "]" : "\n  ]");

@@ -3,12 +3,18 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "sim/scene_geometry.h"
 
 namespace declutter::sim {
 
 SimGroundTruth::SimGroundTruth(const SimWorld* world, GroundTruthConfig config) : world_(world), config_(config) {
   DECLUTTER_THROW_UNLESS(world_ != nullptr);
-  for (int i = 0; i < world_->num_objects(); ++i) R_start_.push_back(world_->ObjectPose(i).linear());
+  const Scene current = world_->CurrentScene();
+  const GripperDimensions gripper = DefaultGripperDimensions();
+  for (int i = 0; i < world_->num_objects(); ++i) {
+    R_start_.push_back(world_->ObjectPose(i).linear());
+    removable_.push_back(IsRemovable(current.objects[i], gripper));
+  }
 }
 
 control::ObjectPlace SimGroundTruth::PlaceOf(const Eigen::Isometry3d& X_BO) const {
@@ -29,9 +35,9 @@ std::vector<control::TrueObject> SimGroundTruth::Objects() const {
     t.id = scene.objects[i].id;
     t.X_BO = world_->ObjectPose(i);
     t.place = PlaceOf(t.X_BO);
-    // Toppled: the body's z axis turned more than 45 deg away from where it started.
     const double cos_tilt = (t.X_BO.linear().col(2)).dot(R_start_[i].col(2));
-    t.upright = cos_tilt > std::cos(M_PI / 4);
+    t.upright = cos_tilt > std::cos(control::kToppledTiltRad);
+    t.removable = removable_[i];
     out.push_back(t);
   }
   return out;

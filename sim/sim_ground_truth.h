@@ -14,7 +14,8 @@ namespace declutter::sim {
 /// Ground truth read from a SimWorld (which must outlive it).
 class SimGroundTruth : public control::GroundTruth {
  public:
-  /// Remembers each object's initial orientation (for the toppled test).
+  /// Remembers each object's initial orientation (for the toppled test) and whether it is
+  /// removable (sim::IsRemovable in its initial pose, with the world's gripper).
   explicit SimGroundTruth(const SimWorld* world, GroundTruthConfig config = {});
 
   std::vector<control::TrueObject> Objects() const override;
@@ -28,6 +29,7 @@ class SimGroundTruth : public control::GroundTruth {
   const SimWorld* world_;
   GroundTruthConfig config_;
   std::vector<Eigen::Matrix3d> R_start_;
+  std::vector<bool> removable_;
 };
 
 }  // namespace declutter::sim

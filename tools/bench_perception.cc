@@ -16,7 +16,10 @@
 #include "common/world_spec.h"
 #include "common/stats.h"
 #include "perception/polygon_2d.h"
+#include "common/gripper_dimensions.h"
 #include "perception/tabletop.h"
+#include "planning/object_geometry.h"
+#include "sim/scene_geometry.h"
 #include "sim/kinect.h"
 #include "sim/scene_generator.h"
 #include "tools/cli.h"
@@ -36,7 +39,10 @@ constexpr const char* kHelp =
     "against the true box: length, width and yaw; target: median size error < 3 mm), and the time of\n"
     "every pipeline stage (median, p10-p90 spread, share of the total) over all scenes and over the\n"
     "scenes with the most objects (target: <= 100 ms per frame for a 10-object scene, all stages, one\n"
-    "core).\n"
+    "core). It also prints the grasp-width calibration: the closing extent the grasp check measures on\n"
+    "each matched object (the narrower side of its object frame, planning::ComputeObjectFrame) minus\n"
+    "its true narrow horizontal side, by where it stands on the table (median, p95, p99), against the\n"
+    "grasp check's margin (opening - grasp_width_margin_m) and the fingers' fit clearance.\n"
     "\n"
     "options:\n"
     "  --count N        number of scenes (default 50)\n"
@@ -45,6 +51,7 @@ constexpr const char* kHelp =
     "  --config FILE    segmentation config JSON (default: built-in defaults)\n"
     "  --kinect FILE    synthetic Kinect config JSON, e.g. {\"noise\": {\"lateral_noise\": false}} (default:\n"
     "                   built-in defaults, noise on)\n"
+    "  --object-set SET default (the generator's generic mix) | thesis (the thesis' lab objects)\n"
     "  --no-noise       clean depth\n"
     "  --failures       list every object not matched and every segment merging objects, per scene: the\n"
     "                   true object (shape, size, what it stands on, the widest rim of its support that\n"
@@ -58,11 +65,19 @@ constexpr const char* kHelp =
     "  declutter bench perception --count 50 --objects 3..10 --seed 0\n"
     "  declutter bench perception --count 50 --seed 7 --failures\n";
 
-/// A settled random clutter scene of `n` objects (sim scene generator, default settings).
-sim::GeneratorResult GenerateBenchScene(int n, std::uint64_t seed) {
-  sim::GeneratorConfig config;
+/// A settled random clutter scene of `n` objects (sim scene generator, the set's defaults).
+sim::GeneratorResult GenerateBenchScene(int n, std::uint64_t seed, sim::ObjectSet set) {
+  sim::GeneratorConfig config = sim::GeneratorDefaults(set);
   config.num_objects = n;
   return sim::GenerateScene(config, seed, DefaultWorldSpec());
+}
+
+/// Where on the table an object stands, for the grasp-width calibration: the band nearest the robot
+/// (and the camera's oblique view of the near edge), the middle, the far band.
+enum Zone { kNear, kMiddle, kFar, kZones };
+const char* const kZoneNames[kZones] = {"near edge (x < 0.45 m)", "middle", "far edge (x > 0.65 m)"};
+Zone ZoneOf(const sim::SceneObject& o) {
+  return o.position_m.x() < 0.45 ? kNear : o.position_m.x() > 0.65 ? kFar : kMiddle;
 }
 
 
@@ -310,7 +325,9 @@ void PrintTimes(const char* title, const StageSamples& s) {
 }
 
 int RunBenchPerception(const std::vector<std::string>& tokens) {
-  Args args(tokens, {{"count"}, {"objects"}, {"seed"}, {"config"}, {"kinect"}, {"no-noise", false}, {"failures", false}}, "bench perception");
+  Args args(tokens, {{"count"}, {"objects"}, {"seed"}, {"config"}, {"kinect"}, {"no-noise", false}, {"failures", false}, {"object-set"}},
+            "bench perception");
+  const sim::ObjectSet object_set = sim::ObjectSetFromString(args.Str("object-set", "default"), "bench perception --object-set");
   args.RequirePositional(0, "no positional arguments");
   const int count = static_cast<int>(args.IntInRange("count", 50, 1, 100000));
   const auto [lo, hi] = args.Range("objects", {3, 10});
@@ -333,12 +350,14 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
   StageSamples all, most;
   std::vector<double> render;
   std::vector<double> length_err, width_err, abs_size_err, yaw_err, center_err;
+  std::vector<double> closing_err[kZones + 1];  // per zone, and all
+  const planning::ObjectGeometryConfig geometry;
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < count; ++i) {
     const int n = static_cast<int>(rng.UniformInt(lo, hi));
     const std::uint64_t scene_seed = rng.NextSeed();
     const std::uint64_t noise_seed = rng.NextSeed();
-    const sim::GeneratorResult generated = GenerateBenchScene(n, scene_seed);
+    const sim::GeneratorResult generated = GenerateBenchScene(n, scene_seed, object_set);
     incomplete += !generated.complete;
     const sim::Scene& scene = generated.scene;
     const PerceptionRun run = RunPerception(scene, noise_seed, kinect, config);
@@ -364,6 +383,17 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
       abs_size_err.push_back(1e3 * std::abs(f.width_error_m));
       if (f.yaw_defined) yaw_err.push_back(f.yaw_error_rad * 180.0 / M_PI);
       center_err.push_back(1e3 * f.center_error_m);
+      // The closing extent the grasp check sees against the true narrow side (objects standing on
+      // the table or on others alike).
+      const sim::SceneObject* truth = nullptr;
+      for (const sim::SceneObject& o : scene.objects)
+        if (o.id == f.true_id) truth = &o;
+      if (!truth || f.segment < 0 || f.segment >= static_cast<int>(run.result.scene.objects.size())) continue;
+      const planning::TableFrame table(run.result.scene.table);
+      const planning::ObjectFrame frame = planning::ComputeObjectFrame(run.result.scene.objects[f.segment], table, geometry);
+      const double err_mm = 1e3 * (frame.extents_m.minCoeff() - sim::NarrowHorizontalSideM(*truth));
+      closing_err[ZoneOf(*truth)].push_back(err_mm);
+      closing_err[kZones].push_back(err_mm);
     }
     PrintProgress("bench perception", i + 1, count,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -403,6 +433,23 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
   error_row("|size error|, both sides [mm]", abs_size_err, "median < 3 mm");
   error_row("yaw error, elongated footprints [deg]", yaw_err, "");
   error_row("centre error, horizontal [mm]", center_err, "");
+  {
+    const GripperDimensions gripper = DefaultGripperDimensions();
+    std::printf("\ngrasp-width calibration: closing extent measured by the grasp check - true narrow side [mm]\n");
+    std::printf("  %-40s %8s %8s %8s %8s %8s\n", "where", "median", "p95", "p99", "max", "count");
+    for (int z = 0; z <= kZones; ++z) {
+      std::vector<double> v = closing_err[z];
+      if (v.empty()) continue;
+      std::sort(v.begin(), v.end());
+      std::printf("  %-40s %8.2f %8.2f %8.2f %8.2f %8zu\n", z == kZones ? "all matched objects" : kZoneNames[z],
+                  SortedQuantile(v, 0.5), SortedQuantile(v, 0.95), SortedQuantile(v, 0.99), v.back(), v.size());
+    }
+    std::printf("  grasp check: graspable when the closing extent <= opening %.1f mm - grasp_width_margin_m %.1f mm = %.1f mm;\n"
+                "  removable (ground truth): narrow side <= opening - fit clearance %.1f mm = %.1f mm\n",
+                1e3 * gripper.opening_width_m, 1e3 * geometry.grasp_width_margin_m,
+                1e3 * (gripper.opening_width_m - geometry.grasp_width_margin_m), 1e3 * gripper.grasp_fit_clearance_m,
+                1e3 * (gripper.opening_width_m - gripper.grasp_fit_clearance_m));
+  }
   PrintTimes("time per frame, all scenes", all);
   if (!most.total.empty()) {
     const std::string title = "time per frame, " + std::to_string(hi) + "-object scenes (target: total <= 100 ms)";

@@ -32,7 +32,9 @@ constexpr const char* kRunHelp =
     "       declutter run --backend ros --config ROBOT.json [options]\n\n"
     "Runs one clearing episode in the simulator, headless: sense (synthetic Kinect) -> segment ->\n"
     "predicates -> plan -> IK backtracking -> execute the first action -> sense again, until the\n"
-    "table is clear or a stop rule fires. Everything is recorded in the output directory:\n"
+    "table is clear or a stop rule fires (cleared means the simulator's ground truth agrees: an\n"
+    "empty table seen while objects remain ends as missed_objects). Everything is recorded in the\n"
+    "output directory:\n"
     "episode.json (config and its hash, scene, seeds, build revision, every step's facts, plans,\n"
     "chosen action, timings and outcome, the metrics), step_NNN.pddl, and with --images the\n"
     "per-step camera and top views and contact_sheet.png.\n\n"
@@ -40,8 +42,11 @@ constexpr const char* kRunHelp =
     "  --scene FILE          scene file (see scenes/)\n"
     "  --random N            a random settled scene of N objects (1..20) ...\n"
     "  --seed S              ... generated with seed S; S also seeds the sensor noise (default 0)\n"
-    "  --too-wide F          with --random: share of objects wider than the gripper both ways, which\n"
-    "                        no action can remove (0..1, default 0.2 = the generator's default)\n"
+    "  --object-set SET      with --random: default (the generic mix: sizes drawn continuously, narrow\n"
+    "                        sides 3-15 cm, many near the gripper's 7 cm opening) | thesis (the thesis'\n"
+    "                        lab objects, e.g. 6 x 15 x 6 cm boxes and 8 cm cubes, in small clusters)\n"
+    "  --too-wide F          with --random and the default set: share of objects whose narrow side is\n"
+    "                        drawn above the gripper's opening, which no action removes (0..1, default 0.2)\n"
     "  --planner P           builtin (default) | fast-downward\n"
     "  --search A            built-in search: astar (default, optimal) | gbfs | anytime\n"
     "  --perception M        depth (default: segment the Kinect frame) | ground-truth\n"
@@ -69,7 +74,7 @@ constexpr const char* kRunHelp =
     "without clearance and a push drive 1.5 cm deeper into one than it already is, rung 2 3 cm\n"
     "(executor config \"relaxations\"; [] turns the ladder off). Such actions are counted as\n"
     "relaxed_actions and marked in the images.\n\n"
-    "exit codes: 0 table cleared; 3 objects left (no plan, budget, repeated state); 4 time budget;\n"
+    "exit codes: 0 table cleared; 3 objects left (no plan, budget, repeated state, missed objects); 4 time budget;\n"
     "            5 backend failure or perception failure (with --backend ros also: no master, no joint\n"
     "            states, the master went away); 2 bad input; 6 --backend ros in a build without ROS;\n"
     "            1 internal error\n\n"
@@ -193,7 +198,7 @@ int RunRun(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
              {"config"}, {"executor-config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"},
-             {"ros-config"}, {"too-wide"}},
+             {"ros-config"}, {"too-wide"}, {"object-set"}},
             "run");
   args.RequirePositional(0, "no positional arguments");
   const std::string backend = args.Choice("backend", "sim", {"sim", "ros"});
@@ -207,6 +212,8 @@ int RunRun(const std::vector<std::string>& tokens) {
     throw BadInput("declutter run: give exactly one of --scene FILE and --random N (see 'declutter run --help')");
   if (args.Has("too-wide") && !args.Has("random"))
     throw BadInput("declutter run: --too-wide shapes a --random scene; give --random N with it");
+  if (args.Has("object-set") && !args.Has("random"))
+    throw BadInput("declutter run: --object-set chooses the objects of a --random scene; give --random N with it");
   if (backend == "ros" && (args.Has("scene") || args.Has("random") || args.Has("seed") || args.Has("noise")))
     throw BadInput("declutter run: --backend ros runs on the robot's table; --scene, --random, --seed and --noise are "
                    "for the simulator (give them to `declutter sim-bridge`)");
@@ -237,7 +244,10 @@ int RunRun(const std::vector<std::string>& tokens) {
     spec.scene = sim::LoadScene(args.Str("scene", ""));
     name = spec.scene.name.empty() ? "scene" : spec.scene.name;
   } else {
-    sim::GeneratorConfig gen;
+    const sim::ObjectSet set = sim::ObjectSetFromString(args.Str("object-set", "default"), "declutter run --object-set");
+    if (set == sim::ObjectSet::kThesis && args.Has("too-wide"))
+      throw BadInput("declutter run: --too-wide shapes the default object set; the thesis set has its own objects");
+    sim::GeneratorConfig gen = sim::GeneratorDefaults(set);
     gen.num_objects = static_cast<int>(args.IntInRange("random", 6, 1, 20));
     gen.too_wide_fraction = args.Double("too-wide", gen.too_wide_fraction);
     if (!(gen.too_wide_fraction >= 0 && gen.too_wide_fraction <= 1))
@@ -245,7 +255,8 @@ int RunRun(const std::vector<std::string>& tokens) {
     const sim::GeneratorResult generated = sim::GenerateScene(gen, spec.seed, DefaultWorldSpec());
     if (!generated.complete) std::fprintf(stderr, "declutter run: note: %s\n", generated.message.c_str());
     spec.scene = generated.scene;
-    name = "random_" + std::to_string(gen.num_objects) + "_seed_" + std::to_string(spec.seed);
+    name = std::string(set == sim::ObjectSet::kThesis ? "thesis_" : "random_") + std::to_string(gen.num_objects) + "_seed_" +
+           std::to_string(spec.seed);
     if (args.Has("too-wide")) name += "_too_wide_" + args.Str("too-wide", "");
   }
   // The episode starts from the scene exactly as its record stores it (text round trip), so that
@@ -275,10 +286,12 @@ int RunRun(const std::vector<std::string>& tokens) {
   const int relaxed = m.value("relaxed_actions", 0);
   const std::string relaxed_note = relaxed > 0 ? ", " + std::to_string(relaxed) + " on a relaxed rung" : "";
   if (m.contains("removed")) {
-    std::printf("%s: %s after %d actions (%d grasps, %d pushes%s); removed %d of %d objects; %d disturbances; %.1f s\n",
+    std::printf("%s: %s after %d actions (%d grasps, %d pushes%s); removed %d of %d objects (%d of %d removable); "
+                "%d disturbances; %.1f s\n",
                 output.dir.c_str(), record.outcome.c_str(), m.value("actions", 0), m.value("grasps", 0),
                 m.value("pushes", 0), relaxed_note.c_str(), m.value("removed", 0), m.value("objects_start", 0),
-                m.value("disturbances", 0), m.value("wall_time_s", 0.0));
+                m.value("removed_removable", 0), m.value("removable_start", 0), m.value("disturbances", 0),
+                m.value("wall_time_s", 0.0));
   } else {  // --backend ros: no ground truth
     std::printf("%s: %s after %d actions (%d grasps, %d pushes%s); %.1f s\n", output.dir.c_str(), record.outcome.c_str(),
                 m.value("actions", 0), m.value("grasps", 0), m.value("pushes", 0), relaxed_note.c_str(),

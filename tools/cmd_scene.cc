@@ -19,14 +19,20 @@ namespace declutter::tools {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: declutter scene generate --objects N --seed S -o FILE [--unreachable K] [--config FILE]\n"
+    "usage: declutter scene generate --objects N --seed S -o FILE [--object-set SET] [--unreachable K]\n"
+    "                                [--config FILE]\n"
     "       declutter scene check FILE\n"
     "\n"
     "generate  Makes a random clutter scene and writes it as a scene file (format: README \"Scene files\").\n"
-    "          Objects like the thesis' (boxes with sides 4-15 cm, cylinders r 2-4 cm, h 4-12 cm), most\n"
-    "          placed 0-3 cm from an earlier one, some stacked on another, some too wide for the gripper,\n"
-    "          centres 0.3-0.8 m from the J1 axis; then settled in the MuJoCo world (arm at home), objects\n"
-    "          that fell, toppled or kept moving re-placed. The same seed gives a byte-identical file.\n"
+    "          The default object set: boxes with sides drawn continuously over 3-15 cm (a fifth of the\n"
+    "          objects wider than the gripper's opening both ways, the rest narrower, many near it),\n"
+    "          cylinders r 1.5-5 cm, h 4-12 cm; most placed 0-3 cm from an earlier one, some stacked on\n"
+    "          another; centres 0.3-0.8 m from the J1 axis. The thesis set: the thesis' lab objects (6 x 15\n"
+    "          x 6 cm boxes, 8 cm cubes, ...) in touching rows and tight clusters, a box on a box, boxes on\n"
+    "          a side face. Then settled in the MuJoCo world (arm at home), objects that fell, toppled or\n"
+    "          kept moving re-placed. Each object is marked removable or not (its narrow side fits the\n"
+    "          gripper). The same seed gives a byte-identical file.\n"
+    "  --object-set SET default (the generic mix) | thesis (the thesis' lab objects)\n"
     "  --objects N      number of objects, 1..20 (default 6)\n"
     "  --seed S         random seed, a non-negative integer (default 1)\n"
     "  -o, --output FILE  where to write the scene (required)\n"
@@ -38,7 +44,7 @@ constexpr const char* kHelp =
     "check     Loads and validates a scene file (unknown keys, types, sizes, duplicate ids, objects off\n"
     "          the table or interpenetrating by more than 1 mm) and prints a summary: each object's\n"
     "          shape, size, position, what it rests on, its nearest neighbour and the gap to it, its\n"
-    "          distance from the J1 axis, and whether it is too wide for the gripper.\n"
+    "          distance from the J1 axis, and whether it is removable (its narrow side fits the gripper).\n"
     "\n"
     "exit codes: 0 ok, 2 bad input (the message names the file and the JSON path of the bad field),\n"
     "            4 the generator could not place or settle every object within its bounds\n"
@@ -46,9 +52,8 @@ constexpr const char* kHelp =
     "examples:\n"
     "  declutter scene generate --objects 6 --seed 1 -o scene.json\n"
     "  declutter scene generate --objects 10 --seed 7 --unreachable 2 -o far.json\n"
+    "  declutter scene generate --objects 5 --seed 3 --object-set thesis -o lab.json\n"
     "  declutter scene check scenes/thesis_fig1_5.json\n";
-
-constexpr double kGripperOpeningM = 0.07;
 
 std::string Size(const sim::SceneObject& o) {
   char buf[96];
@@ -58,11 +63,6 @@ std::string Size(const sim::SceneObject& o) {
     std::snprintf(buf, sizeof buf, "cylinder r %.3f h %.3f", o.radius_m, o.height_m);
   }
   return buf;
-}
-
-bool TooWide(const sim::SceneObject& o) {
-  if (o.shape == sim::ShapeType::kCylinder) return 2 * o.radius_m > kGripperOpeningM;
-  return std::min(o.size_m.x(), o.size_m.y()) > kGripperOpeningM;
 }
 
 void PrintSummary(const sim::Scene& scene, const std::string& path) {
@@ -77,6 +77,7 @@ void PrintSummary(const sim::Scene& scene, const std::string& path) {
   const std::vector<sim::Neighbour> nn = sim::NearestNeighbours(world, 0.10);
   std::printf("%4s  %-30s  %-24s  %6s  %-14s  %-16s  %6s  %s\n", "id", "shape and size [m]", "position [m]", "mass", "rests on",
               "nearest (gap)", "r_J1", "notes");
+  const GripperDimensions gripper = DefaultGripperDimensions();
   int wide = 0, far = 0, stacked = 0;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const sim::SceneObject& o = scene.objects[i];
@@ -95,8 +96,10 @@ void PrintSummary(const sim::Scene& scene, const std::string& path) {
     }
     const double r = o.position_m.head<2>().norm();
     std::string notes;
-    if (TooWide(o)) {
-      notes += "too wide for the gripper ";
+    if (!sim::IsRemovable(o, gripper)) {
+      char why[96];
+      std::snprintf(why, sizeof why, "not removable (narrow side %.3f m) ", sim::NarrowHorizontalSideM(o));
+      notes += why;
       ++wide;
     }
     if (r > 0.85) {
@@ -106,8 +109,9 @@ void PrintSummary(const sim::Scene& scene, const std::string& path) {
     std::printf("%4d  %-30s  %-24s  %6.3f  %-14s  %-16s  %6.3f  %s\n", o.id.value(), Size(o).c_str(), pos, o.mass_kg,
                 on.c_str(), near, r, notes.c_str());
   }
-  std::printf("resting on another object: %d, too wide for the gripper (> %.2f m both ways): %d, beyond reach (> 0.85 m): %d\n",
-              stacked, kGripperOpeningM, wide, far);
+  std::printf("resting on another object: %d, not removable (narrow side > opening %.3f m - fit clearance %.3f m): %d, "
+              "beyond reach (> 0.85 m): %d\n",
+              stacked, gripper.opening_width_m, gripper.grasp_fit_clearance_m, wide, far);
 }
 
 int RunGenerate(const std::vector<std::string>& tokens) {
@@ -115,12 +119,13 @@ int RunGenerate(const std::vector<std::string>& tokens) {
   for (std::string& s : t) {
     if (s == "-o") s = "--output";
   }
-  const Args args(t, {{"objects"}, {"seed"}, {"output"}, {"unreachable"}, {"config"}}, "scene generate");
+  const Args args(t, {{"objects"}, {"seed"}, {"output"}, {"unreachable"}, {"config"}, {"object-set"}}, "scene generate");
   args.RequirePositional(0, "no positional arguments");
-  sim::GeneratorConfig config;
+  sim::GeneratorConfig config =
+      sim::GeneratorDefaults(sim::ObjectSetFromString(args.Str("object-set", "default"), "declutter scene generate --object-set"));
   if (args.Has("config")) {
     const std::string path = args.Str("config", "");
-    config = sim::GeneratorConfig::FromJson(LoadJsonFile(path), path);
+    config = sim::GeneratorConfig::FromJson(LoadJsonFile(path), path, config);
   }
   config.num_objects = static_cast<int>(args.IntInRange("objects", config.num_objects, 1, 20));
   config.num_unreachable = static_cast<int>(args.IntInRange("unreachable", config.num_unreachable, 0, config.num_objects));

@@ -23,9 +23,9 @@ using namespace declutter;
 
 namespace {
 
-std::vector<std::string> ExpectationFiles() {
+std::vector<std::string> ExpectationFiles(const std::string& folder) {
   std::vector<std::string> out;
-  const std::string dir = DataPath("scenes/regression");
+  const std::string dir = DataPath(folder);
   if (DIR* d = opendir(dir.c_str())) {
     while (dirent* e = readdir(d)) {
       const std::string name = e->d_name;
@@ -66,7 +66,8 @@ void CheckScenario(const std::string& expect_path) {
   const nlohmann::json expect = LoadJsonFile(expect_path);
   const std::string base = expect_path.substr(0, expect_path.size() - std::string(".expect.json").size());
   const std::string name = base.substr(base.rfind('/') + 1);
-  const std::string scene = DataPath("scenes/regression/" + expect.at("scene").get<std::string>());
+  const std::string folder = base.substr(0, base.rfind('/'));
+  const std::string scene = folder + "/" + expect.at("scene").get<std::string>();
   const std::string out = std::string(DECLUTTER_BINARY_DIR) + "/regression_episodes/" + name;
   INFO("scenario " << name);
   const nlohmann::json record = RunScene(scene, out, "");
@@ -79,6 +80,7 @@ void CheckScenario(const std::string& expect_path) {
   if (expect.contains("max_pushes")) CHECK(m.at("pushes").get<int>() <= expect.at("max_pushes").get<int>());
   if (expect.contains("min_pushes")) CHECK(m.at("pushes").get<int>() >= expect.at("min_pushes").get<int>());
   if (expect.contains("min_removed")) CHECK(m.at("removed").get<int>() >= expect.at("min_removed").get<int>());
+  if (expect.value("all_removable_removed", false)) CHECK(m.at("removed_removable") == m.at("removable_start"));
   if (expect.contains("min_relaxed_actions"))
     CHECK(m.at("relaxed_actions").get<int>() >= expect.at("min_relaxed_actions").get<int>());
   if (expect.contains("strict_outcome")) {
@@ -129,10 +131,15 @@ void CheckScenario(const std::string& expect_path) {
 }  // namespace
 
 // One test case per scenario, so that CTest runs them in parallel.
-const char* const kScenarios[] = {"separated", "stack", "unreachable", "blocked_pair", "corner_cluster"};
+const char* const kScenarios[] = {"separated", "stack", "unreachable", "blocked_pair", "corner_cluster",
+                                   "row_of_three", "cube_and_boxes", "box_on_box", "cylinder_among_boxes",
+                                   "one_on_its_side", "thesis_fig1_5"};
 
 TEST_CASE("Every regression expectation file has a test case", "[regression]") {
-  for (const auto& f : ExpectationFiles()) {
+  std::vector<std::string> files = ExpectationFiles("scenes/regression");
+  for (const auto& f : ExpectationFiles("scenes/thesis")) files.push_back(f);
+  CHECK(files.size() == std::size(kScenarios));
+  for (const auto& f : files) {
     const std::string name = f.substr(f.rfind('/') + 1, f.size() - f.rfind('/') - 1 - std::string(".expect.json").size());
     INFO(f);
     CHECK(std::find(std::begin(kScenarios), std::end(kScenarios), name) != std::end(kScenarios));
@@ -153,4 +160,24 @@ TEST_CASE("Regression: mutually blocked grasps are freed by a push", "[regressio
 }
 TEST_CASE("Regression: a touching cluster with no careful action is cleared down the fallback ladder", "[regression]") {
   CheckScenario(DataPath("scenes/regression/corner_cluster.expect.json"));
+}
+
+// The thesis' test worlds (scenes/thesis/, issue 15): its lab objects in its kinds of clusters.
+TEST_CASE("Thesis scene: a row of three 6 cm boxes 1-2 cm apart is cleared", "[regression][thesis]") {
+  CheckScenario(DataPath("scenes/thesis/row_of_three.expect.json"));
+}
+TEST_CASE("Thesis scene: two 6 cm boxes beside an 8 cm cube are removed, the cube stays", "[regression][thesis]") {
+  CheckScenario(DataPath("scenes/thesis/cube_and_boxes.expect.json"));
+}
+TEST_CASE("Thesis scene: a box on a box is cleared top first", "[regression][thesis]") {
+  CheckScenario(DataPath("scenes/thesis/box_on_box.expect.json"));
+}
+TEST_CASE("Thesis scene: a cylinder among boxes is cleared", "[regression][thesis]") {
+  CheckScenario(DataPath("scenes/thesis/cylinder_among_boxes.expect.json"));
+}
+TEST_CASE("Thesis scene: four objects, one on its side, are cleared", "[regression][thesis]") {
+  CheckScenario(DataPath("scenes/thesis/one_on_its_side.expect.json"));
+}
+TEST_CASE("Thesis scene: the cluttered scene of the thesis' Figure 1.5 is cleared", "[regression][thesis]") {
+  CheckScenario(DataPath("scenes/thesis/thesis_fig1_5.expect.json"));
 }

@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "common/error.h"
+#include "common/gripper_dimensions.h"
 #include "common/json_reader.h"
 #include "sim/scene_generator.h"
 #include "sim/scene_geometry.h"
@@ -64,9 +66,9 @@ TEST_CASE("Generator: settled scenes are valid, at rest, and cluttered", "[sim][
       wide += TooWide(o) ? 1 : 0;
       close += nn[i].index >= 0 && nn[i].gap_m <= 0.03 ? 1 : 0;
       if (o.shape == ShapeType::kBox) {
-        for (int k = 0; k < 3; ++k) CHECK((o.size_m[k] >= 0.04 - 1e-9 && o.size_m[k] <= 0.15 + 1e-9));
+        for (int k = 0; k < 3; ++k) CHECK((o.size_m[k] >= 0.03 - 1e-9 && o.size_m[k] <= 0.15 + 1e-9));
       } else {
-        CHECK((o.radius_m >= 0.02 - 1e-9 && o.radius_m <= 0.04 + 1e-9));
+        CHECK((o.radius_m >= 0.015 - 1e-9 && o.radius_m <= 0.05 + 1e-9));
         CHECK((o.height_m >= 0.04 - 1e-9 && o.height_m <= 0.12 + 1e-9));
       }
     }
@@ -123,4 +125,84 @@ TEST_CASE("Generator: a too-wide share of 0 makes every object fit the gripper o
     const std::vector<Support> supports = FindSupports(world);
     CHECK(std::any_of(supports.begin(), supports.end(), [](const Support& s) { return !s.on_objects.empty(); }));
   }
+}
+
+TEST_CASE("Generator: narrow sides are drawn over the whole range, borderline widths common", "[sim][generator]") {
+  // The default mix's size histogram over 12 scenes of 8 objects: every 1.5 cm bin of narrow side
+  // from 3 to 12 cm is populated, and at least 15% of the objects are within 1.5 cm of the opening
+  // (5.5-8.5 cm), where perception's few millimetres decide the grasp.
+  const double opening = DefaultGripperDimensions().opening_width_m;
+  std::vector<int> bins(8, 0);  // [3, 4.5), [4.5, 6), ... [13.5, 15] cm
+  int total = 0, borderline = 0, removable = 0;
+  for (std::uint64_t seed = 100; seed < 112; ++seed) {
+    const GeneratorResult r = Generate(8, seed);
+    for (const SceneObject& o : r.scene.objects) {
+      const double w = NarrowHorizontalSideM(o);
+      ++total;
+      borderline += std::abs(w - opening) <= 0.015;
+      removable += IsRemovable(o, DefaultGripperDimensions());
+      bins[std::min(7, static_cast<int>((w - 0.03) / 0.015))]++;
+    }
+  }
+  std::string histogram;
+  for (int b : bins) histogram += std::to_string(b) + " ";
+  INFO("narrow-side histogram (1.5 cm bins from 3 cm): " << histogram << "; borderline " << borderline << " of " << total);
+  for (int b = 0; b < 6; ++b) CHECK(bins[b] > 0);
+  CHECK(borderline >= 0.15 * total);
+  // About a fifth of the objects are drawn wider than the opening both ways (not removable).
+  CHECK(removable >= 0.65 * total);
+  CHECK(removable <= 0.9 * total);
+}
+
+TEST_CASE("Generator: the thesis set is the thesis' lab objects in its clusters", "[sim][generator]") {
+  GeneratorConfig c = GeneratorDefaults(ObjectSet::kThesis);
+  int objects = 0, close = 0, stacked = 0, not_removable = 0, upright_sizes_ok = 0;
+  for (std::uint64_t seed : {1, 2, 3, 4}) {
+    c.num_objects = 5;
+    const GeneratorResult r = GenerateScene(c, seed, DefaultWorldSpec());
+    REQUIRE(r.complete);
+    CHECK(r.scene.generator["object_set"] == "thesis");
+    const SimWorld world(r.scene);
+    const std::vector<Support> supports = FindSupports(world);
+    const std::vector<Neighbour> nn = NearestNeighbours(world, 0.10);
+    for (std::size_t i = 0; i < r.scene.objects.size(); ++i) {
+      const SceneObject& o = r.scene.objects[i];
+      ++objects;
+      // Its sizes are those of a catalogue object, on any face.
+      bool found = false;
+      for (const CatalogueObject& k : ThesisCatalogue()) {
+        if (k.cylinder != (o.shape == ShapeType::kCylinder)) continue;
+        if (k.cylinder) {
+          found |= std::abs(o.radius_m - k.x_m) < 1e-6 && std::abs(o.height_m - k.z_m) < 1e-6;
+        } else {
+          std::vector<double> a = {o.size_m.x(), o.size_m.y(), o.size_m.z()}, b = {k.x_m, k.y_m, k.z_m};
+          std::sort(a.begin(), a.end());
+          std::sort(b.begin(), b.end());
+          found |= std::abs(a[0] - b[0]) < 1e-6 && std::abs(a[1] - b[1]) < 1e-6 && std::abs(a[2] - b[2]) < 1e-6;
+        }
+      }
+      CHECK(found);
+      upright_sizes_ok += found;
+      close += nn[i].index >= 0 && nn[i].gap_m <= 0.031;
+      stacked += !supports[i].on_objects.empty();
+      not_removable += !IsRemovable(o, DefaultGripperDimensions());
+    }
+  }
+  // Clusters: nearly every object has a neighbour within 3 cm; a box on a box in every scene.
+  CHECK(close >= objects - 4);
+  CHECK(stacked >= 4);
+  CHECK(upright_sizes_ok == objects);
+  // The catalogue's 8 cm cube and 7 cm flat wide box do not fit the gripper.
+  CHECK(not_removable >= 1);
+}
+
+TEST_CASE("Generator: object sets by name", "[sim][generator]") {
+  CHECK(ObjectSetFromString("thesis", "x") == ObjectSet::kThesis);
+  CHECK_THROWS_WITH(ObjectSetFromString("lab", "--object-set"), Catch::Contains("--object-set") && Catch::Contains("\"lab\""));
+  const GeneratorConfig c = GeneratorConfig::FromJson(ParseJson(R"({"object_set": "thesis", "num_objects": 4})", "g.json"), "g.json");
+  CHECK(c.object_set == ObjectSet::kThesis);
+  CHECK(c.touching_probability > 0);
+  CHECK(c.num_objects == 4);
+  CHECK_THROWS_WITH(GeneratorConfig::FromJson(ParseJson(R"({"object_set": "lab"})", "g.json"), "g.json"),
+                    Catch::Contains("g.json: $.object_set"));
 }
