@@ -3,7 +3,8 @@ project(declutter VERSION 0.1.0 LANGUAGES C CXX)
 
 # declutter: a C++17 testbed for table clearing by push and grasp (see README.md).
 # Every module is one library; the rooms and their dependencies are those of DESIGN.md:
-#   common <- perception <- planning <- control;  common <- perception <- sim;  tools <- all
+#   common <- pddl <- planning;  common <- perception <- planning <- control;  common <- perception <- sim;
+#   tools <- all
 # sim implements the header-only control/backend.h interface without linking the control library.
 
 set(CMAKE_CXX_STANDARD 17)
@@ -43,6 +44,7 @@ function(declutter_module name dir)
 endfunction()
 
 add_subdirectory(common)
+add_subdirectory(pddl)
 add_subdirectory(perception)
 add_subdirectory(planning)
 add_subdirectory(control)

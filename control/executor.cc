@@ -17,7 +17,7 @@
 #include "control/object_tracker.h"
 #include "planning/backtracking.h"
 #include "planning/gripper_model.h"
-#include "planning/search_planner.h"
+#include "pddl/planner.h"
 
 namespace declutter::control {
 
@@ -238,7 +238,7 @@ std::string LayoutSignature(const perception::TabletopScene& scene) {
 
 }  // namespace
 
-planning::Feasibility Executor::CheckAction(const planning::SymbolicState& state, const planning::PlanStep& action,
+planning::Feasibility Executor::CheckAction(const planning::SymbolicState& state, const pddl::PlanStep& action,
                                             const JointVector& q_now, int drops, double pregrasp_distance_m,
                                             std::map<std::string, MotionResult>* motions) const {
   planning::Feasibility verdict;
@@ -302,9 +302,9 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
   planning::PredicateConfig predicate_config = config_.predicates;
   if (config_.push == PushMode::kFixed) predicate_config.geometry.push_length_rule = planning::PushLengthRule::kFixedMultiple;
   const std::string planner_name = config_.planner == "builtin" ? config_.search : "fast-downward";
-  std::unique_ptr<planning::Planner> planner = planning::MakePlanner(planner_name, config_.fast_downward_path);
+  std::unique_ptr<pddl::Planner> planner = pddl::MakePlanner(planner_name, config_.fast_downward_path);
   const std::string domain = planning::TableClearingDomainPddl();
-  planning::SearchLimits limits;
+  pddl::SearchLimits limits;
   limits.time_limit_s = config_.planner_time_limit_s;
 
   ObjectTracker tracker;
@@ -462,7 +462,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
 
         // Plan with IK backtracking; the oracle builds (and caches) the motion of an action.
         motions.clear();
-        auto oracle = [&](const planning::PlanStep& action) {
+        auto oracle = [&](const pddl::PlanStep& action) {
           const auto t_oracle = Clock::now();
           const planning::Feasibility verdict =
               CheckAction(state, action, q_now, grasps, rung_config.geometry.pregrasp_distance_m, &motions);
@@ -472,7 +472,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
         t0 = Clock::now();
         plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
         unclearable = nlohmann::json();
-        if (plan.outcome == planning::BacktrackingOutcome::kNoPlan && plan.planner_status == planning::PlanStatus::kUnsolvable &&
+        if (plan.outcome == planning::BacktrackingOutcome::kNoPlan && plan.planner_status == pddl::PlanStatus::kUnsolvable &&
             problem.goal_removed.size() > 1) {
           // Proven: not every object can be cleared, whatever the order (e.g. two too-wide objects that
           // block each other's neighbours). Keep in the goal only the objects that can be removed on
@@ -481,10 +481,10 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
           for (const auto& o : problem.goal_removed) {
             planning::TableClearingProblem single = problem;
             single.goal_removed = {o};
-            planning::PlanningInput input;
+            pddl::PlanningInput input;
             input.domain_text = domain;
             input.problem_text = planning::WriteProblemPddl(single);
-            (planner->Solve(input, limits).status == planning::PlanStatus::kSolved ? clearable : left).push_back(o);
+            (planner->Solve(input, limits).status == pddl::PlanStatus::kSolved ? clearable : left).push_back(o);
           }
           unclearable = left;
           if (!clearable.empty()) {
@@ -575,7 +575,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
       }
 
       // Execute the first action.
-      const planning::PlanStep& action = plan.plan.front();
+      const pddl::PlanStep& action = plan.plan.front();
       const planning::SymbolicObject* target = state.FindObject(action.args[0]);
       DECLUTTER_DEMAND(target != nullptr, action.Text());
       const perception::TabletopObject* seen_target = nullptr;

@@ -160,7 +160,7 @@ class Executor {
   /// from `q_now` (a grasp also turned by 180 deg, the fingers being interchangeable), stores it in
   /// `*motions` under the action's text and says whether it is feasible. `drops` is the number of
   /// grasps so far (which bin quadrant the drop goes to).
-  planning::Feasibility CheckAction(const planning::SymbolicState& state, const planning::PlanStep& action,
+  planning::Feasibility CheckAction(const planning::SymbolicState& state, const pddl::PlanStep& action,
                                     const JointVector& q_now, int drops, double pregrasp_distance_m,
                                     std::map<std::string, MotionResult>* motions) const;
 

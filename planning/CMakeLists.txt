@@ -1,1 +1,1 @@
-declutter_module(declutter_planning planning declutter_perception fcl)
+declutter_module(declutter_planning planning declutter_pddl declutter_perception fcl)

@@ -20,8 +20,8 @@ const char* ToString(BacktrackingOutcome o) {
 
 std::string TableClearingDomainPddl() { return ReadTextFile(DataPath("planning/domains/table_clearing.pddl")); }
 
-BacktrackingResult PlanWithBacktracking(const TableClearingProblem& problem, const std::string& domain_pddl, Planner* planner,
-                                        const FeasibilityOracle& oracle, const SearchLimits& limits) {
+BacktrackingResult PlanWithBacktracking(const TableClearingProblem& problem, const std::string& domain_pddl, pddl::Planner* planner,
+                                        const FeasibilityOracle& oracle, const pddl::SearchLimits& limits) {
   DECLUTTER_THROW_UNLESS(planner != nullptr);
   BacktrackingResult r;
   r.problem = problem;
@@ -30,16 +30,16 @@ BacktrackingResult PlanWithBacktracking(const TableClearingProblem& problem, con
   const int max_calls = 5 * std::max<int>(1, static_cast<int>(problem.objects.size())) + 1;
   std::set<GroundAtom> facts(problem.init.begin(), problem.init.end());
   for (; r.iterations < max_calls;) {
-    PlanningInput in;
+    pddl::PlanningInput in;
     in.domain_text = domain_pddl;
     in.domain_file = "table_clearing.pddl";
     in.problem_text = WriteProblemPddl(r.problem);
     in.problem_file = r.problem.name + ".pddl";
-    const PlanResult pr = planner->Solve(in, limits);
+    const pddl::PlanResult pr = planner->Solve(in, limits);
     ++r.iterations;
     r.planner_status = pr.status;
     r.planner_message = pr.message;
-    if (pr.status != PlanStatus::kSolved) {
+    if (pr.status != pddl::PlanStatus::kSolved) {
       r.plan.clear();
       r.outcome = BacktrackingOutcome::kNoPlan;
       return r;
@@ -50,7 +50,7 @@ BacktrackingResult PlanWithBacktracking(const TableClearingProblem& problem, con
       r.outcome = BacktrackingOutcome::kFeasible;
       return r;
     }
-    const PlanStep& first = r.plan.front();
+    const pddl::PlanStep& first = r.plan.front();
     const Feasibility f = oracle(first);
     if (f.feasible) {
       r.outcome = BacktrackingOutcome::kFeasible;

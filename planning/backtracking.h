@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "planning/search_planner.h"
+#include "pddl/planner.h"
 #include "planning/table_problem.h"
 
 namespace declutter::planning {
@@ -24,7 +24,7 @@ struct Feasibility {
 };
 
 /// Decides whether a ground action (grasp o / push o d) can be executed now.
-using FeasibilityOracle = std::function<Feasibility(const PlanStep& action)>;
+using FeasibilityOracle = std::function<Feasibility(const pddl::PlanStep& action)>;
 
 /// How the backtracking loop ended.
 enum class BacktrackingOutcome {
@@ -39,16 +39,16 @@ const char* ToString(BacktrackingOutcome outcome);
 
 /// One rejected first action.
 struct RejectedAction {
-  PlanStep action;
+  pddl::PlanStep action;
   std::string reason;
 };
 
 /// Result of PlanWithBacktracking.
 struct BacktrackingResult {
   BacktrackingOutcome outcome = BacktrackingOutcome::kNoPlan;
-  PlanStatus planner_status = PlanStatus::kFailed;  ///< of the last planning call
+  pddl::PlanStatus planner_status = pddl::PlanStatus::kFailed;  ///< of the last planning call
   std::string planner_message;                      ///< of the last planning call
-  std::vector<PlanStep> plan;                       ///< the last plan (kFeasible: its first step is feasible)
+  std::vector<pddl::PlanStep> plan;                       ///< the last plan (kFeasible: its first step is feasible)
   long long cost = 0;                               ///< its cost
   TableClearingProblem problem;                     ///< the last problem: with ik_unfeasible facts, reduced goal
   std::vector<std::string> dropped_objects;         ///< objects dropped from the goal, in order
@@ -58,8 +58,8 @@ struct BacktrackingResult {
 
 /// Runs thesis Algorithm 1 on `problem` with `planner` (domain text `domain_pddl`) and `oracle`.
 /// Each planning call gets `limits`. Throws BadInput if an object named in the plan is unknown.
-BacktrackingResult PlanWithBacktracking(const TableClearingProblem& problem, const std::string& domain_pddl, Planner* planner,
-                                        const FeasibilityOracle& oracle, const SearchLimits& limits);
+BacktrackingResult PlanWithBacktracking(const TableClearingProblem& problem, const std::string& domain_pddl, pddl::Planner* planner,
+                                        const FeasibilityOracle& oracle, const pddl::SearchLimits& limits);
 
 /// The table-clearing domain text (planning/domains/table_clearing.pddl under the data root).
 std::string TableClearingDomainPddl();

@@ -19,7 +19,9 @@ function(declutter_tests module)
   catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES ${_props})
 endfunction()
 
-# Every test executable links every module: end-to-end checks (a rendered frame through perception,
+# The general planner's tests link it and common alone: it builds and tests without the table code.
+declutter_tests(pddl declutter_pddl declutter_common)
+# Every other test executable links every module: end-to-end checks (a rendered frame through perception,
 # ground truth from the simulator into the predicates) cross module lines.
 foreach(module common perception planning control sim tools)
   declutter_tests(${module} declutter_control declutter_sim declutter_planning declutter_perception declutter_common urdfdom::urdfdom_model)

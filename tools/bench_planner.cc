@@ -11,9 +11,9 @@
 #include "common/rng.h"
 #include "common/stats.h"
 #include "planning/backtracking.h"
-#include "planning/pddl.h"
-#include "planning/pddl_plan.h"
-#include "planning/search_planner.h"
+#include "pddl/parser.h"
+#include "pddl/plan.h"
+#include "pddl/planner.h"
 #include "planning/table_problem_generator.h"
 #include "tools/cli.h"
 
@@ -70,16 +70,16 @@ int RunBenchPlanner(const std::vector<std::string>& tokens) {
   const std::vector<int> sizes = ParseSizes(args.Str("sizes", "5,10,20,30,50"));
   const int problems = static_cast<int>(args.IntInRange("problems", 20, 1, 100000));
   const std::uint64_t seed = args.Seed("seed", 1);
-  planning::SearchLimits limits;
+  pddl::SearchLimits limits;
   limits.time_limit_s = args.Double("time-limit", 10.0);
   limits.improve_evaluations_x = args.Double("improve-x", limits.improve_evaluations_x);
-  planning::ValidateSearchLimits(limits);
+  pddl::ValidateSearchLimits(limits);
   const std::string out_dir = args.Str("write-problems", "");
   const std::string domain = planning::TableClearingDomainPddl();
-  const planning::PddlDomain parsed_domain = planning::ParseDomain(domain, "table_clearing.pddl");
-  planning::AstarPlanner astar;
+  const pddl::PddlDomain parsed_domain = pddl::ParseDomain(domain, "table_clearing.pddl");
+  pddl::AstarPlanner astar;
   const std::string sat_name = args.Choice("satisficing", "gbfs", {"gbfs", "wastar", "anytime"});
-  auto gbfs = planning::MakePlanner(sat_name);
+  auto gbfs = pddl::MakePlanner(sat_name);
 
   std::printf("declutter bench planner: %d problems per size, seed %llu, time limit %.1f s per call\n", problems,
               static_cast<unsigned long long>(seed), limits.time_limit_s);
@@ -97,18 +97,18 @@ int RunBenchPlanner(const std::vector<std::string>& tokens) {
     int opt_fail = 0, sat_fail = 0, within = 0, unsolvable = 0;
     for (int k = 0; k < problems; ++k) {
       const planning::TableClearingProblem prob = planning::RandomTableClearingProblem(n, &rng);
-      planning::PlanningInput in;
+      pddl::PlanningInput in;
       in.domain_text = domain;
       in.domain_file = "table_clearing.pddl";
       in.problem_text = planning::WriteProblemPddl(prob);
       in.problem_file = "random_" + std::to_string(n) + "_" + std::to_string(k) + ".pddl";
       if (!out_dir.empty()) WriteTextFile(out_dir + "/" + in.problem_file, in.problem_text);
-      const planning::PddlProblem parsed = planning::ParseProblem(in.problem_text, in.problem_file, parsed_domain);
-      const planning::PlanResult a = astar.Solve(in, limits);
-      const planning::PlanResult g = gbfs->Solve(in, limits);
-      auto check = [&](const planning::PlanResult& r, const char* who) {
-        if (r.status != planning::PlanStatus::kSolved) return;
-        const auto v = planning::ValidatePlan(parsed_domain, parsed, r.steps);
+      const pddl::PddlProblem parsed = pddl::ParseProblem(in.problem_text, in.problem_file, parsed_domain);
+      const pddl::PlanResult a = astar.Solve(in, limits);
+      const pddl::PlanResult g = gbfs->Solve(in, limits);
+      auto check = [&](const pddl::PlanResult& r, const char* who) {
+        if (r.status != pddl::PlanStatus::kSolved) return;
+        const auto v = pddl::ValidatePlan(parsed_domain, parsed, r.steps);
         if (!v.valid || v.cost != r.cost) {
           std::printf("INVALID %s plan on %s: %s\n", who, in.problem_file.c_str(), v.error.c_str());
           invalid = true;
@@ -116,23 +116,23 @@ int RunBenchPlanner(const std::vector<std::string>& tokens) {
       };
       check(a, "A*");
       check(g, sat_name.c_str());
-      if (a.status == planning::PlanStatus::kUnsolvable && g.status == planning::PlanStatus::kUnsolvable) {
+      if (a.status == pddl::PlanStatus::kUnsolvable && g.status == pddl::PlanStatus::kUnsolvable) {
         ++unsolvable;
         continue;
       }
-      if (a.status == planning::PlanStatus::kSolved) {
+      if (a.status == pddl::PlanStatus::kSolved) {
         t_opt.push_back(a.total_time_s * 1e3);
         exp_opt.push_back(static_cast<double>(a.stats.expansions));
         mem_opt.push_back(a.stats.peak_memory_bytes / 1024.0);
       } else {
         ++opt_fail;
       }
-      if (g.status == planning::PlanStatus::kSolved) {
+      if (g.status == pddl::PlanStatus::kSolved) {
         t_sat.push_back(g.total_time_s * 1e3);
       } else {
         ++sat_fail;
       }
-      if (a.status == planning::PlanStatus::kSolved && g.status == planning::PlanStatus::kSolved && a.cost > 0) {
+      if (a.status == pddl::PlanStatus::kSolved && g.status == pddl::PlanStatus::kSolved && a.cost > 0) {
         const double q = static_cast<double>(g.cost) / static_cast<double>(a.cost);
         ratio.push_back(q);
         within += q <= 1.1 + 1e-9 ? 1 : 0;

@@ -6,16 +6,16 @@
 
 #include "common/error.h"
 #include "common/json_reader.h"
-#include "planning/fast_downward.h"
-#include "planning/pddl.h"
-#include "planning/pddl_plan.h"
-#include "planning/search_planner.h"
+#include "pddl/fast_downward.h"
+#include "pddl/parser.h"
+#include "pddl/plan.h"
+#include "pddl/planner.h"
 #include "tools/cli.h"
 
 namespace declutter::tools {
 namespace {
 
-using planning::PlanStatus;
+using pddl::PlanStatus;
 
 constexpr const char* kPlanHelp =
     "usage: declutter plan DOMAIN PROBLEM [--search astar|gbfs|wastar|anytime] [--planner builtin|fast-downward]\n"
@@ -70,35 +70,35 @@ int RunPlan(const std::vector<std::string>& tokens) {
   args.RequirePositional(2, "DOMAIN PROBLEM");
   const std::string search = args.Choice("search", "astar", {"astar", "gbfs", "wastar", "anytime", "astar-hmax", "ucs"});
   const std::string backend = args.Choice("planner", "builtin", {"builtin", "fast-downward"});
-  planning::SearchLimits limits;
+  pddl::SearchLimits limits;
   limits.time_limit_s = args.Double("time-limit", 60.0);
   limits.memory_limit_mb = static_cast<std::size_t>(args.IntInRange("memory-limit", 2048, 1, 1 << 20));
   if (!(limits.time_limit_s > 0)) throw BadInput("declutter plan: --time-limit must be > 0");
-  std::unique_ptr<planning::Planner> planner;
+  std::unique_ptr<pddl::Planner> planner;
   if (backend == "builtin") {
-    planner = planning::MakePlanner(search);
+    planner = pddl::MakePlanner(search);
   } else {
     if (search != "astar" && search != "gbfs" && search != "anytime")
       throw BadInput("declutter plan: --planner fast-downward takes --search astar, gbfs or anytime");
-    planner = planning::MakePlanner("fast-downward-" + search, args.Str("fd", ""));
+    planner = pddl::MakePlanner("fast-downward-" + search, args.Str("fd", ""));
   }
-  planning::PlanningInput in;
+  pddl::PlanningInput in;
   in.domain_file = args.positional()[0];
   in.problem_file = args.positional()[1];
   in.domain_text = ReadTextFile(in.domain_file);
   in.problem_text = ReadTextFile(in.problem_file);
-  const planning::PlanResult r = planner->Solve(in, limits);
+  const pddl::PlanResult r = planner->Solve(in, limits);
   if (r.status != PlanStatus::kSolved) {
-    std::fprintf(stderr, "declutter plan: %s (%s)\n%s\n", planning::ToString(r.status), planner->Name().c_str(),
+    std::fprintf(stderr, "declutter plan: %s (%s)\n%s\n", pddl::ToString(r.status), planner->Name().c_str(),
                  r.message.c_str());
     return ExitFor(r.status);
   }
   bool unit_cost = false;
   {
-    const auto d = planning::ParseDomain(in.domain_text, in.domain_file);
-    unit_cost = !planning::ParseProblem(in.problem_text, in.problem_file, d).minimize_total_cost;
+    const auto d = pddl::ParseDomain(in.domain_text, in.domain_file);
+    unit_cost = !pddl::ParseProblem(in.problem_text, in.problem_file, d).minimize_total_cost;
   }
-  const std::string text = planning::WriteSasPlan(r.steps, r.cost, unit_cost);
+  const std::string text = pddl::WriteSasPlan(r.steps, r.cost, unit_cost);
   std::fputs(text.c_str(), stdout);
   if (args.Has("plan-file")) WriteTextFile(args.Str("plan-file", ""), text);
   std::fprintf(stderr, "%s: %zu steps, cost %lld%s, %.3f s, %lld expansions, %lld evaluations, %.1f MiB\n",
@@ -111,10 +111,10 @@ int RunValidate(const std::vector<std::string>& tokens) {
   Args args(tokens, {}, "validate");
   args.RequirePositional(3, "DOMAIN PROBLEM PLAN");
   const auto& pos = args.positional();
-  const planning::PddlDomain d = planning::ParseDomain(ReadTextFile(pos[0]), pos[0]);
-  const planning::PddlProblem p = planning::ParseProblem(ReadTextFile(pos[1]), pos[1], d);
-  const planning::ParsedPlan plan = planning::ParseSasPlan(ReadTextFile(pos[2]), pos[2]);
-  const planning::PlanValidation v = planning::ValidatePlan(d, p, plan.steps);
+  const pddl::PddlDomain d = pddl::ParseDomain(ReadTextFile(pos[0]), pos[0]);
+  const pddl::PddlProblem p = pddl::ParseProblem(ReadTextFile(pos[1]), pos[1], d);
+  const pddl::ParsedPlan plan = pddl::ParseSasPlan(ReadTextFile(pos[2]), pos[2]);
+  const pddl::PlanValidation v = pddl::ValidatePlan(d, p, plan.steps);
   if (!v.valid) {
     std::fprintf(stderr, "declutter validate: invalid plan: %s\n", v.error.c_str());
     return static_cast<int>(ExitCode::kMismatch);

@@ -7,13 +7,14 @@
 
 #include "common/rng.h"
 #include "planning/backtracking.h"
-#include "planning/pddl.h"
-#include "planning/pddl_plan.h"
-#include "planning/search_planner.h"
+#include "pddl/parser.h"
+#include "pddl/plan.h"
+#include "pddl/planner.h"
 #include "planning/table_problem.h"
 #include "planning/table_problem_generator.h"
 
 using namespace declutter;
+using namespace declutter::pddl;
 using namespace declutter::planning;
 
 namespace {

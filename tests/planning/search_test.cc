@@ -10,17 +10,18 @@
 #include "common/json_reader.h"
 #include "common/rng.h"
 #include "planning/backtracking.h"
-#include "planning/fast_downward.h"
-#include "planning/heuristic.h"
-#include "planning/pddl.h"
-#include "planning/pddl_grounder.h"
-#include "planning/pddl_plan.h"
-#include "planning/search.h"
-#include "planning/search_planner.h"
+#include "pddl/fast_downward.h"
+#include "pddl/heuristic.h"
+#include "pddl/parser.h"
+#include "pddl/grounder.h"
+#include "pddl/plan.h"
+#include "pddl/search.h"
+#include "pddl/planner.h"
 #include "planning/table_problem.h"
 #include "planning/table_problem_generator.h"
 
 using namespace declutter;
+using namespace declutter::pddl;
 using namespace declutter::planning;
 
 namespace {

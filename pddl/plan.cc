@@ -1,4 +1,4 @@
-#include "planning/pddl_plan.h"
+#include "pddl/plan.h"
 
 #include <cctype>
 #include <functional>
@@ -7,7 +7,7 @@
 
 #include "common/error.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 std::string WriteSasPlan(const std::vector<PlanStep>& steps, long long cost, bool unit_cost) {
   std::ostringstream os;
@@ -205,4 +205,4 @@ PlanValidation ValidatePlan(const PddlDomain& d, const PddlProblem& p, const std
   return v;
 }
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 /// A position in a PDDL text (1-based line and column).
 struct SourceLoc {
@@ -164,4 +164,4 @@ struct ExpandedPddl {
 };
 ExpandedPddl WriteExpandedPddl(const PddlDomain& domain, const PddlProblem& problem);
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

@@ -1,4 +1,4 @@
-#include "planning/pddl_grounder.h"
+#include "pddl/grounder.h"
 
 #include <algorithm>
 #include <functional>
@@ -7,7 +7,7 @@
 
 #include "common/error.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 std::string GroundTask::Name(OperatorId id) const {
   const GroundOperator& op = operators[id.value()];
@@ -472,4 +472,4 @@ GroundTask Ground(const PddlDomain& domain, const PddlProblem& problem, const Gr
   return g.Run();
 }
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

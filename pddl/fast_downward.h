@@ -16,14 +16,14 @@
 #include <utility>
 #include <vector>
 
-#include "planning/pddl_plan.h"
-#include "planning/search_planner.h"
+#include "pddl/plan.h"
+#include "pddl/planner.h"
 
 namespace declutter {
 class JsonReader;
 }
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 /// How Fast Downward is asked to plan.
 enum class FastDownwardMode { kOptimal, kSatisficing, kAnytime };
@@ -67,4 +67,4 @@ class FastDownwardPlanner : public Planner {
   FastDownwardConfig config_;
 };
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

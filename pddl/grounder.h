@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "common/ids.h"
-#include "planning/pddl.h"
+#include "pddl/parser.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 struct OperatorIdTag {};
 /// Index of a ground operator in GroundTask::operators.
@@ -75,4 +75,4 @@ struct GroundingLimits {
 /// cost, or a task beyond `limits`.
 GroundTask Ground(const PddlDomain& domain, const PddlProblem& problem, const GroundingLimits& limits = {});
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

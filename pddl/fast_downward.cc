@@ -1,4 +1,4 @@
-#include "planning/fast_downward.h"
+#include "pddl/fast_downward.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -18,9 +18,9 @@
 
 #include "common/error.h"
 #include "common/json_reader.h"
-#include "planning/pddl.h"
+#include "pddl/parser.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 namespace fs = std::filesystem;
 
@@ -283,4 +283,4 @@ PlanResult FastDownwardPlanner::Solve(const PlanningInput& input, const SearchLi
   return result;
 }
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

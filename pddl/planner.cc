@@ -1,13 +1,13 @@
-#include "planning/search_planner.h"
+#include "pddl/planner.h"
 
 #include <chrono>
 
 #include "common/error.h"
-#include "planning/fast_downward.h"
-#include "planning/pddl.h"
-#include "planning/pddl_grounder.h"
+#include "pddl/fast_downward.h"
+#include "pddl/parser.h"
+#include "pddl/grounder.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 std::string PlanStep::Text() const {
   std::string s = "(" + action;
@@ -81,4 +81,4 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const std::string&
   return std::make_unique<FastDownwardPlanner>(fd);
 }
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

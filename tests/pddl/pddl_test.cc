@@ -5,16 +5,14 @@
 #include <string>
 
 #include "common/error.h"
-#include "planning/backtracking.h"
-#include "planning/pddl.h"
-#include "planning/pddl_grounder.h"
-#include "planning/pddl_plan.h"
-#include "planning/search.h"
-#include "planning/search_planner.h"
-#include "planning/table_problem.h"
+#include "pddl/parser.h"
+#include "pddl/grounder.h"
+#include "pddl/plan.h"
+#include "pddl/search.h"
+#include "pddl/planner.h"
 
 using namespace declutter;
-using namespace declutter::planning;
+using namespace declutter::pddl;
 
 namespace {
 
@@ -122,60 +120,12 @@ long long OptimalCost(const std::string& domain, const std::string& problem, Sea
 
 }  // namespace
 
-TEST_CASE("the table-clearing domain parses with its thesis signature", "[planning][pddl]") {
-  const PddlDomain d = ParseDomain(TableClearingDomainPddl(), "table_clearing.pddl");
-  CHECK(d.name == "table_clearing");
-  CHECK(d.types == std::vector<std::string>{"object", "obj", "direction"});
-  REQUIRE(d.PredicateIndex("block_dir") >= 0);
-  CHECK(d.predicates[d.PredicateIndex("block_dir")].arg_types.size() == 3);
-  CHECK(d.predicates[d.PredicateIndex("ik_unfeasible_dir")].arg_types.size() == 2);
-  REQUIRE(d.actions.size() == 2);
-  CHECK(d.actions[d.ActionIndex("grasp")].params.size() == 1);
-  CHECK(d.actions[d.ActionIndex("push")].params.size() == 2);
-  CHECK(d.has_total_cost);
-  CHECK(d.FunctionIndex("push-cost") >= 0);
-}
-
-TEST_CASE("WriteProblemPddl output parses and grounds without conditional effects", "[planning][pddl]") {
-  TableClearingProblem prob;
-  prob.objects = {"o0", "o1", "o2"};
-  prob.init = {{"on", {"o1", "o0"}}, {"block_grasp", {"o2", "o0"}}, {"block_dir", {"o0", "o2", "dir1"}},
-               {"ik_unfeasible_grasp", {"o2"}}};
-  prob.push_cost[{"o2", "dir1"}] = 8;
-  prob.goal_removed = {"o0", "o1", "o2"};
-  const PddlDomain d = ParseDomain(TableClearingDomainPddl(), "table_clearing.pddl");
-  const PddlProblem p = ParseProblem(WriteProblemPddl(prob), "p.pddl", d);
-  CHECK(p.objects.size() == 7);
-  CHECK(p.init.size() == 4);
-  CHECK(p.minimize_total_cost);
-  CHECK(p.function_values.size() == 12);
-  const GroundTask t = Ground(d, p);
-  // The (when p (not p)) effects became plain deletes: no conditional effect is left.
-  CHECK_FALSE(t.has_conditional_effects);
-  // Reachability: only atoms that can hold survive (the 4 init facts and the 3 removed atoms).
-  CHECK(t.num_atoms() == 7);
-  // 3 grasps + 12 pushes: the stacked o0 and o1 are pushable once o1 is grasped (for o1 itself the
-  // relaxed reachability cannot see that grasping it also removes it).
-  int pushes = 0, grasps = 0;
-  for (const auto& op : t.operators) (t.action_names[op.action] == "push" ? pushes : grasps)++;
-  CHECK(grasps == 3);
-  CHECK(pushes == 12);
-  for (const auto& op : t.operators) {
-    if (t.action_names[op.action] != "push") continue;
-    const bool costly = t.object_names[op.args[0]] == "o2" && t.object_names[op.args[1]] == "dir1";
-    CHECK(op.cost == (costly ? 8 : 1));
-    // push o2 dir1: (not (removed o2)) and (not (block_dir o0 o2 dir1)) remain; every other literal
-    // is about an atom that never holds (no on involving o2, no ik fact) and was evaluated away.
-    if (costly) CHECK(op.pre.neg.size() == 2);
-  }
-}
-
-TEST_CASE("typed blocksworld: the Sussman anomaly needs 6 steps", "[planning][pddl]") {
+TEST_CASE("typed blocksworld: the Sussman anomaly needs 6 steps", "[pddl]") {
   CHECK(OptimalCost(kBlocksDomain, kSussman) == 6);
   CHECK(OptimalCost(kBlocksDomain, kSussman, SearchAlgorithm::kUniformCost) == 6);
 }
 
-TEST_CASE("gripper with constants and equality: 4 balls need 11 steps", "[planning][pddl]") {
+TEST_CASE("gripper with constants and equality: 4 balls need 11 steps", "[pddl]") {
   const PddlDomain d = ParseDomain(kGripperDomain, "g.pddl");
   CHECK(d.constants.size() == 2);
   const PddlProblem p = ParseProblem(kGripper4, "g4.pddl", d);
@@ -188,7 +138,7 @@ TEST_CASE("gripper with constants and equality: 4 balls need 11 steps", "[planni
   CHECK(OptimalCost(kGripperDomain, kGripper4, SearchAlgorithm::kUniformCost) == 11);
 }
 
-TEST_CASE("conditional effects with forall/exists/or/imply ground and solve optimally", "[planning][pddl]") {
+TEST_CASE("conditional effects with forall/exists/or/imply ground and solve optimally", "[pddl]") {
   const PddlDomain d = ParseDomain(kLightsDomain, "l.pddl");
   const PddlProblem p = ParseProblem(kLightsProblem, "l1.pddl", d);
   const GroundTask t = Ground(d, p);
@@ -205,7 +155,7 @@ TEST_CASE("conditional effects with forall/exists/or/imply ground and solve opti
   CHECK(ValidatePlan(d, p, PlanSteps(t, g.plan)).valid);
 }
 
-TEST_CASE("the expanded encoding has no quantifiers and the same optimum", "[planning][pddl]") {
+TEST_CASE("the expanded encoding has no quantifiers and the same optimum", "[pddl]") {
   for (const auto& [dom, prob] : {std::pair<const char*, const char*>{kLightsDomain, kLightsProblem},
                                   {kGripperDomain, kGripper4}}) {
     const PddlDomain d = ParseDomain(dom, "d.pddl");
@@ -219,23 +169,7 @@ TEST_CASE("the expanded encoding has no quantifiers and the same optimum", "[pla
   }
 }
 
-TEST_CASE("the expanded table-clearing encoding has no quantifier and no conditional effect", "[planning][pddl]") {
-  TableClearingProblem prob;
-  prob.objects = {"o0", "o1", "o2"};
-  prob.init = {{"on", {"o1", "o0"}}, {"block_grasp", {"o2", "o1"}}, {"block_grasp", {"o1", "o2"}}};
-  prob.push_cost[{"o2", "dir3"}] = 5;
-  prob.goal_removed = prob.objects;
-  const PddlDomain d = ParseDomain(TableClearingDomainPddl(), "table_clearing.pddl");
-  const PddlProblem p = ParseProblem(WriteProblemPddl(prob), "p.pddl", d);
-  const ExpandedPddl e = WriteExpandedPddl(d, p);
-  CHECK(e.domain.find("exists") == std::string::npos);
-  CHECK(e.domain.find("forall") == std::string::npos);
-  CHECK(e.domain.find("when") == std::string::npos);
-  CHECK(e.domain.find("(:constants o0 - obj o1 - obj o2 - obj dir1 - direction") != std::string::npos);
-  CHECK(OptimalCost(e.domain, e.problem) == OptimalCost(TableClearingDomainPddl(), WriteProblemPddl(prob)));
-}
-
-TEST_CASE("malformed PDDL is reported with file, line, column and what was expected", "[planning][pddl]") {
+TEST_CASE("malformed PDDL is reported with file, line, column and what was expected", "[pddl]") {
   // Unclosed parenthesis: reported at the '(' that is never closed.
   CHECK(ErrorOf("(define (domain x)\n  (:predicates (p ?x)\n") == "d.pddl:2:3: '(' is never closed (end of file reached)");
   CHECK(ErrorOf("(define (domain x))\n)") == "d.pddl:2:1: unexpected ')' (no matching '(')");
@@ -266,27 +200,27 @@ TEST_CASE("malformed PDDL is reported with file, line, column and what was expec
         "p.pddl:2:11: problem is for domain 'z', but the domain is 'x'");
   CHECK(ErrorOf(dom, "(define (problem y) (:domain x))") == "p.pddl:1:1: problem has no '(:goal ...)'");
   // A missing cost value is named at grounding.
-  const PddlDomain d = ParseDomain(TableClearingDomainPddl(), "table_clearing.pddl");
+  const PddlDomain d = ParseDomain(kLightsDomain, "lights.pddl");
   const PddlProblem p = ParseProblem(
-      "(define (problem y) (:domain table_clearing) (:objects o0 - obj dir1 dir2 dir3 dir4 - direction)"
-      " (:init (= (total-cost) 0)) (:goal (removed o0)) (:metric minimize (total-cost)))",
+      "(define (problem y) (:domain lights) (:objects l1 - lamp s1 - switch)"
+      " (:init (wired s1 l1) (= (total-cost) 0)) (:goal (done)) (:metric minimize (total-cost)))",
       "p.pddl", d);
   try {
     Ground(d, p);
     FAIL("expected BadInput");
   } catch (const BadInput& e) {
-    CHECK(std::string(e.what()) == "p.pddl: no value for (push-cost o0 dir1) in :init (needed by (push o0 dir1))");
+    CHECK(std::string(e.what()) == "p.pddl: no value for (press-cost s1) in :init (needed by (press s1))");
   }
 }
 
-TEST_CASE("a bad input is an invalid-input outcome of the planner, not an exception", "[planning][pddl]") {
+TEST_CASE("a bad input is an invalid-input outcome of the planner, not an exception", "[pddl]") {
   AstarPlanner planner;
   PlanningInput in;
-  in.domain_text = TableClearingDomainPddl();
-  in.domain_file = "table_clearing.pddl";
-  in.problem_text = "(define (problem y) (:domain table_clearing) (:objects o0 - obj)\n (:init (on o0 o7)) (:goal (removed o0)))";
+  in.domain_text = kBlocksDomain;
+  in.domain_file = "blocks.pddl";
+  in.problem_text = "(define (problem y) (:domain blocks) (:objects a - block)\n (:init (on a z)) (:goal (ontable a)))";
   in.problem_file = "bad.pddl";
   const PlanResult r = planner.Solve(in, SearchLimits{});
   CHECK(r.status == PlanStatus::kInvalidInput);
-  CHECK(r.message == "bad.pddl:2:16: undeclared object or constant 'o7'");
+  CHECK(r.message == "bad.pddl:2:15: undeclared object or constant 'z'");
 }

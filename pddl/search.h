@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "planning/heuristic.h"
-#include "planning/pddl_grounder.h"
+#include "pddl/heuristic.h"
+#include "pddl/grounder.h"
 
 namespace declutter {
 class JsonReader;
 }
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 /// Outcome of a planning call (house rule 3: expected outcomes are values, not exceptions).
 enum class PlanStatus {
@@ -108,4 +108,4 @@ void Apply(const GroundOperator& op, std::vector<StateWord>* s);
 /// True if packed state `s` satisfies the goal of `task`.
 bool IsGoal(const GroundTask& task, const StateWord* s);
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

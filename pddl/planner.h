@@ -3,16 +3,16 @@
 /// The planner interface (OMPL / Fast Downward style): one class per algorithm, chosen by name, all
 /// solving the same input (domain and problem PDDL text) into the same result type. Implementations:
 /// the built-in planners here ("astar", "astar-hmax", "gbfs", "wastar", "anytime", "ucs") and
-/// FastDownwardPlanner (planning/fast_downward.h).
+/// FastDownwardPlanner (pddl/fast_downward.h).
 
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "planning/search.h"
+#include "pddl/search.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 /// One plan step as text: action name and argument objects, e.g. {"push", {"o1", "dir2"}}.
 struct PlanStep {
@@ -105,4 +105,4 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const std::string&
 /// The steps of `plan` on `task`.
 std::vector<PlanStep> PlanSteps(const GroundTask& task, const Plan& plan);
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

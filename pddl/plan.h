@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "planning/pddl.h"
-#include "planning/search_planner.h"
+#include "pddl/parser.h"
+#include "pddl/planner.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 /// The sas_plan text of `steps` with total cost `cost`.
 std::string WriteSasPlan(const std::vector<PlanStep>& steps, long long cost, bool unit_cost);
@@ -40,4 +40,4 @@ struct PlanValidation {
 /// right types, its precondition must hold; the goal must hold at the end. Recomputes the cost.
 PlanValidation ValidatePlan(const PddlDomain& domain, const PddlProblem& problem, const std::vector<PlanStep>& steps);
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

@@ -1,11 +1,11 @@
-#include "planning/heuristic.h"
+#include "pddl/heuristic.h"
 
 #include <algorithm>
 #include <queue>
 
 #include "common/error.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 const char* ToString(HeuristicKind kind) {
   switch (kind) {
@@ -392,4 +392,4 @@ std::unique_ptr<Heuristic> MakeHeuristic(HeuristicKind kind, const GroundTask& t
   return std::make_unique<RelaxationHeuristic>(task, kind);
 }
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "planning/pddl_grounder.h"
+#include "pddl/grounder.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 /// One word of a packed state: bit i of the state is atom i.
 using StateWord = std::uint64_t;
@@ -54,4 +54,4 @@ class Heuristic {
 /// The heuristic `kind` for `task` (which must outlive it).
 std::unique_ptr<Heuristic> MakeHeuristic(HeuristicKind kind, const GroundTask& task);
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

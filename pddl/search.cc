@@ -1,4 +1,4 @@
-#include "planning/search.h"
+#include "pddl/search.h"
 
 #include <algorithm>
 #include <chrono>
@@ -11,7 +11,7 @@
 #include "common/error.h"
 #include "common/json_reader.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 const char* ToString(PlanStatus status) {
   switch (status) {
@@ -662,4 +662,4 @@ SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const Sea
   return {};
 }
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

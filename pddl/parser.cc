@@ -1,4 +1,4 @@
-#include "planning/pddl.h"
+#include "pddl/parser.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,7 +7,7 @@
 
 #include "common/error.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
@@ -793,4 +793,4 @@ ExpandedPddl WriteExpandedPddl(const PddlDomain& d, const PddlProblem& p) {
   return {dom.str(), pr.str()};
 }
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl
