@@ -16,6 +16,8 @@ PACKAGES=(
   nlohmann-json3-dev libpng-dev catch2
   # ROS 1 for RosBackend and `declutter sim-bridge` (optional at build time: DECLUTTER_WITH_ROS)
   libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev libstd-msgs-dev python3-rosmaster
+  # Slurm job arrays (tools/slurm/; the CTest test labelled "slurm" brings up a one-node cluster)
+  slurm-wlm munge
 )
 
 if [ "${DECLUTTER_SKIP_APT:-0}" != "1" ]; then
