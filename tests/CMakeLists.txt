@@ -12,7 +12,7 @@ function(declutter_tests module)
   add_executable(test_${module} ${_srcs} $<TARGET_OBJECTS:declutter_test_main>)
   target_link_libraries(test_${module} PRIVATE Catch2::Catch2 ${T_UNPARSED_ARGUMENTS})
   target_compile_definitions(test_${module} PRIVATE DECLUTTER_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  set(_props TIMEOUT 900)
+  set(_props TIMEOUT 900 SKIP_RETURN_CODE 77)
   if(T_LABEL)
     list(APPEND _props LABELS ${T_LABEL})
   endif()
@@ -31,6 +31,13 @@ foreach(t test_tools test_regression)
     add_dependencies(${t} declutter)
   endif()
 endforeach()
+
+# Batches as Slurm job arrays on a one-node cluster the test brings up itself (CTest label "slurm";
+# exit 77 = skipped where the Slurm packages are missing).
+declutter_tests(slurm declutter_common LABEL slurm)
+if(TARGET test_slurm)
+  add_dependencies(test_slurm declutter)
+endif()
 
 # RosBackend tests (tests/ros/): only when declutter_ros is built and a rosmaster exists (each test case
 # starts its own master on a free loopback port).

@@ -237,6 +237,9 @@ BatchDir LoadBatchDir(const std::string& dir) {
     }
     d.lines.push_back(line);
   }
+  std::stable_sort(d.lines.begin(), d.lines.end(), [](const nlohmann::json& x, const nlohmann::json& y) {
+    return x.value("seed", std::uint64_t{0}) < y.value("seed", std::uint64_t{0});
+  });
   return d;
 }
 

@@ -1,5 +1,6 @@
 #include "tools/batch_summary.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -125,7 +126,11 @@ template <typename Num, typename Den>
 Rate MakeRate(const BatchSummary& s, Num num, Den den, bool proportion, std::uint64_t seed_offset) {
   Rate r;
   std::vector<double> nums, dens;
-  for (const auto& t : s.tallies) {
+  // In seed order: the same episodes give the same interval whatever order they finished in.
+  std::vector<EpisodeTally> tallies = s.tallies;
+  std::stable_sort(tallies.begin(), tallies.end(),
+                   [](const EpisodeTally& a, const EpisodeTally& b) { return a.seed < b.seed; });
+  for (const auto& t : tallies) {
     nums.push_back(num(t));
     dens.push_back(den(t));
     r.numerator += nums.back();
@@ -262,7 +267,12 @@ nlohmann::json SummaryJson(const BatchSummary& s) {
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [name, t] : s.stage_time_s) stages[name] = t;
   j["stage_time_s"] = stages;
-  j["outcomes"] = s.outcomes;
+  std::vector<EpisodeTally> tallies = s.tallies;
+  std::stable_sort(tallies.begin(), tallies.end(),
+                   [](const EpisodeTally& a, const EpisodeTally& b) { return a.seed < b.seed; });
+  nlohmann::json outcomes = nlohmann::json::array();
+  for (const auto& t : tallies) outcomes.push_back({{"seed", t.seed}, {"outcome", t.outcome}});
+  j["outcomes"] = outcomes;  // per seed, in seed order
   nlohmann::json by = nlohmann::json::object();
   for (const auto& [o, n] : OutcomeCounts(s)) by[o] = n;
   j["episodes_per_outcome"] = by;
