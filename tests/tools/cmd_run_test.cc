@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "common/json_reader.h"
+#include "common/paths.h"
 #include "tests/tools/declutter_cli.h"
 
 using namespace declutter;
@@ -71,4 +72,53 @@ TEST_CASE("declutter batch runs disjoint shards that merge into one summary", "[
   CHECK(m.exit_code == 0);
   CHECK(m.output.find("episodes: 2") != std::string::npos);
   CHECK(Declutter("batch --count 2 --shard 2/2 --out " + a).exit_code == 2);
+}
+
+TEST_CASE("declutter run: an empty table seen while an object remains is missed_objects, not cleared", "[tools]") {
+  // A 4 mm plate lies within the table plane's RANSAC tolerance: the segmentation sees an empty table,
+  // the simulator's ground truth an object on it.
+  const std::string scene = Tmp("plate_scene.json"), out = Tmp("plate_episode");
+  WriteTextFile(scene, R"({"name": "plate", "objects": [
+    {"id": 0, "shape": "box", "size_m": [0.10, 0.10, 0.004], "position_m": [0.55, 0.0, 0.002]}]})");
+  auto r = Declutter("run --scene " + scene + " --seed 0 --out " + out);
+  INFO(r.output);
+  CHECK(r.exit_code == 3);
+  const nlohmann::json record = LoadJsonFile(out + "/episode.json");
+  CHECK(record.at("outcome") == "missed_objects");
+  CHECK(record.at("steps").back().at("missed_objects") == nlohmann::json::array({0}));
+  const nlohmann::json& m = record.at("metrics");
+  CHECK(m.at("perceived_start") == 0);
+  CHECK(m.at("objects_start") == 1);
+  CHECK(m.at("removable_start") == 1);
+  CHECK(m.at("removed_removable") == 0);
+  // The same scene with ground-truth perception sees the plate (and tries it).
+  r = Declutter("run --scene " + scene + " --seed 0 --perception ground-truth --max-actions 1 --out " + out + "_gt");
+  CHECK(LoadJsonFile(out + "_gt/episode.json").at("outcome") != "missed_objects");
+}
+
+TEST_CASE("declutter run: the action budget comes from the objects perceived at the first frame", "[tools]") {
+  // Two objects seen, so 3 x 2 + 5 = 11 actions at most, whatever the ground truth holds.
+  const std::string out = Tmp("budget_episode");
+  auto r = Declutter("run --scene " + declutter::DataPath("scenes/adjacent_pair.json") + " --seed 0 --out " + out);
+  INFO(r.output);
+  const nlohmann::json record = LoadJsonFile(out + "/episode.json");
+  const int perceived = record.at("metrics").at("perceived_start");
+  CHECK(perceived == 2);
+  CHECK(record.at("metrics").at("actions").get<int>() <= 3 * perceived + 5);
+  CHECK(record.at("effective_config").at("max_actions") == 0);
+}
+
+TEST_CASE("declutter run --object-set thesis makes a scene of the thesis' lab objects", "[tools]") {
+  const std::string out = Tmp("thesis_set_episode");
+  auto r = Declutter("run --random 4 --seed 2 --object-set thesis --perception ground-truth --out " + out);
+  INFO(r.output);
+  CHECK((r.exit_code == 0 || r.exit_code == 3));
+  const nlohmann::json record = LoadJsonFile(out + "/episode.json");
+  CHECK(record.at("scene").at("generator").at("object_set") == "thesis");
+  for (const auto& o : record.at("scene").at("objects")) CHECK(o.contains("removable"));
+  r = Declutter("run --random 4 --object-set lab");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("--object-set") != std::string::npos);
+  r = Declutter("run --random 4 --object-set thesis --too-wide 0.3");
+  CHECK(r.exit_code == 2);
 }
