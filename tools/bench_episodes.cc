@@ -22,7 +22,8 @@ constexpr const char* kHelp =
     "usage: declutter bench episodes [--count K] [--objects A..B] [--seed S] [--jobs J] [--out DIR]\n"
     "                                [--object-set default|thesis] [--perception M] [--push M]\n"
     "                                [--planner P] [--search A] [--too-wide F] [--episode-timeout SEC]\n\n"
-    "Runs K seeded random clearing episodes (default 100 scenes of 3..10 objects within reach,\n"
+    "Runs K seeded random clearing episodes (default 100 scenes of 3..10 objects within reach, 3..7\n"
+    "with --object-set thesis,\n"
     "seeds S..S+K-1, 2 parallel processes) like `declutter batch`, on the generator's default mix\n"
     "(the same scenes as `declutter run --random N --seed S`, borderline and too-wide objects\n"
     "included; --object-set thesis: the thesis' lab objects in small clusters), then checks the\n"
@@ -46,7 +47,9 @@ int Run(const std::vector<std::string>& tokens) {
   args.RequirePositional(0, "no positional arguments");
   BatchOptions o;
   o.count = static_cast<int>(args.IntInRange("count", 100, 1, 100000));
-  std::tie(o.objects_min, o.objects_max) = args.Range("objects", {3, 10});
+  const bool thesis_set = args.Str("object-set", "default") == "thesis";
+  // The thesis' worlds held 3-7 objects; the default mix 3-10.
+  std::tie(o.objects_min, o.objects_max) = args.Range("objects", {3, thesis_set ? 7 : 10});
   if (o.objects_min < 1 || o.objects_max > 20 || o.objects_min > o.objects_max)
     throw BadInput("declutter bench episodes: --objects must be A..B with 1 <= A <= B <= 20");
   o.seed = args.Seed("seed", 0);

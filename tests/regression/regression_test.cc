@@ -131,7 +131,7 @@ void CheckScenario(const std::string& expect_path) {
 }  // namespace
 
 // One test case per scenario, so that CTest runs them in parallel.
-const char* const kScenarios[] = {"separated", "stack", "unreachable", "blocked_pair", "corner_cluster",
+const char* const kScenarios[] = {"separated", "stack", "unreachable", "blocked_pair", "corner_cluster", "borderline_box",
                                    "row_of_three", "cube_and_boxes", "box_on_box", "cylinder_among_boxes",
                                    "one_on_its_side", "thesis_fig1_5"};
 
@@ -160,6 +160,10 @@ TEST_CASE("Regression: mutually blocked grasps are freed by a push", "[regressio
 }
 TEST_CASE("Regression: a touching cluster with no careful action is cleared down the fallback ladder", "[regression]") {
   CheckScenario(DataPath("scenes/regression/corner_cluster.expect.json"));
+}
+
+TEST_CASE("Regression: a box 2 mm narrower than the opening is grasped and held", "[regression]") {
+  CheckScenario(DataPath("scenes/regression/borderline_box.expect.json"));
 }
 
 // The thesis' test worlds (scenes/thesis/, issue 15): its lab objects in its kinds of clusters.
