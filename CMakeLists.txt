@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.16)
 project(declutter VERSION 0.1.0 LANGUAGES C CXX)
 
 # declutter: a C++17 testbed for table clearing by push and grasp (see README.md).
-# Every module is one library; the rooms and their dependencies are those of DESIGN.md:
+# Every module is one library; the rooms and their dependencies are those of docs/architecture.md:
 #   common <- pddl <- planning;  common <- perception <- planning <- control;  common <- perception <- sim;
 #   tools <- all
 # sim implements the header-only control/backend.h interface without linking the control library.

@@ -6,7 +6,7 @@
 
 namespace declutter {
 
-/// Dimensions and physical parameters of the IRI two-finger gripper (facts/original-implementation.md
+/// Dimensions and physical parameters of the IRI two-finger gripper (docs/facts/thesis-implementation.md
 /// §3.1). Frame G: origin at the centre of the fingertip plane (the TCP), z the approach direction
 /// (from the palm to the fingertips), x the closing axis, y the finger depth.
 struct GripperDimensions {

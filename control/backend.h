@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The control interface (DESIGN.md): everything the executor may ask of a robot, simulated
+/// The control interface (docs/architecture.md): everything the executor may ask of a robot, simulated
 /// (sim/SimBackend) or real (control/ros/RosBackend). The executor uses nothing else.
 
 #include <string>

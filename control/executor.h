@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The closed loop of the thesis (Algorithm 1 plus replanning, DESIGN.md): sense -> segment ->
+/// The closed loop of the thesis (Algorithm 1 plus replanning, docs/architecture.md): sense -> segment ->
 /// predicates -> plan -> IK backtracking -> execute the first action -> sense again, until the table
 /// is clear or a stop rule fires. The executor drives any control::Backend; an optional GroundTruth
 /// (the simulator's) feeds the metrics and the `ground-truth` perception mode.

@@ -1,10 +1,10 @@
 #pragma once
 /// @file
-/// Grasp and push motions (DESIGN.md "control/"): the poses of a planned action turned into a sequence
+/// Grasp and push motions (docs/architecture.md "Rooms"): the poses of a planned action turned into a sequence
 /// of time-parameterised joint trajectories and gripper commands, or the reason why that is
 /// impossible (the feasibility oracle of the planner's backtracking, thesis Algorithm 1).
 ///
-/// Grasp (thesis §4.1, without its joint-space hops, facts/original-implementation.md E1-E3):
+/// Grasp (thesis §4.1, without its joint-space hops, docs/facts/thesis-implementation.md E1-E3):
 ///   open -> joint move to grasp_above_m above the pre-grasp (pregrasp_distance_m back along the
 ///   approach) -> straight down to the pre-grasp -> straight Cartesian approach -> close -> straight
 ///   up lift_height_m -> joint move over the bin (TCP at

@@ -1,12 +1,12 @@
 <?xml version="1.0"?>
-<!-- Barrett WAM 7-DoF, written for declutter from ../shared/facts/wam.md.
-     Kinematics: Barrett DH (MAN p.64, d7 = 0.06) in the JHU link-frame layout (wam.md §1.1-1.2);
+<!-- Barrett WAM 7-DoF, written for declutter from docs/facts/wam.md.
+     Kinematics: Barrett DH (MAN p.64, d7 = 0.06) in the JHU link-frame layout (docs/facts/wam.md §1.1-1.2);
      at q = 0 the tool plate is 1.256 m above the mounting face.
-     Inertials: libbarrett wam7w.conf "Sept 2008" set A (wam.md §2.1), COM and tensor at the COM in
+     Inertials: libbarrett wam7w.conf "Sept 2008" set A (docs/facts/wam.md §2.1), COM and tensor at the COM in
      the JHU link frames; base mass from AC-02 (§2.3).
-     Limits: hard position limits from the manual, Table 6 (wam.md §1.3); effort and velocity as the
+     Limits: hard position limits from the manual, Table 6 (docs/facts/wam.md §1.3); effort and velocity as the
      JHU URDF (§4.2, §4.3); damping as JHU (§1.2).
-     Geometry: primitives measured from the JHU mesh envelopes (wam.md §3); no meshes.
+     Geometry: primitives measured from the JHU mesh envelopes (docs/facts/wam.md §3); no meshes.
      Frame base_link: origin on the mounting face on the J1 axis, z up (declutter frame B).
      The gripper is not part of this file: its dimensions live in models/gripper.json and it is
      mounted on tool_plate, its TCP tcp_from_mount_m along tool_plate z. -->

@@ -8,19 +8,19 @@
      axis is 0 0 1 in the child frame, as in the URDF. quat = (cos(a/2), sin(a/2), 0, 0) for rpy (a, 0, 0):
      0.7071067811865476 = cos(pi/4) = sin(pi/4).
 
-     Joints (wam.md):
-     - range: the URDF limits (manual Table 6, wam.md §1.3), limited="true" (MuJoCo 2.2.2 needs it).
-     - armature: reflected rotor inertia, Barrett's btclient rotorI row (wam.md §2.4):
+     Joints (docs/facts/wam.md):
+     - range: the URDF limits (manual Table 6, docs/facts/wam.md §1.3), limited="true" (MuJoCo 2.2.2 needs it).
+     - armature: reflected rotor inertia, Barrett's btclient rotorI row (docs/facts/wam.md §2.4):
        0.201 0.182 0.067 0.034 0.0033224 0.0033224 0.000466939 kg m^2.
-     - damping: the JHU URDF values k*b, b = 0.5 (wam.md §1.2), as in models/wam.urdf:
+     - damping: the JHU URDF values k*b, b = 0.5 (docs/facts/wam.md §1.2), as in models/wam.urdf:
        0.9 0.25 0.75 0.4 0.25 0.05 0.05 N m s/rad.
-     - frictionloss: 0 on every joint, as JHU (friction 0, wam.md §1.2) and models/wam.urdf. Barrett
+     - frictionloss: 0 on every joint, as JHU (friction 0, docs/facts/wam.md §1.2) and models/wam.urdf. Barrett
        publishes no joint friction; UW's MuJoCo values (4.5 ... 0.1 N m) belong to position actuators
        with huge damping, and with our PD controller (no integral term) dry friction would only add a
        steady-state error.
-     Inertials: libbarrett wam7w.conf set A (wam.md §2.1), COM and full tensor at the COM in the link
+     Inertials: libbarrett wam7w.conf set A (docs/facts/wam.md §2.1), COM and full tensor at the COM in the link
      frame (fullinertia = ixx iyy izz ixy ixz iyz), as in the URDF.
-     Geometry: the URDF's primitives (wam.md §3); URDF cylinders become MJCF cylinders (fromto along
+     Geometry: the URDF's primitives (docs/facts/wam.md §3); URDF cylinders become MJCF cylinders (fromto along
      the URDF cylinder axis, same radius and length).
      Collisions: robot geoms are class "robot" (contype 2, conaffinity 1): they collide with the
      table, the bin and the objects (contype 1, conaffinity 3) but not with each other.

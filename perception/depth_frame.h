@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// `DepthFrame`: the sensor input of the loop (DESIGN.md), produced by the simulator's synthetic
+/// `DepthFrame`: the sensor input of the loop (docs/architecture.md), produced by the simulator's synthetic
 /// Kinect or by a real Kinect driver.
 
 #include <Eigen/Geometry>
@@ -12,7 +12,7 @@
 
 namespace declutter::perception {
 
-/// Pinhole intrinsics of a depth camera, in pixels (Kinect v1 depth defaults, facts/kinect.md §3.1).
+/// Pinhole intrinsics of a depth camera, in pixels (Kinect v1 depth defaults, docs/facts/kinect.md §3.1).
 /// Pixel (u, v) has its centre at integer coordinates; u grows to the right, v downward.
 struct CameraIntrinsics {
   int width = 640;        ///< image width [px]

@@ -1047,7 +1047,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
   }
 
   // 4. Points above the table, inside its outline (polygonal prism; the view point is the camera, so that
-  // "above" is the camera's side of the plane: facts/mujoco-notes.md).
+  // "above" is the camera's side of the plane: docs/facts/mujoco.md).
   t0 = ThreadCpuMs();
   std::vector<int> candidates;
   for (std::size_t i = 0; i < points.size(); ++i)

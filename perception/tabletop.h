@@ -20,7 +20,7 @@
 namespace declutter::perception {
 
 /// Parameters of the tabletop pipeline. Defaults: the thesis' final configuration
-/// (facts/original-implementation.md §2.0) where it had one, with its bugs fixed (B7, B15).
+/// (docs/facts/thesis-implementation.md §2.0) where it had one, with its bugs fixed (B7, B15).
 struct SegmentationConfig {
   // Input.
   double min_range_m = 0.3;             ///< depths below this are dropped as invalid
@@ -90,7 +90,7 @@ struct SegmentationConfig {
   double fragment_band_m = 0.01;          ///< half-width of the band around a footprint's outline
   double fragment_min_share = 0.8;        ///< share of a fragment's points that must lie in the band
   double fragment_max_rise_m = 0.01;      ///< a fragment's top may exceed its parent's top by at most this
-  // Edge pixels. The Kinect's lateral noise (facts/kinect.md §3.3: each pixel measures the depth of a
+  // Edge pixels. The Kinect's lateral noise (docs/facts/kinect.md §3.3: each pixel measures the depth of a
   // neighbour about 0.8 px away) lets pixels just outside an object take the object's depth: they
   // come back as points at the object's height beyond its true outline and widen its hull and box
   // by 2-3 px a side. Such a pixel is surrounded mostly by pixels of other segments or the table, a

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// `TabletopScene`: perception's output and the planning stage's input (DESIGN.md). Plain data in the
+/// `TabletopScene`: perception's output and the planning stage's input (docs/architecture.md). Plain data in the
 /// robot base frame B; no PCL types, so planning needs no PCL.
 
 #include <Eigen/Geometry>

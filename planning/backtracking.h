@@ -5,7 +5,7 @@
 /// `ik_unfeasible_grasp` / `ik_unfeasible_dir` fact and plan again. An object whose five actions (grasp
 /// and four pushes) have all been found infeasible, or are ruled out by the state itself (the self-facts
 /// `(block_grasp o o)`: not graspable at all; `(block_dir o o d)`: the push leaves the table), is dropped
-/// from the goal and reported (thesis rule, facts/original-implementation.md §1.4). Bounded: at most 5 x objects rejections (each of the
+/// from the goal and reported (thesis rule, docs/facts/thesis-implementation.md §1.4). Bounded: at most 5 x objects rejections (each of the
 /// 5 x objects ground actions at most once), hence at most 5 x objects + 1 planning calls.
 
 #include <functional>

@@ -3,7 +3,7 @@
 /// Convex geometry for the predicates: 3-D and 2-D convex hulls, convex polygon clipping, and FCL
 /// convex-convex signed distance with an axis-aligned-box early exit and a query counter.
 /// Every FCL shape is built once (per frame, per object or per sweep) and reused through transforms
-/// (facts/original-implementation.md bug B12).
+/// (docs/facts/thesis-implementation.md bug B12).
 
 #include <Eigen/Geometry>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The gripper's collision model for the predicates (facts/original-implementation.md §3.1), built
+/// The gripper's collision model for the predicates (docs/facts/thesis-implementation.md §3.1), built
 /// from common/gripper_dimensions.h (models/gripper.json, the single source the MuJoCo model reads).
 
 #include <Eigen/Geometry>

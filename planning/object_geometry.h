@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Per-object geometry for the symbolic state (thesis §3.3 and §4.2; facts/original-implementation.md
+/// Per-object geometry for the symbolic state (thesis §3.3 and §4.2; docs/facts/thesis-implementation.md
 /// §2.2-2.5): push directions, the grasp pose and its pre-grasp, the push start pose per direction,
 /// and the push length rules.
 

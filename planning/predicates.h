@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The geometric predicates of the table-clearing domain (thesis §3.3, §4.2; facts/
-/// original-implementation.md §2.3-2.5 and the bugs of §6 they avoid):
+/// The geometric predicates of the table-clearing domain (thesis §3.3, §4.2;
+/// docs/facts/thesis-implementation.md §2.3-2.5 and the bugs of §6 they avoid):
 /// - `(on o1 o2)`: overlap of the table projections as a fraction of o1's projected area plus a
 ///   height test (no raw point counts, B6);
 /// - `(block_grasp o1 o2)`: the open gripper at o2's grasp pose, or on its straight approach from

@@ -35,7 +35,7 @@ RandomProblemConfig LoadRandomProblemConfig(const JsonReader& json);
 /// Throws BadInput naming the first field out of range (probabilities in [0, 1], mean_neighbours >= 0).
 void ValidateRandomProblemConfig(const RandomProblemConfig& config);
 
-/// The thesis' push-cost values (facts/original-implementation.md §1.2, getCost), ascending.
+/// The thesis' push-cost values (docs/facts/thesis-implementation.md §1.2, getCost), ascending.
 const std::vector<int>& ThesisPushCosts();
 
 /// A random problem with `num_objects` objects (1..200) named o0..o{n-1}; every object in the goal.

@@ -27,7 +27,7 @@ namespace declutter::sim {
 /// Everything that defines the synthetic sensor. JSON: {"intrinsics": {...}, "renderer": {...},
 /// "noise": {...}, "rgb": true, "labels": true}, every key optional.
 struct KinectConfig {
-  perception::CameraIntrinsics intrinsics;  ///< Kinect v1 depth defaults (facts/kinect.md §3.1); fx == fy
+  perception::CameraIntrinsics intrinsics;  ///< Kinect v1 depth defaults (docs/facts/kinect.md §3.1); fx == fy
   RendererConfig renderer;                  ///< camera name and clipping planes
   KinectNoiseConfig noise;                  ///< the noise model; `noise.enabled = false` gives clean depth
   bool rgb = true;                          ///< also fill DepthFrame::rgb (same render pass as depth)

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The Kinect v1 depth noise model (facts/kinect.md §3.2-3.4), applied to a clean rendered depth image.
+/// The Kinect v1 depth noise model (docs/facts/kinect.md §3.2-3.4), applied to a clean rendered depth image.
 ///
 /// Per pixel, in this order (each part switchable):
 /// 1. Projector shadows: the pixel's surface point is moved into the frame of the IR projector

@@ -105,7 +105,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, const RendererConfig&
   geom_labels_.resize(model->ngeom);
   for (int g = 0; g < model->ngeom; ++g) geom_labels_[g] = GeomLabel(model, g);
 
-  // RGBA colour, 24-bit depth, 8-bit stencil, no accumulation buffer (facts/mujoco-notes.md).
+  // RGBA colour, 24-bit depth, 8-bit stencil, no accumulation buffer (docs/facts/mujoco.md).
   gl_->osmesa = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 8, nullptr);
   if (!gl_->osmesa)
     throw Error("OffscreenRenderer: OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 8) failed (is libosmesa6 installed?)");

@@ -15,7 +15,7 @@
 /// Depth precision. The renderer sets the near and far clipping planes itself (`znear_m`, `zfar_m`,
 /// metric, independent of the model's extent, so adding objects to a scene cannot change the sensor)
 /// and converts the depth buffer with exactly those planes: z = n / (1 - d (1 - n/f)) (the extent-scaled
-/// formula of facts/kinect.md §3.4 with n, f the planes passed to OpenGL). With a 24-bit depth buffer
+/// formula of docs/facts/kinect.md §3.4 with n, f the planes passed to OpenGL). With a 24-bit depth buffer
 /// the depth step at distance z is dz = 2^-24 z^2 (1 - n/f) / n: with the defaults n = 0.05 m,
 /// f = 20 m that is 0.0012 mm at 1 m and 0.019 mm at 4 m, over 100 times finer than the Kinect's own
 /// 1/8-pixel disparity step (2.9 mm at 1 m, 46 mm at 4 m). `DepthStep()` computes the bound; the tests

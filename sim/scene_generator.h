@@ -3,7 +3,7 @@
 /// Seeded random clutter (issue 2): objects like the thesis' (boxes with sides 4-15 cm, cylinders of
 /// radius 2-4 cm and height 4-12 cm) placed as real clutter — most next to an earlier object with a
 /// 0-3 cm gap, some resting on another, some too wide for the gripper in both horizontal extents —
-/// inside the band of top-down reach (0.3-0.8 m from the J1 axis, facts/mujoco-notes.md) unless asked
+/// inside the band of top-down reach (0.3-0.8 m from the J1 axis, docs/facts/mujoco.md) unless asked
 /// for unreachable ones; then settled by simulation in the full world (arm at home), with objects
 /// that fell off, toppled, kept moving or ended unsupported re-placed, a bounded number of times.
 /// All randomness comes from one Rng seeded with the seed: the same seed gives the same scene, bit

@@ -41,3 +41,27 @@ if(DECLUTTER_WITH_ROS AND DECLUTTER_ROSMASTER)
   target_compile_definitions(test_ros PRIVATE DECLUTTER_ROSMASTER="${DECLUTTER_ROSMASTER}")
   add_dependencies(test_ros declutter)
 endif()
+
+# The repository stands on its own: no reference outside it, every docs/ file named exists, pddl/
+# includes only common/ (pytest; python3-pytest is installed by tools/setup.sh).
+find_package(Python3 COMPONENTS Interpreter)
+if(POLICY CMP0110)
+  cmake_policy(SET CMP0110 NEW)  # test names with spaces, as Catch2's
+endif()
+# Prefer an interpreter that has pytest (a pyenv or venv python first on PATH may lack Debian's).
+set(DECLUTTER_PYTHON "${Python3_EXECUTABLE}")
+foreach(_py "${Python3_EXECUTABLE}" /usr/bin/python3)
+  if(EXISTS "${_py}")
+    execute_process(COMMAND "${_py}" -c "import pytest" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+    if(_rc EQUAL 0)
+      set(DECLUTTER_PYTHON "${_py}")
+      break()
+    endif()
+  endif()
+endforeach()
+if(DECLUTTER_PYTHON)
+  add_test(NAME "repository: references, docs and the planner's includes"
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONDONTWRITEBYTECODE=1 DECLUTTER_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+                   ${DECLUTTER_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/repository/test_repository.py)
+  set_tests_properties("repository: references, docs and the planner's includes" PROPERTIES TIMEOUT 120)
+endif()

@@ -84,8 +84,8 @@ int RunBenchIk(const std::vector<std::string>& tokens) {
   std::printf("| declutter DLS + restarts (solved poses) | | %.3f | %.3f | %.3f | %.3f | %.3f |\n", ok.mean, ok.median,
               ok.p10, ok.p90, ok.max);
   std::printf("| target | >= 99.5%% | <= 1.0 | | | | |\n");
-  std::printf("| reference: KDL ChainIkSolverPos_NR_JL (mujoco-notes.md) | 58.1%% | 0.53 | | | | |\n");
-  std::printf("| reference: KDL NR_JL + random restarts, 5 ms (mujoco-notes.md) | 88.7%% | 1.38 | | | | |\n");
+  std::printf("| reference: KDL ChainIkSolverPos_NR_JL (docs/facts/mujoco.md) | 58.1%% | 0.53 | | | | |\n");
+  std::printf("| reference: KDL NR_JL + random restarts, 5 ms (docs/facts/mujoco.md) | 88.7%% | 1.38 | | | | |\n");
   std::printf("\nattempts per pose: mean %.2f, median %.0f, p90 %.0f, max %.0f\n", att.mean, att.median, att.p90, att.max);
   return 0;
 }

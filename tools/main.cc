@@ -78,7 +78,7 @@ int Main(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using declutter::tools::ExitCode;
-  // Determinism (DESIGN.md): PCL's supervoxel/LCCP segmentation orders its work by heap addresses,
+  // Determinism (docs/architecture.md): PCL's supervoxel/LCCP segmentation orders its work by heap addresses,
   // so with address-space randomisation the same frame can segment differently from one process
   // to the next. Re-executing once without randomisation makes runs with the same inputs repeat on
   // a quiet machine; it does not cover everything (the renderer's worker threads can still shift

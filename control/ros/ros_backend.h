@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// `RosBackend`: the real robot (a WAM with a two-finger gripper and a Kinect) through its ROS 1
-/// drivers, behind the same `Backend` interface as the simulator (DESIGN.md). Built only when
+/// drivers, behind the same `Backend` interface as the simulator (docs/architecture.md). Built only when
 /// DECLUTTER_WITH_ROS is on (the declutter_ros library); this header includes no ROS header.
 ///
 /// What it expects of the robot (README "Running on the real robot"):

@@ -1,5 +1,5 @@
 ; Table clearing by grasping and pushing: the domain of the thesis' final system (action-cost mode),
-; written lifted (facts/original-implementation.md §1.2) with two harmless additions: an object that
+; written lifted (docs/facts/thesis-implementation.md §1.2) with two harmless additions: an object that
 ; has been removed can be neither grasped nor pushed again ((not (removed ?o)) preconditions).
 ;
 ; (on ?o1 ?o2)              o1 stands on o2

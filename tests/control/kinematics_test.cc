@@ -19,7 +19,7 @@ JointVector RandomWithin(const JointLimits& lim, Rng* rng) {
   return q;
 }
 
-// Barrett's DH table (facts/wam.md §1.1, d7 = 0.06), an independent model of the same arm.
+// Barrett's DH table (docs/facts/wam.md §1.1, d7 = 0.06), an independent model of the same arm.
 Eigen::Isometry3d DhTool(const JointVector& q) {
   const double a[7] = {0, 0, 0.045, -0.045, 0, 0, 0};
   const double alpha[7] = {-M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, 0};
@@ -46,7 +46,7 @@ TEST_CASE("Kinematics reads the WAM chain and the TCP offset", "[control]") {
   CHECK(kin.frame_names()[7] == "wrist_palm_link");
   CHECK(kin.frame_names()[8] == "tool_plate");
   CHECK(kin.tcp_from_mount_m() == DefaultGripperDimensions().tcp_from_mount_m);
-  // q = 0: the arm points straight up, tool plate 1.256 m above the mount (wam.md §1.1).
+  // q = 0: the arm points straight up, tool plate 1.256 m above the mount (docs/facts/wam.md §1.1).
   const Eigen::Isometry3d X_tool = kin.ToolPlate(JointVector::Zero());
   CHECK(X_tool.translation().isApprox(Eigen::Vector3d(0, 0, 1.256), 1e-12));
   CHECK(kin.Tcp(JointVector::Zero()).translation().z() == Approx(1.256 + kin.tcp_from_mount_m()));

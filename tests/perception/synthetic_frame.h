@@ -1,7 +1,7 @@
 #pragma once
 // Test helper: an analytic ray caster that renders a sim::Scene (boxes, cylinders, the table top, the
 // floor) into a DepthFrame with ground-truth labels, plus Kinect-like noise (Nguyen et al. 2012 lateral
-// and axial noise, 1/8-pixel disparity quantisation, facts/kinect.md). It stands in for the simulator's
+// and axial noise, 1/8-pixel disparity quantisation, docs/facts/kinect.md). It stands in for the simulator's
 // renderer only in the pipeline's unit tests; the acceptance tests use the real renderer.
 
 #include <Eigen/Geometry>

@@ -1,5 +1,5 @@
 // GripperModel against the compiled MuJoCo world: both are built from models/gripper.json, and the
-// boxes must agree (DESIGN.md "One source of truth").
+// boxes must agree (docs/architecture.md "One source of truth").
 
 #include <catch2/catch.hpp>
 

@@ -107,7 +107,7 @@ TEST_CASE("normal sampler: moments and tails of N(0, 1)", "[sim][noise]") {
   CHECK(beyond2 / double(n) == Approx(0.0455).epsilon(0.05));
 }
 
-TEST_CASE("kinect noise: Nguyen coefficients as tabulated in facts/kinect.md", "[sim][noise]") {
+TEST_CASE("kinect noise: Nguyen coefficients as tabulated in docs/facts/kinect.md", "[sim][noise]") {
   CHECK(AxialSigma(1.0, 0.0, true) == Approx(0.001884));
   CHECK(AxialSigma(1.5, 0.0, true) == Approx(0.003499));
   CHECK(AxialSigma(1.5, 0.9, true) == Approx(0.003499));  // below 60 deg: no angle term

@@ -72,7 +72,7 @@ Eigen::Isometry3d UrdfFk(const UrdfChain& c, const ArmVector& q) {
   return X;
 }
 
-/// Barrett's standard DH (wam.md §1.1), d7 = 0.06, frame 0 at the shoulder 0.346 m above the mount.
+/// Barrett's standard DH (docs/facts/wam.md §1.1), d7 = 0.06, frame 0 at the shoulder 0.346 m above the mount.
 Eigen::Isometry3d DhFk(const ArmVector& q) {
   const double a[7] = {0, 0, 0.045, -0.045, 0, 0, 0};
   const double alpha[7] = {-M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, 0};
