@@ -16,8 +16,12 @@ PACKAGES=(
   nlohmann-json3-dev libpng-dev catch2
   # episode images (cairo + DejaVu), the rollout video (ffmpeg, ffprobe), the report's browser test
   libcairo2-dev fonts-dejavu-core ffmpeg chromium
+  # repository checks (tests/repository/, pytest)
+  python3 python3-pytest
   # ROS 1 for RosBackend and `declutter sim-bridge` (optional at build time: DECLUTTER_WITH_ROS)
   libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev libstd-msgs-dev python3-rosmaster
+  # Slurm job arrays (tools/slurm/; the CTest test labelled "slurm" brings up a one-node cluster)
+  slurm-wlm munge
 )
 
 if [ "${DECLUTTER_SKIP_APT:-0}" != "1" ]; then
