@@ -210,7 +210,8 @@ std::string SvgRemovalPlot(const std::vector<std::pair<int, double>>& points, in
   if (points.empty()) lo = 0, hi = 1;
   if (hi == lo) --lo, ++hi;
   const double pw = width - left - right, ph = height - top - bottom;
-  auto X = [&](double n) { return left + (n - lo) / (hi - lo) * pw; };
+  // Half a count of room on either side, so the dots of the smallest and largest counts stay inside.
+  auto X = [&](double n) { return left + (n - lo + 0.5) / (hi - lo + 1.0) * pw; };
   auto Y = [&](double f) { return top + (1 - f) * ph; };
   std::ostringstream s;
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
@@ -228,7 +229,7 @@ std::string SvgRemovalPlot(const std::vector<std::pair<int, double>>& points, in
   std::map<int, std::pair<double, int>> mean;
   int i = 0;
   for (const auto& p : points) {
-    const double jitter = ((i++ * 37) % 11 - 5) * 0.012 * pw / std::max(1, hi - lo);
+    const double jitter = ((i++ * 37) % 11 - 5) * 0.04 * pw / (hi - lo + 1.0);
     s << "<circle cx=\"" << X(p.first) + jitter << "\" cy=\"" << Y(p.second) << "\" r=\"3\" fill=\"#1f77b4\" fill-opacity=\"0.55\"/>";
     mean[p.first].first += p.second;
     mean[p.first].second += 1;

@@ -99,7 +99,7 @@ TEST_CASE("camera panel and top view give each tracked id the same colour", "[pl
       const std::uint8_t* p = image.at(static_cast<int>(q.x()), static_cast<int>(q.y()));
       const std::uint8_t* raw = &frame.rgb[3 * static_cast<std::size_t>(px)];
       const Eigen::Vector3d under(raw[0], raw[1], raw[2]);
-      ++camera_votes[NearestPaletteIndex(p, [&](Color c) { return 0.4 * under + 0.6 * Rgb(c); })];
+      ++camera_votes[NearestPaletteIndex(p, [&](Color c) -> Eigen::Vector3d { return 0.4 * under + 0.6 * Rgb(c); })];
     }
     // Top view: points of the footprint between its centre and its corners (off the label).
     std::map<int, int> top_votes;
@@ -111,7 +111,7 @@ TEST_CASE("camera panel and top view give each tracked id the same colour", "[pl
         const Eigen::Vector2d q = top.ToCanvas(c2 + t * (v - c2));
         const std::uint8_t* p = image.at(static_cast<int>(q.x()), static_cast<int>(q.y()));
         const Eigen::Vector3d under(232, 232, 232);  // the table's fill
-        ++top_votes[NearestPaletteIndex(p, [&](Color c) { return 0.15 * under + 0.85 * Rgb(c); })];
+        ++top_votes[NearestPaletteIndex(p, [&](Color c) -> Eigen::Vector3d { return 0.15 * under + 0.85 * Rgb(c); })];
       }
     }
     auto winner = [](const std::map<int, int>& votes) {
