@@ -100,7 +100,8 @@ TEST_CASE("run --video writes an H.264 MP4 at 10 fps of simulated time", "[tools
   const nlohmann::json a = LoadJsonFile(out + "/episode.json"), b = LoadJsonFile(plain + "/episode.json");
   CHECK(a["executed"] == b["executed"]);
   REQUIRE(a["steps"].size() == b["steps"].size());
-  for (std::size_t i = 0; i < a["steps"].size(); ++i) CHECK(a["steps"][i]["truth_after"] == b["steps"][i]["truth_after"]);
+  for (std::size_t i = 0; i < a["steps"].size(); ++i)
+    CHECK(a["steps"][i].value("truth_after", nlohmann::json()) == b["steps"][i].value("truth_after", nlohmann::json()));
   // Fixed tile size.
   const RgbImage tile = ReadPngRgb(out + "/step_000_tile.png");
   CHECK(tile.width == 960);
