@@ -147,17 +147,12 @@ CameraPanelMap DrawCameraPanel(const DepthFrame& frame, const SegmentationResult
       }
     }
   }
-  // Crop to the table: its outline and every object pixel, with a margin, at the panel's aspect.
+  // Crop to the part of the table with the objects: every object pixel with a margin of a quarter of
+  // their extent (at least 40 px); the whole table outline when there are no objects.
   double u0 = W, v0 = H, u1 = 0, v1 = 0;
   auto extend = [&](double u, double v) {
     u0 = std::min(u0, u), v0 = std::min(v0, v), u1 = std::max(u1, u), v1 = std::max(v1, v);
   };
-  const Eigen::Isometry3d X_CB = frame.X_BC.inverse();
-  for (const auto& p : scene.table_hull_B) {
-    const Eigen::Vector3d p_C = X_CB * p;
-    if (p_C.z() > 1e-3)
-      extend(frame.intrinsics.fx * p_C.x() / p_C.z() + frame.intrinsics.cx, frame.intrinsics.fy * p_C.y() / p_C.z() + frame.intrinsics.cy);
-  }
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     if (seg && i < seg->object_pixels.size()) {
       for (int px : seg->object_pixels[i]) extend(px % W, px / W);
@@ -166,8 +161,19 @@ CameraPanelMap DrawCameraPanel(const DepthFrame& frame, const SegmentationResult
       extend(p.x() - 30, p.y() - 30), extend(p.x() + 30, p.y() + 30);
     }
   }
+  if (u1 > u0 && v1 > v0) {
+    const double margin = std::max(40.0, 0.25 * std::max(u1 - u0, v1 - v0));
+    u0 -= margin, v0 -= margin, u1 += margin, v1 += margin;
+  } else {
+    const Eigen::Isometry3d X_CB = frame.X_BC.inverse();
+    for (const auto& p : scene.table_hull_B) {
+      const Eigen::Vector3d p_C = X_CB * p;
+      if (p_C.z() > 1e-3)
+        extend(frame.intrinsics.fx * p_C.x() / p_C.z() + frame.intrinsics.cx,
+               frame.intrinsics.fy * p_C.y() / p_C.z() + frame.intrinsics.cy);
+    }
+  }
   if (!(u1 > u0 && v1 > v0)) u0 = 0, v0 = 0, u1 = W, v1 = H;
-  u0 -= 10, v0 -= 10, u1 += 10, v1 += 10;
   u0 = std::max(0.0, u0), v0 = std::max(0.0, v0), u1 = std::min<double>(W, u1), v1 = std::min<double>(H, v1);
   double cw = u1 - u0, ch = v1 - v0;
   const double aspect = w / h;
