@@ -301,8 +301,9 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
   const planning::GripperModel gripper(DefaultGripperDimensions());
   planning::PredicateConfig predicate_config = config_.predicates;
   if (config_.push == PushMode::kFixed) predicate_config.geometry.push_length_rule = planning::PushLengthRule::kFixedMultiple;
-  const std::string planner_name = config_.planner == "builtin" ? config_.search : "fast-downward";
-  std::unique_ptr<planning::Planner> planner = planning::MakePlanner(planner_name, config_.fast_downward_path);
+  std::unique_ptr<planning::Planner> planner =
+      planning::MakePlanner(planning::PlannerName(config_.planner, config_.search), config_.fast_downward_path);
+  record->header["planner"] = planner->Describe();  // program, version, configuration, encoding
   const std::string domain = planning::TableClearingDomainPddl();
   planning::SearchLimits limits;
   limits.time_limit_s = config_.planner_time_limit_s;

@@ -7,12 +7,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -126,6 +129,15 @@ ParsedPlan BestFastDownwardPlan(const std::vector<std::pair<std::string, std::st
   return best;
 }
 
+std::pair<std::vector<std::string>, std::vector<std::string>> FastDownwardConfiguration(FastDownwardMode mode) {
+  switch (mode) {
+    case FastDownwardMode::kOptimal: return {{}, {"--search", "astar(lmcut())"}};
+    case FastDownwardMode::kSatisficing: return {{"--alias", "lama-first"}, {}};
+    case FastDownwardMode::kAnytime: return {{"--alias", "seq-sat-lama-2011"}, {}};
+  }
+  return {{}, {}};
+}
+
 std::string FastDownwardPlanner::Name() const {
   switch (config_.mode) {
     case FastDownwardMode::kOptimal: return "fast-downward-astar";
@@ -158,7 +170,114 @@ struct TempDir {
   }
 };
 
+/// How a child process ended.
+struct ChildExit {
+  bool killed = false;    ///< still running at the deadline: its process group was killed
+  bool exited = false;    ///< exited normally with `code`
+  int code = 0;
+  int signal = 0;         ///< the signal that ended it (!exited && !killed)
+};
+
+/// Runs `args` (args[0] the program) in its own process group in directory `dir`, stdout and stderr
+/// to `log`, and waits at most `deadline_s` (then kills the group). Exit 127: could not be executed.
+ChildExit RunChild(const std::vector<std::string>& args, const fs::path& dir, const fs::path& log, double deadline_s) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> argv_storage = args;
+  std::vector<char*> argv;
+  for (auto& a : argv_storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error("fork failed: " + std::string(std::strerror(errno)));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    if (::chdir(dir.c_str()) != 0) ::_exit(127);
+    const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out >= 0) {
+      ::dup2(out, 1);
+      ::dup2(out, 2);
+    }
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);
+  ChildExit result;
+  int status = 0;
+  // Poll every 5 ms until the process exits or the deadline passes (bounded by the deadline).
+  for (;;) {
+    const pid_t w = ::waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) throw Error("waitpid failed: " + std::string(std::strerror(errno)));
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > deadline_s) {
+      ::kill(-pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      result.killed = true;
+      return result;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (WIFEXITED(status)) {
+    result.exited = true;
+    result.code = WEXITSTATUS(status);
+  } else {
+    result.signal = WTERMSIG(status);
+  }
+  return result;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
 }  // namespace
+
+std::string FastDownwardVersion(const std::string& program) {
+  static std::mutex mutex;
+  static std::map<std::string, std::string> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (const auto it = cache.find(program); it != cache.end()) return it->second;
+  std::string version;
+  try {
+    TempDir dir;
+    const ChildExit e = RunChild({program, "--version"}, dir.path, dir.path / "version.log", 10.0);
+    const std::string out = ReadAll(dir.path / "version.log");
+    const std::string first = Trim(out.substr(0, out.find('\n')));
+    if (e.exited && e.code == 0 && !first.empty()) {
+      version = first;
+    } else {
+      version = e.killed ? "unknown (--version did not answer within 10 s)"
+                         : "unknown (--version exited " + std::to_string(e.exited ? e.code : -e.signal) + ")";
+    }
+  } catch (const Error& e) {
+    version = std::string("unknown (") + e.what() + ")";
+  }
+  cache[program] = version;
+  return version;
+}
+
+nlohmann::json FastDownwardPlanner::Describe() const {
+  const std::string program = FindFastDownward(config_.program);
+  const auto [before, after] = FastDownwardConfiguration(config_.mode);
+  nlohmann::json configuration = nlohmann::json::array();
+  for (const auto& a : before) configuration.push_back(a);
+  for (const auto& a : after) configuration.push_back(a);
+  const bool expanded = config_.mode == FastDownwardMode::kOptimal;
+  static const char* kSearch[] = {"astar", "gbfs", "anytime"};
+  return {{"backend", "fast-downward"},
+          {"name", Name()},
+          {"search", kSearch[static_cast<int>(config_.mode)]},
+          {"optimal", Optimal()},
+          {"program", program},
+          {"version", program.empty() ? std::string("not found") : FastDownwardVersion(program)},
+          {"configuration", configuration},
+          {"encoding", expanded ? "expanded" : "lifted"},
+          {"encoding_note", expanded ? "objects as constants, quantifiers and (when p (not p)) effects written out: no axioms "
+                                       "or conditional effects, which LM-cut refuses (exit 34)"
+                                     : "the domain as written: lama's heuristics (h^FF, landmarks) accept the axioms that "
+                                       "Fast Downward makes of its quantified negative preconditions"}};
+}
 
 PlanResult FastDownwardPlanner::Solve(const PlanningInput& input, const SearchLimits& limits) {
   const auto start = std::chrono::steady_clock::now();
@@ -167,8 +286,9 @@ PlanResult FastDownwardPlanner::Solve(const PlanningInput& input, const SearchLi
   if (program.empty()) {
     result.status = PlanStatus::kUnavailable;
     result.message = config_.program.empty()
-                         ? "Fast Downward is not installed: no fast-downward.py on PATH and DECLUTTER_FAST_DOWNWARD is not "
-                           "set (install it from https://www.fast-downward.org and pass --fd PATH)"
+                         ? "Fast Downward is not installed: no fast-downward.py (or fast-downward) on PATH and "
+                           "DECLUTTER_FAST_DOWNWARD is not set (build it from https://www.fast-downward.org and pass "
+                           "--fast-downward PATH/fast-downward.py, see README \"Fast Downward\")"
                          : "Fast Downward not found at '" + config_.program + "' (not an executable file)";
     return result;
   }
@@ -193,71 +313,31 @@ PlanResult FastDownwardPlanner::Solve(const PlanningInput& input, const SearchLi
     std::ofstream(dir.path / "problem.pddl") << problem;
   }
   const int limit_s = std::max(1, static_cast<int>(std::ceil(limits.time_limit_s)));
-  std::vector<std::string> args = {program, "--overall-time-limit", std::to_string(limit_s) + "s", "--plan-file", "sas_plan"};
-  switch (config_.mode) {
-    case FastDownwardMode::kOptimal: break;
-    case FastDownwardMode::kSatisficing: args.insert(args.end(), {"--alias", "lama-first"}); break;
-    case FastDownwardMode::kAnytime: args.insert(args.end(), {"--alias", "seq-sat-lama-2011"}); break;
-  }
+  std::vector<std::string> args = {program, "--plan-file", "sas_plan", "--overall-time-limit", std::to_string(limit_s) + "s",
+                                   "--overall-memory-limit", std::to_string(limits.memory_limit_mb) + "M"};
+  const auto [before, after] = FastDownwardConfiguration(config_.mode);
+  args.insert(args.end(), before.begin(), before.end());
   args.insert(args.end(), {"domain.pddl", "problem.pddl"});
-  if (config_.mode == FastDownwardMode::kOptimal) args.insert(args.end(), {"--search", "astar(lmcut())"});
+  args.insert(args.end(), after.begin(), after.end());
 
-  const pid_t pid = ::fork();
-  if (pid < 0) throw Error("fork failed: " + std::string(std::strerror(errno)));
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    if (::chdir(dir.path.c_str()) != 0) ::_exit(127);
-    const int out = ::open("fd.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (out >= 0) {
-      ::dup2(out, 1);
-      ::dup2(out, 2);
-    }
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(program.c_str(), argv.data());
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid);
-  int status = 0;
-  bool killed = false;
-  const double deadline_s = limit_s + config_.kill_grace_s;
-  // Poll every 10 ms until the process exits or the deadline passes (bounded by the deadline).
-  for (;;) {
-    const pid_t w = ::waitpid(pid, &status, WNOHANG);
-    if (w == pid) break;
-    if (w < 0 && errno != EINTR) throw Error("waitpid failed: " + std::string(std::strerror(errno)));
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > deadline_s) {
-      ::kill(-pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      killed = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  const ChildExit e = RunChild(args, dir.path, dir.path / "fd.log", limit_s + config_.kill_grace_s);
   result.total_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string log = ReadAll(dir.path / "fd.log");
   const std::string log_tail = log.size() > 2000 ? log.substr(log.size() - 2000) : log;
-  if (killed) {
+  if (e.killed) {
     result.status = PlanStatus::kTimeout;
     result.message = "Fast Downward did not stop within the time limit and was killed";
     return result;
   }
-  if (!WIFEXITED(status)) {
+  if (!e.exited) {
     result.status = PlanStatus::kFailed;
-    result.message = "Fast Downward died from signal " + std::to_string(WTERMSIG(status)) + "\n" + log_tail;
+    result.message = "Fast Downward died from signal " + std::to_string(e.signal) + "\n" + log_tail;
     return result;
   }
-  const int code = WEXITSTATUS(status);
+  const int code = e.code;
   if (code == 127) {
     result.status = PlanStatus::kFailed;
-    result.message = "could not execute '" + program + "'";
-    return result;
-  }
-  result.status = MapFastDownwardExitCode(code);
-  result.message = "Fast Downward exit code " + std::to_string(code) + " (" + FastDownwardExitCodeName(code) + ")";
-  if (result.status != PlanStatus::kSolved) {
-    result.message += "\n" + log_tail;
+    result.message = "could not execute '" + program + "'\n" + log_tail;
     return result;
   }
   std::vector<std::pair<std::string, std::string>> files;
@@ -265,18 +345,29 @@ PlanResult FastDownwardPlanner::Solve(const PlanningInput& input, const SearchLi
     const std::string name = entry.path().filename().string();
     if (name == "sas_plan" || name.rfind("sas_plan.", 0) == 0) files.emplace_back(name, ReadAll(entry.path()));
   }
+  std::sort(files.begin(), files.end());
+  result.status = MapFastDownwardExitCode(code);
+  result.message = "Fast Downward exit code " + std::to_string(code) + " (" + FastDownwardExitCodeName(code) + ")";
+  // A single anytime configuration stopped by its limit exits 22-24 even where it wrote plans
+  // (driver/run_components.py); those plans are as good as the ones of exit codes 1-3.
+  const bool limit_with_plans = (code == 22 || code == 23 || code == 24) && !files.empty();
+  if (limit_with_plans) result.status = PlanStatus::kSolved;
+  if (result.status != PlanStatus::kSolved) {
+    result.message += "\n" + log_tail;
+    return result;
+  }
   if (files.empty()) {
     result.status = PlanStatus::kFailed;
-    result.message += ": but no sas_plan file was written";
+    result.message += ": but no sas_plan file was written\n" + log_tail;
     return result;
   }
   try {
     ParsedPlan plan = BestFastDownwardPlan(files);
     result.steps = std::move(plan.steps);
     result.cost = plan.cost.value_or(static_cast<long long>(result.steps.size()));
-  } catch (const BadInput& e) {
+  } catch (const BadInput& ex) {
     result.status = PlanStatus::kFailed;
-    result.message += std::string(": unreadable plan: ") + e.what();
+    result.message += std::string(": unreadable plan: ") + ex.what();
     return result;
   }
   result.proven_optimal = config_.mode == FastDownwardMode::kOptimal && code == 0;

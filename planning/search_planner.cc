@@ -63,6 +63,12 @@ const std::vector<std::string>& BuiltinPlannerNames() {
   return k;
 }
 
+std::string PlannerName(const std::string& backend, const std::string& search) {
+  if (backend == "builtin") return search;
+  if (backend == "fast-downward") return "fast-downward-" + search;
+  throw BadInput("unknown planner backend '" + backend + "' (builtin, fast-downward)");
+}
+
 std::unique_ptr<Planner> MakePlanner(const std::string& name, const std::string& fd_path) {
   if (name == "astar") return std::make_unique<AstarPlanner>();
   if (name == "astar-hmax") return std::make_unique<BuiltinPlanner>(SearchAlgorithm::kAstarHmax);

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "planning/search.h"
 
 namespace declutter::planning {
@@ -54,6 +56,9 @@ class Planner {
   virtual std::string Name() const = 0;
   /// True if a kSolved result is always optimal.
   virtual bool Optimal() const = 0;
+  /// What runs, for the episode record: at least {"backend", "name"}; Fast Downward adds its
+  /// program, version, configuration and encoding.
+  virtual nlohmann::json Describe() const { return {{"backend", "builtin"}, {"name", Name()}, {"optimal", Optimal()}}; }
   /// Solves `input` within `limits`.
   virtual PlanResult Solve(const PlanningInput& input, const SearchLimits& limits) = 0;
 };
@@ -100,7 +105,10 @@ const std::vector<std::string>& BuiltinPlannerNames();
 /// A planner by name: a built-in one ("astar", "astar-hmax", "gbfs", "wastar", "anytime", "ucs"), or
 /// "fast-downward-astar", "fast-downward-gbfs", "fast-downward-anytime" (Fast Downward with the
 /// program found as FastDownwardPlanner does; `fd_path` overrides). Throws BadInput for other names.
+/// PlannerName gives the name for a backend ("builtin" | "fast-downward") and a search
+/// ("astar" | "gbfs" | "anytime" | ...), e.g. ("fast-downward", "gbfs") -> "fast-downward-gbfs".
 std::unique_ptr<Planner> MakePlanner(const std::string& name, const std::string& fd_path = "");
+std::string PlannerName(const std::string& backend, const std::string& search);
 
 /// The steps of `plan` on `task`.
 std::vector<PlanStep> PlanSteps(const GroundTask& task, const Plan& plan);

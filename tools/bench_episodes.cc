@@ -6,6 +6,7 @@
 #include "common/json_reader.h"
 #include "tools/batch_summary.h"
 #include "tools/cli.h"
+#include "tools/planner_check.h"
 #include "tools/episode_output.h"
 
 namespace declutter::tools {
@@ -13,7 +14,8 @@ namespace {
 
 constexpr const char* kHelp =
     "usage: declutter bench episodes [--count K] [--objects A..B] [--seed S] [--jobs J] [--out DIR]\n"
-    "                                [--perception M] [--push M] [--planner P] [--too-wide F]\n\n"
+    "                                [--perception M] [--push M] [--planner P] [--search A]\n"
+    "                                [--fast-downward PATH] [--too-wide F]\n\n"
     "Runs K seeded random clearing episodes (default 100 scenes of 3..10 objects within reach,\n"
     "seeds S..S+K-1, 2 parallel processes) like `declutter batch`, then compares the summary with\n"
     "the targets: >= 95% of objects removed, <= 1.3 actions per object, <= 0.2 disturbances per\n"
@@ -22,10 +24,12 @@ constexpr const char* kHelp =
     "The scenes are the generator's clutter (stacks, neighbours 0-3 cm apart) with every object\n"
     "removable: --too-wide 0 by default, because no action of a two-finger gripper removes an\n"
     "object wider than its opening both ways. --too-wide 0.2 gives `declutter run --random`'s\n"
-    "default mix, in which such objects stay on the table by design.\n";
+    "default mix, in which such objects stay on the table by design. --planner, --search and\n"
+    "--fast-downward as for `declutter run` (exit 6 where --planner fast-downward finds none).\n";
 
 int Run(const std::vector<std::string>& tokens) {
-  Args args(tokens, {{"count"}, {"objects"}, {"seed"}, {"jobs"}, {"out"}, {"perception"}, {"push"}, {"planner"}, {"too-wide"}},
+  Args args(tokens, {{"count"}, {"objects"}, {"seed"}, {"jobs"}, {"out"}, {"perception"}, {"push"}, {"planner"}, {"search"},
+             {"fast-downward"}, {"too-wide"}},
             "bench episodes");
   args.RequirePositional(0, "no positional arguments");
   BatchOptions o;
@@ -34,8 +38,13 @@ int Run(const std::vector<std::string>& tokens) {
   o.seed = args.Seed("seed", 0);
   o.jobs = static_cast<int>(args.IntInRange("jobs", 2, 1, 64));
   o.out = args.Str("out", "bench_episodes");
-  for (const char* opt : {"perception", "push", "planner"})
+  for (const char* opt : {"perception", "push", "planner", "search", "fast-downward"})
     if (args.Has(opt)) o.run_options.insert(o.run_options.end(), {std::string("--") + opt, args.Str(opt, "")});
+  if (const std::string missing = MissingPlannerMessage(args.Str("planner", "builtin"), args.Str("fast-downward", ""));
+      !missing.empty()) {
+    std::fprintf(stderr, "declutter bench episodes: --planner fast-downward: %s\n", missing.c_str());
+    return static_cast<int>(ExitCode::kUnavailable);
+  }
   const std::string too_wide = args.Str("too-wide", "0");
   o.run_options.insert(o.run_options.end(), {"--too-wide", too_wide});
   MakeDirectories(o.out);

@@ -22,6 +22,7 @@
 #include "common/rng.h"
 #include "tools/batch_summary.h"
 #include "tools/cli.h"
+#include "tools/planner_check.h"
 #include "tools/episode_output.h"
 
 extern char** environ;
@@ -47,7 +48,9 @@ constexpr const char* kBatchHelp =
     "                         (e.g. Slurm: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT);\n"
     "                         combine the shards' outputs with `declutter merge`\n"
     "  --episode-timeout SEC  kill an episode's process after SEC wall seconds (default 900)\n"
-    "run options passed to every episode: --planner, --perception, --push, --config, --too-wide, --images\n\n"
+    "run options passed to every episode: --planner, --search, --fast-downward, --perception, --push,\n"
+    "--config, --too-wide, --images (see 'declutter run --help'); --planner fast-downward where no Fast\n"
+    "Downward is found: exit 6 before any episode starts\n\n"
     "example:\n"
     "  declutter batch --count 100 --objects 3..10 --seed 0 --jobs 2 --out batches/b0\n";
 
@@ -189,7 +192,7 @@ namespace {
 int RunBatch(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"count"}, {"objects"}, {"seed"}, {"out"}, {"jobs"}, {"shard"}, {"episode-timeout"}, {"planner"},
-             {"perception"}, {"push"}, {"config"}, {"too-wide"}, {"images", false}},
+             {"search"}, {"fast-downward"}, {"perception"}, {"push"}, {"config"}, {"too-wide"}, {"images", false}},
             "batch");
   args.RequirePositional(0, "no positional arguments");
   if (!args.Has("count")) throw BadInput("declutter batch: missing required option --count (see 'declutter batch --help')");
@@ -206,9 +209,14 @@ int RunBatch(const std::vector<std::string>& tokens) {
     if (std::sscanf(s.c_str(), "%d/%d", &o.shard, &o.shards) != 2 || o.shards < 1 || o.shard < 0 || o.shard >= o.shards)
       throw BadInput("declutter batch: --shard expects I/N with 0 <= I < N, got '" + s + "'");
   }
-  for (const char* opt : {"planner", "perception", "push", "config", "too-wide"})
+  for (const char* opt : {"planner", "search", "fast-downward", "perception", "push", "config", "too-wide"})
     if (args.Has(opt)) o.run_options.insert(o.run_options.end(), {std::string("--") + opt, args.Str(opt, "")});
   if (args.Has("images")) o.run_options.push_back("--images");
+  if (const std::string missing = MissingPlannerMessage(args.Str("planner", "builtin"), args.Str("fast-downward", ""));
+      !missing.empty()) {
+    std::fprintf(stderr, "declutter batch: --planner fast-downward: %s\n", missing.c_str());
+    return static_cast<int>(ExitCode::kUnavailable);
+  }
   const BatchSummary summary = RunEpisodesBatch(o);
   std::printf("%s", FormatSummary(summary).c_str());
   return summary.crashed > 0 ? static_cast<int>(ExitCode::kInternalError) : 0;

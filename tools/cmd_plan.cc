@@ -19,7 +19,7 @@ using planning::PlanStatus;
 
 constexpr const char* kPlanHelp =
     "usage: declutter plan DOMAIN PROBLEM [--search astar|gbfs|wastar|anytime] [--planner builtin|fast-downward]\n"
-    "                      [--time-limit S] [--memory-limit MB] [--plan-file F] [--fd PATH]\n\n"
+    "                      [--time-limit S] [--memory-limit MB] [--plan-file F] [--fast-downward PATH]\n\n"
     "Solves a PDDL task and prints the plan in Fast Downward's sas_plan format (one '(action args)' line\n"
     "per step, then '; cost = N (general cost)'), followed by a summary on stderr.\n\n"
     "options:\n"
@@ -27,20 +27,21 @@ constexpr const char* kPlanHelp =
     "                    anytime (gbfs, then bounded weighted A* down to w = 1; optimal if it finishes),\n"
     "                    wastar (weighted A*, f = g + 2 h^FF: satisficing but cost-aware), also\n"
     "                    astar-hmax (A* with h^max) and ucs (uniform-cost, no heuristic)\n"
-    "  --planner P       builtin (default) or fast-downward (runs fast-downward.py: astar -> astar(lmcut())\n"
-    "                    on an encoding with quantifiers expanded, gbfs -> lama-first, anytime ->\n"
-    "                    seq-sat-lama-2011)\n"
+    "  --planner P       builtin (default) or fast-downward (runs fast-downward.py: astar -> --search\n"
+    "                    astar(lmcut()) on an encoding with quantifiers expanded (no axioms, which LM-cut\n"
+    "                    refuses), gbfs -> --alias lama-first, anytime -> --alias seq-sat-lama-2011)\n"
     "  --time-limit S    wall-clock limit in seconds (default 60)\n"
     "  --memory-limit MB limit on the search's memory in MiB (default 2048; built-in planner)\n"
     "  --plan-file F     also write the plan to F\n"
-    "  --fd PATH         the fast-downward.py to run (default: $DECLUTTER_FAST_DOWNWARD, then PATH)\n\n"
+    "  --fast-downward PATH  the fast-downward.py to run (default: $DECLUTTER_FAST_DOWNWARD, then\n"
+    "                    fast-downward.py or fast-downward on PATH; --fd PATH is the same)\n\n"
     "exit codes: 0 solved, 2 bad input (PDDL errors are reported as file:line:column), 3 proven\n"
     "            unsolvable (or no plan from an incomplete search), 4 time or memory limit reached,\n"
     "            6 Fast Downward not installed, 1 planner failure\n\n"
     "examples:\n"
     "  declutter plan planning/domains/table_clearing.pddl problem.pddl\n"
     "  declutter plan domain.pddl problem.pddl --search gbfs --time-limit 5 --plan-file sas_plan\n"
-    "  declutter plan domain.pddl problem.pddl --planner fast-downward --fd ~/downward/fast-downward.py\n";
+    "  declutter plan domain.pddl problem.pddl --planner fast-downward --fast-downward ~/downward/fast-downward.py\n";
 
 constexpr const char* kValidateHelp =
     "usage: declutter validate DOMAIN PROBLEM PLAN\n\n"
@@ -66,7 +67,7 @@ int ExitFor(PlanStatus s) {
 }
 
 int RunPlan(const std::vector<std::string>& tokens) {
-  Args args(tokens, {{"search"}, {"planner"}, {"time-limit"}, {"memory-limit"}, {"plan-file"}, {"fd"}}, "plan");
+  Args args(tokens, {{"search"}, {"planner"}, {"time-limit"}, {"memory-limit"}, {"plan-file"}, {"fd"}, {"fast-downward"}}, "plan");
   args.RequirePositional(2, "DOMAIN PROBLEM");
   const std::string search = args.Choice("search", "astar", {"astar", "gbfs", "wastar", "anytime", "astar-hmax", "ucs"});
   const std::string backend = args.Choice("planner", "builtin", {"builtin", "fast-downward"});
@@ -80,7 +81,9 @@ int RunPlan(const std::vector<std::string>& tokens) {
   } else {
     if (search != "astar" && search != "gbfs" && search != "anytime")
       throw BadInput("declutter plan: --planner fast-downward takes --search astar, gbfs or anytime");
-    planner = planning::MakePlanner("fast-downward-" + search, args.Str("fd", ""));
+    if (args.Has("fd") && args.Has("fast-downward"))
+      throw BadInput("declutter plan: --fd is another name for --fast-downward: give one of them");
+    planner = planning::MakePlanner(planning::PlannerName(backend, search), args.Str("fast-downward", args.Str("fd", "")));
   }
   planning::PlanningInput in;
   in.domain_file = args.positional()[0];

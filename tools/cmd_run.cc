@@ -20,6 +20,7 @@
 #include "tools/cli.h"
 #include "tools/episode_output.h"
 #include "tools/episode_seed.h"
+#include "tools/planner_check.h"
 #ifdef DECLUTTER_WITH_ROS
 #include "control/ros/ros_backend.h"
 #endif
@@ -42,8 +43,12 @@ constexpr const char* kRunHelp =
     "  --seed S              ... generated with seed S; S also seeds the sensor noise (default 0)\n"
     "  --too-wide F          with --random: share of objects wider than the gripper both ways, which\n"
     "                        no action can remove (0..1, default 0.2 = the generator's default)\n"
-    "  --planner P           builtin (default) | fast-downward\n"
-    "  --search A            built-in search: astar (default, optimal) | gbfs | anytime\n"
+    "  --planner P           builtin (default) | fast-downward (an installed Fast Downward, see\n"
+    "                        --fast-downward; its version and configuration go into episode.json)\n"
+    "  --search A            astar (default, optimal) | gbfs | anytime; with fast-downward:\n"
+    "                        astar(lmcut()) | lama-first | seq-sat-lama-2011\n"
+    "  --fast-downward PATH  the fast-downward.py to run (default: $DECLUTTER_FAST_DOWNWARD, then\n"
+    "                        fast-downward.py or fast-downward on PATH); none found: exit 6\n"
     "  --perception M        depth (default: segment the Kinect frame) | ground-truth\n"
     "  --push M              until-graspable (default) | fixed | off (grasp only)\n"
     "  --max-actions K       action budget (default 3 x objects + 5)\n"
@@ -185,6 +190,7 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const Episo
 nlohmann::json MergeOptions(nlohmann::json config, const Args& args) {
   for (const char* key : {"planner", "search", "perception", "push"})
     if (args.Has(key)) config[key] = args.Str(key, "");
+  if (args.Has("fast-downward")) config["fast_downward_path"] = args.Str("fast-downward", "");
   if (args.Has("max-actions")) config["max_actions"] = args.IntInRange("max-actions", 0, 1, 1000);
   return config;
 }
@@ -193,7 +199,7 @@ int RunRun(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
              {"config"}, {"executor-config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"},
-             {"ros-config"}, {"too-wide"}},
+             {"ros-config"}, {"too-wide"}, {"fast-downward"}},
             "run");
   args.RequirePositional(0, "no positional arguments");
   const std::string backend = args.Choice("backend", "sim", {"sim", "ros"});
@@ -257,6 +263,10 @@ int RunRun(const std::vector<std::string>& tokens) {
   nlohmann::json config_json = !executor_config.empty() ? LoadJsonFile(executor_config) : nlohmann::json::object();
   spec.config_json = MergeOptions(config_json, args);
   spec.config = control::ExecutorConfig::FromJson(spec.config_json, !executor_config.empty() ? executor_config : "options");
+  if (const std::string missing = MissingPlannerMessage(spec.config.planner, spec.config.fast_downward_path); !missing.empty()) {
+    std::fprintf(stderr, "declutter run: --planner fast-downward: %s\n", missing.c_str());
+    return static_cast<int>(ExitCode::kUnavailable);
+  }
   EpisodeOutputOptions output;
   output.dir = args.Str("out", "episodes/" + name);
   output.images = args.Has("images") || args.Has("video");
