@@ -1,17 +1,17 @@
 #include "tools/planner_check.h"
 
-#include "planning/fast_downward.h"
-#include "planning/search_planner.h"
+#include "pddl/fast_downward.h"
+#include "pddl/planner.h"
 
 namespace declutter::tools {
 
 std::string MissingPlannerMessage(const std::string& planner, const std::string& fd_path) {
-  if (planner != "fast-downward" || !planning::FindFastDownward(fd_path).empty()) return "";
-  planning::FastDownwardConfig c;
+  if (planner != "fast-downward" || !pddl::FindFastDownward(fd_path).empty()) return "";
+  pddl::FastDownwardConfig c;
   c.program = fd_path;
-  planning::PlanningInput none;
+  pddl::PlanningInput none;
   // Solve() says where it looked before it reads any input.
-  return planning::FastDownwardPlanner(c).Solve(none, planning::SearchLimits{}).message;
+  return pddl::FastDownwardPlanner(c).Solve(none, pddl::SearchLimits{}).message;
 }
 
 }  // namespace declutter::tools

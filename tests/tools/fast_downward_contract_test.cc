@@ -1,4 +1,4 @@
-// Fast Downward's contract, end to end, against tests/planning/fast_downward_standin.py: a stand-in
+// Fast Downward's contract, end to end, against tests/pddl/fast_downward_standin.py: a stand-in
 // that behaves like Fast Downward's driver (its arguments, sas_plan files, exit codes) and plans
 // with `declutter plan` on the files it is given. Fast Downward itself is not packaged for Debian;
 // where it is installed, tests/planning/fast_downward_test.cc runs the real one.
@@ -15,24 +15,27 @@
 #include "common/json_reader.h"
 #include "common/paths.h"
 #include "common/rng.h"
+#include "pddl/fast_downward.h"
+#include "pddl/parser.h"
+#include "pddl/plan.h"
+#include "pddl/planner.h"
 #include "planning/backtracking.h"
-#include "planning/fast_downward.h"
-#include "planning/pddl.h"
-#include "planning/pddl_plan.h"
-#include "planning/search_planner.h"
 #include "planning/table_problem.h"
 #include "planning/table_problem_generator.h"
 #include "tests/tools/declutter_cli.h"
 
 using namespace declutter;
-using namespace declutter::planning;
+using namespace declutter::pddl;
+using declutter::planning::RandomTableClearingProblem;
+using declutter::planning::TableClearingDomainPddl;
+using declutter::planning::WriteProblemPddl;
 using declutter::testing::Declutter;
 using declutter::testing::Slurp;
 using declutter::testing::Tmp;
 
 namespace {
 
-std::string StandIn() { return DataPath("tests/planning/fast_downward_standin.py"); }
+std::string StandIn() { return DataPath("tests/pddl/fast_downward_standin.py"); }
 
 /// Sets an environment variable for the lifetime of the object (restores the old value).
 class ScopedEnv {

@@ -3,7 +3,7 @@
 /// The planner interface (OMPL / Fast Downward style): one class per algorithm, chosen by name, all
 /// solving the same input (domain and problem PDDL text) into the same result type. Implementations:
 /// the built-in planners here ("astar", "astar-hmax", "gbfs", "wastar", "anytime", "ucs") and
-/// FastDownwardPlanner (planning/fast_downward.h).
+/// FastDownwardPlanner (pddl/fast_downward.h).
 
 #include <memory>
 #include <string>
@@ -12,9 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "planning/search.h"
+#include "pddl/search.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 /// One plan step as text: action name and argument objects, e.g. {"push", {"o1", "dir2"}}.
 struct PlanStep {
@@ -113,4 +113,4 @@ std::string PlannerName(const std::string& backend, const std::string& search);
 /// The steps of `plan` on `task`.
 std::vector<PlanStep> PlanSteps(const GroundTask& task, const Plan& plan);
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

@@ -28,14 +28,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "planning/pddl_plan.h"
-#include "planning/search_planner.h"
+#include "pddl/plan.h"
+#include "pddl/planner.h"
 
 namespace declutter {
 class JsonReader;
 }
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 /// How Fast Downward is asked to plan.
 enum class FastDownwardMode { kOptimal, kSatisficing, kAnytime };
@@ -91,4 +91,4 @@ class FastDownwardPlanner : public Planner {
   FastDownwardConfig config_;
 };
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl

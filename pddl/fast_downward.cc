@@ -1,4 +1,4 @@
-#include "planning/fast_downward.h"
+#include "pddl/fast_downward.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -21,9 +21,9 @@
 
 #include "common/error.h"
 #include "common/json_reader.h"
-#include "planning/pddl.h"
+#include "pddl/parser.h"
 
-namespace declutter::planning {
+namespace declutter::pddl {
 
 namespace fs = std::filesystem;
 
@@ -374,4 +374,4 @@ PlanResult FastDownwardPlanner::Solve(const PlanningInput& input, const SearchLi
   return result;
 }
 
-}  // namespace declutter::planning
+}  // namespace declutter::pddl
