@@ -22,6 +22,8 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Executables record only the shared libraries they call (issue 16: a command loads what it uses).
+add_link_options(-Wl,--as-needed)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -54,7 +56,7 @@ add_subdirectory(control/ros)
 add_subdirectory(sim)
 add_subdirectory(tools)
 if(DECLUTTER_WITH_ROS)
-  target_link_libraries(declutter PRIVATE declutter_ros)
+  target_link_libraries(declutter-ros PRIVATE declutter_ros)
 endif()
 
 enable_testing()

@@ -1,9 +1,12 @@
 #include "perception/cloud.h"
 
-#include <pcl/io/pcd_io.h>
+#include <pcl/common/io.h>
 
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "common/error.h"
 
@@ -101,17 +104,43 @@ void ToPointCloud(const DepthFrame& frame, const CloudOptions& options, pcl::Poi
   cloud->sensor_orientation_ = q.cast<float>();
 }
 
+// PCD v0.7 (pointclouds.org/documentation/tutorials/pcd_file_format.html) written here rather than
+// with pcl::io: libpcl_io pulls in VTK, OpenNI and libusb, which every program linking perception
+// would then load at start-up (issue 16). Binary data holds each point's fields packed in order.
 template <typename PointT>
 void WritePcd(const std::string& path, const pcl::PointCloud<PointT>& cloud) {
-  if (cloud.empty()) {
-    // PCL refuses to write an empty cloud; an empty frame is still a valid (empty) PCD.
-    pcl::PointCloud<PointT> empty;
-    empty.width = 0;
-    empty.height = 1;
-    if (pcl::io::savePCDFileASCII(path, empty) != 0) throw Error(path + ": cannot write PCD");
-    return;
+  const std::vector<pcl::PCLPointField> fields = pcl::getFields<PointT>();
+  std::ostringstream header;
+  header << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS";
+  for (const auto& f : fields) header << " " << f.name;
+  header << "\nSIZE";
+  for (const auto& f : fields) header << " " << pcl::getFieldSize(f.datatype);
+  header << "\nTYPE";
+  for (const auto& f : fields) header << " " << pcl::getFieldType(f.datatype);
+  header << "\nCOUNT";
+  for (const auto& f : fields) header << " " << f.count;
+  const bool empty = cloud.empty();
+  header << "\nWIDTH " << (empty ? 0 : cloud.width) << "\nHEIGHT " << (empty ? 1 : cloud.height) << "\nVIEWPOINT "
+         << cloud.sensor_origin_[0] << " " << cloud.sensor_origin_[1] << " " << cloud.sensor_origin_[2] << " "
+         << cloud.sensor_orientation_.w() << " " << cloud.sensor_orientation_.x() << " " << cloud.sensor_orientation_.y() << " "
+         << cloud.sensor_orientation_.z() << "\nPOINTS " << cloud.size() << "\nDATA " << (empty ? "ascii" : "binary") << "\n";
+  std::string data = header.str();
+  std::size_t point_bytes = 0;
+  for (const auto& f : fields) point_bytes += pcl::getFieldSize(f.datatype) * f.count;
+  const std::size_t head = data.size();
+  data.resize(head + point_bytes * cloud.size());
+  char* out = &data[head];
+  for (const PointT& p : cloud.points) {
+    const char* in = reinterpret_cast<const char*>(&p);
+    for (const auto& f : fields) {
+      const std::size_t n = pcl::getFieldSize(f.datatype) * f.count;
+      std::memcpy(out, in + f.offset, n);
+      out += n;
+    }
   }
-  if (pcl::io::savePCDFileBinary(path, cloud) != 0) throw Error(path + ": cannot write PCD");
+  std::ofstream file(path, std::ios::binary);
+  file.write(data.data(), static_cast<std::streamsize>(data.size()));
+  if (!file) throw Error(path + ": cannot write PCD");
 }
 
 template void ToPointCloud(const DepthFrame&, const CloudOptions&, pcl::PointCloud<pcl::PointXYZ>*, std::vector<int>*);

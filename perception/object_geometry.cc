@@ -4,6 +4,9 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/surface/convex_hull.h>
+// Instantiated here from PCL's own implementation rather than taken from libpcl_surface, which
+// pulls in VTK at start-up (issue 16); the hull itself is qhull's.
+#include <pcl/surface/impl/convex_hull.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -11,6 +11,9 @@
 #include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
 #include <pcl/surface/convex_hull.h>
+// Instantiated here from PCL's own implementation rather than taken from libpcl_surface, which
+// pulls in VTK at start-up (issue 16); the hull itself is qhull's.
+#include <pcl/surface/impl/convex_hull.hpp>
 
 #include <algorithm>
 #include <chrono>

@@ -1,20 +1,80 @@
-// declutter: the command-line entry point. Subcommands register themselves (tools/cli.h).
+// declutter: the thin dispatcher. A command loads only what it uses: the subcommands live in
+// per-domain programs under libexec/ next to this binary, each linked (with --as-needed) against
+// just the libraries its commands need, and this program, which links none of them, runs the one
+// that holds the command (execv: same process id, arguments, environment and exit code).
+//
+//   declutter-plan   plan, validate, bench planner, bench startup     (the PDDL planner alone)
+//   declutter-scene  scene, info                                       (MuJoCo physics, no renderer)
+//   declutter-core   run, replay, batch, merge, perceive, predicates, render, the other benches
+//                    (MuJoCo, the off-screen renderer, PCL without its VTK parts, FCL)
+//   declutter-ros    sim-bridge, bench ros, run --backend ros          (ROS 1)
+//
+// The table below must name every command and bench area of those programs with the summary they
+// register; tests/tools/cli_dispatch_test.cc checks it against each program's `--commands`.
 
-#include <sys/personality.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
-#include <cstdlib>
-#include <exception>
+#include <cstring>
 #include <string>
 #include <vector>
 
-#include "common/error.h"
 #include "common/paths.h"
-#include "tools/cli.h"
 
-namespace declutter::tools {
 namespace {
+
+struct Route {
+  const char* name;
+  const char* program;  ///< libexec/declutter-<program>
+  const char* summary;
+};
+
+// Exit codes used here (README "Exit codes"; tools/cli.h holds the enum for the programs).
+constexpr int kBadInput = 2;
+constexpr int kInternalError = 1;
+
+const std::vector<Route>& Commands() {
+  static const std::vector<Route> k = {
+      {"batch", "core", "run many seeded random episodes (parallel, shardable)"},
+      {"bench", "", "run a benchmark (declutter bench --help lists the areas)"},
+      {"info", "scene", "print the build and model summary"},
+      {"merge", "core", "combine batch/shard results into one summary"},
+      {"perceive", "core", "render a scene's Kinect frame, segment it, compare with ground truth"},
+      {"plan", "plan", "solve a PDDL task (built-in planner or Fast Downward)"},
+      {"predicates", "core", "symbolic state (facts with reasons) of a scene, with a top view"},
+      {"render", "core", "render a scene's synthetic Kinect frame (depth, RGB, labels, cloud)"},
+      {"replay", "core", "re-run a recorded episode and check it reproduces"},
+      {"run", "core", "run one clearing episode in the simulator and record it"},
+      {"scene", "scene", "generate a random clutter scene, or check a scene file"},
+      {"sim-bridge", "ros", "run the simulated world as a ROS node behaving like the real robot's drivers"},
+      {"validate", "plan", "check a plan against a PDDL domain and problem"},
+  };
+  return k;
+}
+
+const std::vector<Route>& Benches() {
+  static const std::vector<Route> k = {
+      {"episodes", "core", "full clearing episodes over seeded random scenes"},
+      {"grasp-width", "core", "physical grasps of boxes near the gripper's opening"},
+      {"ik", "core", "IK solve rate and time (TRAC-IK protocol)"},
+      {"motion", "core", "grasp/push motion build time, sim real-time factor, trial success"},
+      {"perception", "core", "segmentation accuracy vs ground truth and per-stage times"},
+      {"planner", "plan", "built-in planner on random table-clearing problems"},
+      {"predicates", "core", "symbolic state time for 1, 5, 10, 20 objects (target 20 ms at 10)"},
+      {"render", "core", "synthetic Kinect: render, noise model, cloud conversion per frame"},
+      {"ros", "ros", "RosBackend against sim-bridge: joint-state rate, tracking, sense latency"},
+      {"sim", "core", "physics steps/s of the full world vs bare mj_step"},
+      {"startup", "plan", "start-up time and loaded libraries of every subcommand (median of N runs)"},
+  };
+  return k;
+}
+
+const Route* Find(const std::vector<Route>& routes, const std::string& name) {
+  for (const Route& r : routes)
+    if (name == r.name) return &r;
+  return nullptr;
+}
 
 void PrintTopHelp() {
   std::printf(
@@ -22,83 +82,91 @@ void PrintTopHelp() {
       "(a Barrett WAM with a two-finger gripper, a Kinect looking down, MuJoCo physics).\n\n"
       "usage: declutter <command> [options]    (declutter <command> --help for details)\n\n"
       "commands:\n");
-  for (const auto& [name, cmd] : Commands()) std::printf("  %-12s %s\n", name.c_str(), cmd.summary.c_str());
+  for (const Route& r : Commands()) std::printf("  %-12s %s\n", r.name, r.summary);
   std::printf(
       "\nexit codes: 0 ok, 1 internal error, 2 bad input, 3 no plan / not cleared, 4 time-out,\n"
       "            5 backend failure, 6 optional tool unavailable, 7 mismatch (validate, replay)\n"
       "data files are read from %s (override with DECLUTTER_DATA_DIR)\n",
-      DataRoot().c_str());
+      declutter::DataRoot().c_str());
 }
 
-int RunBench(const std::vector<std::string>& args) {
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::printf("usage: declutter bench <area> [options]    (declutter bench <area> --help for details)\n\n"
-                "Benchmarks print a table with the median, the spread and the reference target.\nareas:\n");
-    for (const auto& [name, b] : Benches()) std::printf("  %-12s %s\n", name.c_str(), b.summary.c_str());
-    return args.empty() ? static_cast<int>(ExitCode::kBadInput) : 0;
-  }
-  const auto it = Benches().find(args[0]);
-  if (it == Benches().end()) throw BadInput("declutter bench: unknown area '" + args[0] + "' (see 'declutter bench --help')");
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (WantsHelp(rest)) {
-    std::printf("%s", it->second.help.c_str());
-    return 0;
-  }
-  return it->second.run(rest);
+void PrintBenchHelp() {
+  std::printf(
+      "usage: declutter bench <area> [options]    (declutter bench <area> --help for details)\n\n"
+      "Benchmarks print a table with the median, the spread and the reference target.\nareas:\n");
+  for (const Route& r : Benches()) std::printf("  %-12s %s\n", r.name, r.summary);
 }
 
-const bool kBenchRegistered = RegisterCommand({"bench", "run a benchmark (sim, render, perception, predicates, planner, ik, motion, episodes)",
-                                               "", &RunBench});
+std::string ExeDir() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  std::string path(buf, static_cast<std::size_t>(n));
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
 
-int Main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    PrintTopHelp();
-    return args.empty() ? static_cast<int>(ExitCode::kBadInput) : 0;
+/// The program for `declutter ARGS` ("" with a message on stderr if there is none).
+std::string ProgramFor(const std::vector<std::string>& args) {
+  const std::string& name = args[0];
+  const Route* route = Find(Commands(), name);
+  if (!route) {
+    std::fprintf(stderr, "declutter: unknown command '%s' (see 'declutter --help')\n", name.c_str());
+    return "";
   }
-  if (args[0] == "--version") {
-    std::printf("declutter %s\n", BuildRevision().c_str());
-    return 0;
+  std::string program = route->program;
+  if (name == "bench") {
+    if (args.size() < 2 || args[1].empty() || args[1][0] == '-') return "";  // the bench help, here
+    const Route* area = Find(Benches(), args[1]);
+    if (!area) {
+      std::fprintf(stderr, "declutter: error: declutter bench: unknown area '%s' (see 'declutter bench --help')\n",
+                   args[1].c_str());
+      return "";
+    }
+    program = area->program;
   }
-  const auto it = Commands().find(args[0]);
-  if (it == Commands().end()) {
-    std::fprintf(stderr, "declutter: unknown command '%s' (see 'declutter --help')\n", args[0].c_str());
-    return static_cast<int>(ExitCode::kBadInput);
+  if (name == "run") {
+    // `run --backend ros` drives a robot over ROS: only declutter-ros links it.
+    for (std::size_t i = 1; i < args.size(); ++i)
+      if (args[i] == "--backend=ros" || (args[i] == "--backend" && i + 1 < args.size() && args[i + 1] == "ros")) program = "ros";
   }
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (it->first != "bench" && WantsHelp(rest) && !it->second.help.empty()) {
-    std::printf("%s", it->second.help.c_str());
-    return 0;
-  }
-  return it->second.run(rest);
+  return ExeDir() + "/libexec/declutter-" + program;
 }
 
 }  // namespace
-}  // namespace declutter::tools
 
 int main(int argc, char** argv) {
-  using declutter::tools::ExitCode;
-  // Determinism (DESIGN.md): PCL's supervoxel/LCCP segmentation orders its work by heap addresses,
-  // so with address-space randomisation the same frame can segment differently from one process
-  // to the next. Re-executing once without randomisation makes runs with the same inputs repeat on
-  // a quiet machine; it does not cover everything (the renderer's worker threads can still shift
-  // heap addresses under load), so this is a mitigation, not the fix, which belongs in perception.
-  // DECLUTTER_KEEP_ASLR=1 skips it.
-  const int persona = personality(0xffffffff);
-  if (persona != -1 && !(persona & ADDR_NO_RANDOMIZE) && !std::getenv("DECLUTTER_KEEP_ASLR")) {
-    if (personality(static_cast<unsigned long>(persona) | ADDR_NO_RANDOMIZE) != -1) {
-      setenv("DECLUTTER_KEEP_ASLR", "1", 1);  // never loop, even where the flag does not stick
-      execv("/proc/self/exe", argv);
-      // execv failed: carry on with randomisation.
-    }
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    PrintTopHelp();
+    return args.empty() ? kBadInput : 0;
   }
-  try {
-    return declutter::tools::Main(argc, argv);
-  } catch (const declutter::BadInput& e) {
-    std::fprintf(stderr, "declutter: error: %s\n", e.what());
-    return static_cast<int>(ExitCode::kBadInput);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "declutter: internal error: %s\n", e.what());
-    return static_cast<int>(ExitCode::kInternalError);
+  if (args[0] == "--version") {
+    std::printf("declutter %s\n", declutter::BuildRevision().c_str());
+    return 0;
   }
+  if (args[0] == "bench" && (args.size() == 1 || args[1] == "--help" || args[1] == "-h")) {
+    PrintBenchHelp();
+    return args.size() == 1 ? kBadInput : 0;
+  }
+  const bool which = args[0] == "--which";  // `declutter --which CMD ...`: the program that would run
+  const std::vector<std::string> command(args.begin() + (which ? 1 : 0), args.end());
+  if (command.empty()) {
+    std::fprintf(stderr, "declutter: --which needs a command\n");
+    return kBadInput;
+  }
+  const std::string program = ProgramFor(command);
+  if (program.empty()) return kBadInput;
+  if (which) {
+    std::printf("%s\n", program.c_str());
+    return 0;
+  }
+  std::vector<char*> child_argv;
+  child_argv.push_back(const_cast<char*>(program.c_str()));
+  for (int i = which ? 2 : 1; i < argc; ++i) child_argv.push_back(argv[i]);
+  child_argv.push_back(nullptr);
+  ::execv(program.c_str(), child_argv.data());
+  std::fprintf(stderr, "declutter: cannot run %s: %s (is the build complete? cmake --build build)\n", program.c_str(),
+               std::strerror(errno));
+  return kInternalError;
 }
