@@ -1,5 +1,7 @@
 #include "perception/tabletop.h"
 
+#include "perception/lccp.h"
+
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
 #include <pcl/point_cloud.h>
@@ -7,7 +9,6 @@
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/segmentation/extract_polygonal_prism_data.h>
-#include <pcl/segmentation/lccp_segmentation.h>
 #include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
 #include <pcl/surface/convex_hull.h>
@@ -1115,24 +1116,29 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     r.times.supervoxels_ms = MsSince(t0);
 
     t0 = ThreadCpuMs();
+    // LCCP over the supervoxels, in canonical order (perception/lccp.h: PCL's LCCPSegmentation
+    // orders its graph by heap addresses, VCCS itself is deterministic).
+    std::map<std::uint32_t, std::uint32_t> segment_of_sv;
     if (!supervoxels.empty()) {
-      pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp;
-      lccp.setConcavityToleranceThreshold(static_cast<float>(config.concavity_tolerance_deg));
-      lccp.setSanityCheck(config.sanity_check);
-      lccp.setSmoothnessCheck(config.smoothness_check, static_cast<float>(config.voxel_resolution_m),
-                              static_cast<float>(config.seed_resolution_m), static_cast<float>(config.smoothness_threshold));
-      lccp.setKFactor(static_cast<std::uint32_t>(config.k_factor));
-      lccp.setMinSegmentSize(static_cast<std::uint32_t>(config.min_segment_size));
-      lccp.setInputSupervoxels(supervoxels, adjacency);
-      lccp.segment();
-      lccp.relabelCloud(*labeled);
+      LccpParams lccp;
+      lccp.concavity_tolerance_deg = static_cast<float>(config.concavity_tolerance_deg);
+      lccp.sanity_check = config.sanity_check;
+      lccp.smoothness_check = config.smoothness_check;
+      lccp.voxel_resolution_m = static_cast<float>(config.voxel_resolution_m);
+      lccp.seed_resolution_m = static_cast<float>(config.seed_resolution_m);
+      lccp.smoothness_threshold = static_cast<float>(config.smoothness_threshold);
+      lccp.k_factor = static_cast<unsigned>(config.k_factor);
+      lccp.min_segment_size = static_cast<unsigned>(config.min_segment_size);
+      segment_of_sv = LccpSegment(supervoxels, adjacency, lccp);
     }
     DECLUTTER_DEMAND(labeled->size() == above.size(), labeled->size(), above.size());
     std::map<std::uint32_t, std::vector<int>> by_label;
-    for (std::size_t j = 0; j < labeled->size(); ++j) by_label[supervoxels.empty() ? 0 : (*labeled)[j].label].push_back(static_cast<int>(j));
-    // LCCP numbers its segments in an order that depends on memory addresses (its boost graph keeps
-    // vertices in pointer-ordered sets): re-key every segment by its first point, so that the same
-    // frame always gives the same objects in the same order.
+    for (std::size_t j = 0; j < labeled->size(); ++j) {
+      const auto it = segment_of_sv.find((*labeled)[j].label);  // label 0: no supervoxel
+      by_label[it == segment_of_sv.end() ? 0 : it->second].push_back(static_cast<int>(j));
+    }
+    // Every segment keyed by its first point (ascending), so that objects keep their order whatever
+    // the segment numbers.
     for (auto& [label, members] : by_label) segments[label == 0 ? 0 : static_cast<std::uint32_t>(members.front()) + 1] = std::move(members);
     r.num_lccp_segments = static_cast<int>(segments.size()) - (segments.count(0) ? 1 : 0);
     {

@@ -3,9 +3,6 @@
 // runs the program that holds the command it is given. `PROGRAM --commands` lists what it holds
 // ("command NAME\tSUMMARY", "bench NAME\tSUMMARY"), which the tests compare with the dispatcher's table.
 
-#include <sys/personality.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -81,15 +78,6 @@ int Main(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using declutter::tools::ExitCode;
-  // Determinism: PCL's LCCP orders its work by heap addresses; re-executing once without address
-  // randomisation makes runs repeat on a quiet machine (a mitigation; DECLUTTER_KEEP_ASLR=1 skips it).
-  const int persona = personality(0xffffffff);
-  if (persona != -1 && !(persona & ADDR_NO_RANDOMIZE) && !std::getenv("DECLUTTER_KEEP_ASLR")) {
-    if (personality(static_cast<unsigned long>(persona) | ADDR_NO_RANDOMIZE) != -1) {
-      setenv("DECLUTTER_KEEP_ASLR", "1", 1);
-      execv("/proc/self/exe", argv);
-    }
-  }
   try {
     return declutter::tools::Main(argc, argv);
   } catch (const declutter::BadInput& e) {

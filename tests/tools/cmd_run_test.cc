@@ -32,9 +32,8 @@ TEST_CASE("declutter run records an episode and replay reproduces it exactly", "
   const std::string out = Tmp("run_episode");
 
 
-  // Ground-truth perception: the depth path is reproducible on a quiet machine, but under load its
-  // PCL segmentation can differ between processes (VCCS/LCCP results depend on heap addresses,
-  // which other threads' allocations shift), so only the ground-truth path is replayed here.
+  // Ground-truth perception keeps this test short; the depth path's reproducibility is tested in
+  // tests/control/episode_determinism_test.cc and measured under load by tools/replay_under_load.sh.
   auto r = Declutter("run --random 2 --seed 4 --perception ground-truth --images --out " + out);
   INFO(r.output);
   REQUIRE((r.exit_code == 0 || r.exit_code == 3));
