@@ -12,7 +12,7 @@ function(declutter_tests module)
   add_executable(test_${module} ${_srcs} $<TARGET_OBJECTS:declutter_test_main>)
   target_link_libraries(test_${module} PRIVATE Catch2::Catch2 ${T_UNPARSED_ARGUMENTS})
   target_compile_definitions(test_${module} PRIVATE DECLUTTER_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  set(_props TIMEOUT 900)
+  set(_props TIMEOUT 900 SKIP_RETURN_CODE 77)
   if(T_LABEL)
     list(APPEND _props LABELS ${T_LABEL})
   endif()
@@ -34,10 +34,41 @@ foreach(t test_tools test_regression)
   endif()
 endforeach()
 
+# Batches as Slurm job arrays on a one-node cluster the test brings up itself (CTest label "slurm";
+# exit 77 = skipped where the Slurm packages are missing).
+declutter_tests(slurm declutter_common LABEL slurm)
+if(TARGET test_slurm)
+  add_dependencies(test_slurm declutter)
+endif()
+
 # RosBackend tests (tests/ros/): only when declutter_ros is built and a rosmaster exists (each test case
 # starts its own master on a free loopback port).
 if(DECLUTTER_WITH_ROS AND DECLUTTER_ROSMASTER)
   declutter_tests(ros declutter_ros declutter_control declutter_sim declutter_planning declutter_perception declutter_common urdfdom::urdfdom_model)
   target_compile_definitions(test_ros PRIVATE DECLUTTER_ROSMASTER="${DECLUTTER_ROSMASTER}")
   add_dependencies(test_ros declutter)
+endif()
+
+# The repository stands on its own: no reference outside it, every docs/ file named exists, pddl/
+# includes only common/ (pytest; python3-pytest is installed by tools/setup.sh).
+find_package(Python3 COMPONENTS Interpreter)
+if(POLICY CMP0110)
+  cmake_policy(SET CMP0110 NEW)  # test names with spaces, as Catch2's
+endif()
+# Prefer an interpreter that has pytest (a pyenv or venv python first on PATH may lack Debian's).
+set(DECLUTTER_PYTHON "${Python3_EXECUTABLE}")
+foreach(_py "${Python3_EXECUTABLE}" /usr/bin/python3)
+  if(EXISTS "${_py}")
+    execute_process(COMMAND "${_py}" -c "import pytest" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+    if(_rc EQUAL 0)
+      set(DECLUTTER_PYTHON "${_py}")
+      break()
+    endif()
+  endif()
+endforeach()
+if(DECLUTTER_PYTHON)
+  add_test(NAME "repository: references, docs and the planner's includes"
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONDONTWRITEBYTECODE=1 DECLUTTER_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+                   ${DECLUTTER_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/repository/test_repository.py)
+  set_tests_properties("repository: references, docs and the planner's includes" PROPERTIES TIMEOUT 120)
 endif()

@@ -14,7 +14,8 @@ function(declutter_program name)
   set_target_properties(declutter-${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${_libexec}")
 endfunction()
 
-set(_episode_support "${_t}/episode_output.cc" "${_t}/perception_run.cc" "${_t}/batch_summary.cc" "${_t}/planner_check.cc")
+set(_episode_support "${_t}/episode_output.cc" "${_t}/perception_run.cc" "${_t}/batch_summary.cc" "${_t}/batch_dir.cc"
+                     "${_t}/planner_check.cc")
 
 declutter_program(plan
   SOURCES "${_t}/cmd_plan.cc" "${_t}/bench_planner.cc" "${_t}/bench_startup.cc"

@@ -39,7 +39,7 @@ const std::vector<Route>& Commands() {
       {"batch", "core", "run many seeded random episodes (parallel, shardable)"},
       {"bench", "", "run a benchmark (declutter bench --help lists the areas)"},
       {"info", "scene", "print the build and model summary"},
-      {"merge", "core", "combine batch/shard results into one summary"},
+      {"merge", "core", "combine batch/shard results into one summary; compare two arms"},
       {"perceive", "core", "render a scene's Kinect frame, segment it, compare with ground truth"},
       {"plan", "plan", "solve a PDDL task (built-in planner or Fast Downward)"},
       {"predicates", "core", "symbolic state (facts with reasons) of a scene, with a top view"},
