@@ -1,10 +1,5 @@
 #include "pddl/fast_downward.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,10 +12,10 @@
 #include <map>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "common/error.h"
 #include "common/json_reader.h"
+#include "common/process.h"
 #include "pddl/parser.h"
 
 namespace declutter::pddl {
@@ -178,49 +173,20 @@ struct ChildExit {
   int signal = 0;         ///< the signal that ended it (!exited && !killed)
 };
 
-/// Runs `args` (args[0] the program) in its own process group in directory `dir`, stdout and stderr
-/// to `log`, and waits at most `deadline_s` (then kills the group). Exit 127: could not be executed.
+/// Runs `args` (args[0] the program) as the leader of its own process group in directory `dir`,
+/// stdout and stderr to `log`, and waits at most `deadline_s` (then kills the group).
 ChildExit RunChild(const std::vector<std::string>& args, const fs::path& dir, const fs::path& log, double deadline_s) {
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<std::string> argv_storage = args;
-  std::vector<char*> argv;
-  for (auto& a : argv_storage) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw Error("fork failed: " + std::string(std::strerror(errno)));
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    if (::chdir(dir.c_str()) != 0) ::_exit(127);
-    const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (out >= 0) {
-      ::dup2(out, 1);
-      ::dup2(out, 2);
-    }
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid);
+  ProcessOptions options;
+  options.working_dir = dir.string();
+  options.stdout_path = log.string();
+  options.stderr_path = log.string();
+  options.new_process_group = true;  // the driver starts the translator and the search
+  const ProcessStatus s = RunProcess(args, options, deadline_s);
   ChildExit result;
-  int status = 0;
-  // Poll every 5 ms until the process exits or the deadline passes (bounded by the deadline).
-  for (;;) {
-    const pid_t w = ::waitpid(pid, &status, WNOHANG);
-    if (w == pid) break;
-    if (w < 0 && errno != EINTR) throw Error("waitpid failed: " + std::string(std::strerror(errno)));
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > deadline_s) {
-      ::kill(-pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      result.killed = true;
-      return result;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  if (WIFEXITED(status)) {
-    result.exited = true;
-    result.code = WEXITSTATUS(status);
-  } else {
-    result.signal = WTERMSIG(status);
-  }
+  result.killed = s.timed_out;
+  result.exited = s.exited;
+  result.code = s.exit_code;
+  result.signal = s.signal;
   return result;
 }
 
@@ -320,7 +286,14 @@ PlanResult FastDownwardPlanner::Solve(const PlanningInput& input, const SearchLi
   args.insert(args.end(), {"domain.pddl", "problem.pddl"});
   args.insert(args.end(), after.begin(), after.end());
 
-  const ChildExit e = RunChild(args, dir.path, dir.path / "fd.log", limit_s + config_.kill_grace_s);
+  ChildExit e;
+  try {
+    e = RunChild(args, dir.path, dir.path / "fd.log", limit_s + config_.kill_grace_s);
+  } catch (const Error& ex) {  // it could not be started
+    result.status = PlanStatus::kFailed;
+    result.message = "could not execute '" + program + "': " + ex.what();
+    return result;
+  }
   result.total_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string log = ReadAll(dir.path / "fd.log");
   const std::string log_tail = log.size() > 2000 ? log.substr(log.size() - 2000) : log;
@@ -335,11 +308,6 @@ PlanResult FastDownwardPlanner::Solve(const PlanningInput& input, const SearchLi
     return result;
   }
   const int code = e.code;
-  if (code == 127) {
-    result.status = PlanStatus::kFailed;
-    result.message = "could not execute '" + program + "'\n" + log_tail;
-    return result;
-  }
   std::vector<std::pair<std::string, std::string>> files;
   for (const auto& entry : fs::directory_iterator(dir.path)) {
     const std::string name = entry.path().filename().string();

@@ -1,8 +1,5 @@
 // `declutter bench startup`: how long each subcommand takes to start, and what it loads (issue 16).
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -13,14 +10,13 @@
 
 #include "common/error.h"
 #include "common/json_reader.h"
+#include "common/process.h"
 #include "common/rng.h"
 #include "common/stats.h"
 #include "planning/backtracking.h"
 #include "planning/table_problem.h"
 #include "planning/table_problem_generator.h"
 #include "tools/cli.h"
-
-extern char** environ;
 
 namespace declutter::tools {
 namespace {
@@ -45,34 +41,23 @@ std::string Self() {
 
 std::string Dir(const std::string& path) { return path.substr(0, path.rfind('/')); }
 
-/// Runs argv (stdout to `out`, "" = /dev/null; stderr to `err`, likewise) with `env` added to the
-/// environment; returns the exit code and the wall time in ms.
+/// Runs argv (stdout to `out`, "" = /dev/null; stderr to `err`, likewise), with `env` (NAME=VALUE)
+/// added to its environment through env(1); returns the exit code and the wall time in ms.
 std::pair<int, double> Spawn(const std::vector<std::string>& argv, const std::string& out = "", const std::string& err = "",
                              const std::vector<std::string>& env = {}) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out.empty() ? "/dev/null" : out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.empty() ? "/dev/null" : err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> a = argv;
-  std::vector<char*> cargv;
-  for (auto& s : a) cargv.push_back(s.data());
-  cargv.push_back(nullptr);
-  std::vector<std::string> e = env;
-  std::vector<char*> cenv;
-  for (auto& s : e) cenv.push_back(s.data());
-  for (char** p = environ; *p; ++p) cenv.push_back(*p);
-  cenv.push_back(nullptr);
-  const auto t0 = std::chrono::steady_clock::now();
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, cargv[0], &fa, nullptr, cargv.data(), cenv.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw Error("bench startup: cannot run " + argv[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw Error("bench startup: waitpid failed");
+  std::vector<std::string> a;
+  if (!env.empty()) {
+    a.push_back("/usr/bin/env");
+    a.insert(a.end(), env.begin(), env.end());
   }
+  a.insert(a.end(), argv.begin(), argv.end());
+  ProcessOptions options;
+  options.stdout_path = out.empty() ? "/dev/null" : out;
+  options.stderr_path = err.empty() ? "/dev/null" : err;
+  const auto t0 = std::chrono::steady_clock::now();
+  const ProcessStatus s = RunProcess(a, options, 600.0);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), ms};
+  return {s.exited ? s.exit_code : 128 + s.signal, ms};
 }
 
 struct Libraries {
