@@ -12,7 +12,8 @@ namespace declutter::tools {
 
 bool IsUnfinishedOutcome(const std::string& outcome) {
   return outcome == "crashed" || outcome == "killed_timeout" || outcome == "no_record" || outcome == "unreadable_record" ||
-         outcome == "interrupted" || outcome == "running" || outcome == "unknown";
+         outcome == "interrupted" || outcome == "running" || outcome == "unknown" || outcome == "write_error" ||
+         outcome == "bad_input";
 }
 
 EpisodeTally TallyLine(const nlohmann::json& line) {
@@ -24,8 +25,7 @@ EpisodeTally TallyLine(const nlohmann::json& line) {
   auto get = [&](const char* key) { return m.contains(key) && m[key].is_number() ? m[key].get<int>() : 0; };
   const bool has_counts = m.contains("objects_start") && m["objects_start"].is_number();
   t.finished = !IsUnfinishedOutcome(t.outcome) && has_counts;
-  if (!t.finished && t.outcome != "crashed" && t.outcome != "killed_timeout" && t.outcome != "no_record" &&
-      t.outcome != "unreadable_record" && t.outcome != "interrupted")
+  if (!t.finished && (t.outcome == "running" || t.outcome == "unknown" || !IsUnfinishedOutcome(t.outcome)))
     t.outcome = "crashed";  // the process ended, but its record never finished ("running", no metrics)
   t.cleared = t.finished && t.outcome == "cleared";
   if (has_counts) {

@@ -315,7 +315,10 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
   g_stop_signal = 0;
 
   std::map<pid_t, Job> running;
-  std::size_t next = 0, done = 0;
+  std::size_t next = 0, done = 0, written = 0;
+  std::vector<std::string> refused_dirs;
+  std::chrono::steady_clock::time_point stop_since;
+  bool stop_seen = false;
   std::string abort_message;
   int abort_code = 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -335,6 +338,7 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
          WEXITSTATUS(status) == static_cast<int>(ExitCode::kUnavailable)) &&
         !Exists(options.out + "/" + job.dir + "/episode.json")) {
       // The episode refused its options before it started: every other episode would too.
+      refused_dirs.push_back(options.out + "/" + job.dir);
       if (abort_message.empty()) {
         abort_code = WEXITSTATUS(status);
         abort_message = "episode seed " + std::to_string(job.seed) + " (" + options.out + "/" + job.dir +
@@ -344,6 +348,8 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
     }
     const nlohmann::json line = ResultLine(job, options.out, config_hash, status, killed, elapsed(job.start));
     results << line.dump() << "\n" << std::flush;
+    if (!results) throw Error(results_path + ": cannot append the line of episode seed " + std::to_string(job.seed));
+    ++written;
     PrintProgress("batch", done, pending.size(), elapsed(t0));
   };
   PrintProgress("batch", 0, pending.size(), 0.0);
@@ -363,7 +369,14 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
       running[job.pid] = job;
     }
     if (g_stop_signal != 0) {
-      for (const auto& [pid, job] : running) kill(pid, SIGTERM);
+      // Stop the episodes: SIGTERM, and SIGKILL for any still running 5 s later.
+      if (!stop_seen) {
+        stop_seen = true;
+        stop_since = std::chrono::steady_clock::now();
+        for (const auto& [pid, job] : running) kill(pid, SIGTERM);
+      } else if (elapsed(stop_since) > 5.0) {
+        for (const auto& [pid, job] : running) kill(pid, SIGKILL);
+      }
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -390,6 +403,8 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
   sigaction(SIGTERM, &old_term, nullptr);
   sigaction(SIGINT, &old_int, nullptr);
 
+  // Refused episodes ran nothing: their directories move aside (their logs stay, as seed_S.prev_N).
+  for (const auto& dir : refused_dirs) MoveAside(dir);
   // The summary covers the whole directory: earlier runs' lines and interrupted episodes included.
   const BatchDir loaded = LoadBatchDir(options.out);
   BatchSummary summary;
@@ -398,6 +413,12 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
   summary_json["config_hash"] = config_hash;
   WriteTextFile(options.out + "/summary.json", summary_json.dump(2) + "\n");
   if (!abort_message.empty()) {
+    // Nothing recorded: the directory is left as if this run had not happened, so that the same
+    // --out can be used with corrected options.
+    if (CountNonEmptyLines(results_path) == 0) {
+      std::remove(batch_path.c_str());
+      std::remove((options.out + "/summary.json").c_str());
+    }
     if (abort_code == static_cast<int>(ExitCode::kUnavailable)) {
       std::fprintf(stderr, "declutter batch: %s\n", abort_message.c_str());
       std::exit(static_cast<int>(ExitCode::kUnavailable));
@@ -406,7 +427,7 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
   }
   if (g_stop_signal != 0) {
     std::fprintf(stderr, "\nbatch: %s: stopped by signal %d; %zu episode(s) without a result (run the batch again to complete them)\n",
-                 options.out.c_str(), static_cast<int>(g_stop_signal), pending.size() - (done - running.size()));
+                 options.out.c_str(), static_cast<int>(g_stop_signal), pending.size() - written);
     std::printf("%s", FormatSummary(summary).c_str());
     std::fflush(stdout);
     std::exit(128 + static_cast<int>(g_stop_signal));
