@@ -85,9 +85,9 @@ int Run(const std::vector<std::string>& tokens) {
               static_cast<unsigned long long>(o.seed + o.count - 1), object_set.c_str(),
               args.Has("too-wide") ? (", too-wide share " + args.Str("too-wide", "")).c_str() : "");
   char target[32];
-  std::snprintf(target, sizeof target, ">= %.2f", removal_target);
-  row("removable objects removed [%]", FormatRate(removable, true), target, removable.value >= removal_target);
-  row("all objects removed [%]", FormatRate(all, true), "", true, false);
+  std::snprintf(target, sizeof target, ">= %.0f %%", 100 * removal_target);
+  row("removable objects removed", FormatRate(removable, true), target, removable.value >= removal_target);
+  row("all objects removed", FormatRate(all, true), "", true, false);
   row("disturbances per action", FormatRate(disturbances, false), "<= 0.1", disturbances.value <= 0.1);
   const auto by_outcome = OutcomeCounts(s);
   std::string failures;
