@@ -6,7 +6,6 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -28,6 +27,7 @@
 #include "common/error.h"
 #include "common/hash.h"
 #include "common/json_reader.h"
+#include "common/process.h"
 #include "common/paths.h"
 #include "common/rng.h"
 #include "common/stats.h"
@@ -36,8 +36,6 @@
 #include "tools/batch_summary.h"
 #include "tools/cli.h"
 #include "tools/episode_output.h"
-
-extern char** environ;
 
 namespace declutter::tools {
 namespace {
@@ -116,33 +114,19 @@ std::string SelfExe() {
   return buf;
 }
 
-pid_t Spawn(const std::vector<std::string>& argv, const std::string& log_path) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw Error("cannot start " + argv[0] + ": " + std::to_string(rc));
-  return pid;
-}
 
 // The results.jsonl line of an ended episode, from its record (or the way it died).
-nlohmann::json ResultLine(const Job& job, const std::string& out, const std::string& config_hash, int status,
-                          bool killed, double wall_s) {
+nlohmann::json ResultLine(const Job& job, const std::string& out, const std::string& config_hash,
+                          const ProcessStatus& status, bool killed, double wall_s) {
   nlohmann::json line = {{"index", job.index}, {"seed", job.seed}, {"objects", job.objects}, {"dir", job.dir},
                          {"config_hash", config_hash}, {"process_wall_time_s", wall_s}};
   if (killed) {
     line["outcome"] = "killed_timeout";
-  } else if (WIFSIGNALED(status)) {
+  } else if (!status.exited) {
     line["outcome"] = "crashed";
-    line["signal"] = WTERMSIG(status);
+    line["signal"] = status.signal;
   } else {
-    line["exit_code"] = WEXITSTATUS(status);
+    line["exit_code"] = status.exit_code;
   }
   const std::string record = out + "/" + job.dir + "/episode.json";
   std::ifstream in(record);
@@ -314,7 +298,11 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
   sigaction(SIGINT, &sa, &old_int);
   g_stop_signal = 0;
 
-  std::map<pid_t, Job> running;
+  struct Running {
+    Job job;
+    Process process;
+  };
+  std::map<pid_t, Running> running;
   std::size_t next = 0, done = 0, written = 0;
   std::vector<std::string> refused_dirs;
   std::chrono::steady_clock::time_point stop_since;
@@ -325,22 +313,21 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
   auto elapsed = [&](std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
   };
-  auto finish = [&](const Job& job, int status, bool killed) {
+  auto finish = [&](const Job& job, const ProcessStatus& status, bool killed) {
     ++done;
-    if (!killed && WIFSIGNALED(status) &&
-        (WTERMSIG(status) == SIGTERM || WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGHUP)) {
+    if (!killed && !status.exited && (status.signal == SIGTERM || status.signal == SIGINT || status.signal == SIGHUP)) {
       // Stopped from outside (scancel, Ctrl-C): not a verdict on the episode. No line: it counts as
       // interrupted and runs again on the next run of the batch.
       return;
     }
-    if (!killed && WIFEXITED(status) &&
-        (WEXITSTATUS(status) == static_cast<int>(ExitCode::kBadInput) ||
-         WEXITSTATUS(status) == static_cast<int>(ExitCode::kUnavailable)) &&
+    if (!killed && status.exited &&
+        (status.exit_code == static_cast<int>(ExitCode::kBadInput) ||
+         status.exit_code == static_cast<int>(ExitCode::kUnavailable)) &&
         !Exists(options.out + "/" + job.dir + "/episode.json")) {
       // The episode refused its options before it started: every other episode would too.
       refused_dirs.push_back(options.out + "/" + job.dir);
       if (abort_message.empty()) {
-        abort_code = WEXITSTATUS(status);
+        abort_code = status.exit_code;
         abort_message = "episode seed " + std::to_string(job.seed) + " (" + options.out + "/" + job.dir +
                         "/log.txt) refused the run options:\n" + LogTail(options.out + "/" + job.dir + "/log.txt", 2000);
       }
@@ -365,37 +352,42 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
                                        std::to_string(job.seed), "--out", dir};
       argv.insert(argv.end(), options.run_options.begin(), options.run_options.end());
       job.start = std::chrono::steady_clock::now();
-      job.pid = Spawn(argv, dir + "/log.txt");
-      running[job.pid] = job;
+      ProcessOptions io;
+      io.stdout_path = dir + "/log.txt";
+      io.stderr_path = io.stdout_path;
+      Process process(argv, io);
+      job.pid = process.pid();
+      running.emplace(job.pid, Running{job, std::move(process)});
     }
     if (g_stop_signal != 0) {
       // Stop the episodes: SIGTERM, and SIGKILL for any still running 5 s later.
       if (!stop_seen) {
         stop_seen = true;
         stop_since = std::chrono::steady_clock::now();
-        for (const auto& [pid, job] : running) kill(pid, SIGTERM);
+        for (auto& [pid, r] : running) r.process.Kill(SIGTERM);
       } else if (elapsed(stop_since) > 5.0) {
-        for (const auto& [pid, job] : running) kill(pid, SIGKILL);
+        for (auto& [pid, r] : running) r.process.Kill(SIGKILL);
       }
     }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0 && running.count(pid)) {
-      const Job job = running[pid];
-      running.erase(pid);
-      finish(job, status, false);
-      continue;
-    }
+    bool reaped = false;
     for (auto it = running.begin(); it != running.end();) {
-      if (elapsed(it->second.start) > options.episode_timeout_s) {
-        kill(it->first, SIGKILL);
-        waitpid(it->first, &status, 0);
-        finish(it->second, status, true);
+      if (const auto status = it->second.process.Poll()) {
+        const Job job = it->second.job;
         it = running.erase(it);
+        finish(job, *status, false);
+        reaped = true;
+      } else if (elapsed(it->second.job.start) > options.episode_timeout_s) {
+        it->second.process.Kill(SIGKILL);  // reaps the child
+        const ProcessStatus status = it->second.process.Wait();
+        const Job job = it->second.job;
+        it = running.erase(it);
+        finish(job, status, true);
+        reaped = true;
       } else {
         ++it;
       }
     }
+    if (reaped) continue;
     if (running.empty() && next >= pending.size()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
