@@ -27,7 +27,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(mujoco REQUIRED)
-find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search sample_consensus segmentation surface filters features octree)
+set(DECLUTTER_PCL_COMPONENTS common io kdtree search sample_consensus segmentation surface filters features octree)
+find_package(PCL 1.10 REQUIRED COMPONENTS ${DECLUTTER_PCL_COMPONENTS})
 find_package(fcl REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
@@ -35,12 +36,31 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(Catch2 2 REQUIRED)
 
-# declutter_module(NAME DIR DEPS...): one static library from every .cc file in DIR.
+include(GNUInstallDirs)
+# Installed headers keep their room folder under include/declutter (#include "perception/tabletop.h").
+set(DECLUTTER_INSTALL_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}/declutter")
+
+# declutter_module(NAME DIR DEPS...): one static library from every .cc file in DIR, exported and
+# installed as declutter::<DIR> (declutter_perception -> declutter::perception) with DIR's headers.
 function(declutter_module name dir)
   file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/${dir}/*.cc")
   add_library(${name} STATIC ${_srcs})
-  target_include_directories(${name} PUBLIC "${CMAKE_SOURCE_DIR}")
+  target_include_directories(${name} PUBLIC "$<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>"
+                                            "$<INSTALL_INTERFACE:${DECLUTTER_INSTALL_INCLUDEDIR}>")
   target_link_libraries(${name} PUBLIC ${ARGN})
+  declutter_install_library(${name} ${dir})
+endfunction()
+
+# declutter_install_library(NAME DIR): installs library NAME and DIR's headers, exported as
+# declutter::<last part of DIR>.
+function(declutter_install_library name dir)
+  get_filename_component(_short "${dir}" NAME)
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${_short})
+  add_library(declutter::${_short} ALIAS ${name})
+  install(TARGETS ${name} EXPORT declutterTargets
+          ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+  file(GLOB _headers "${CMAKE_SOURCE_DIR}/${dir}/*.h")
+  install(FILES ${_headers} DESTINATION "${DECLUTTER_INSTALL_INCLUDEDIR}/${dir}")
 endfunction()
 
 add_subdirectory(common)
@@ -56,6 +76,23 @@ add_subdirectory(tools)
 if(DECLUTTER_WITH_ROS)
   target_link_libraries(declutter PRIVATE declutter_ros)
 endif()
+
+# Install: the libraries and headers (above), the CLI, the data it reads, and the CMake package
+# (find_package(declutter) -> declutter::common, ::pddl, ::perception, ::planning, ::control, ::sim
+# and, where built, ::ros), whose config finds the dependencies again.
+install(TARGETS declutter RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+install(DIRECTORY models scenes DESTINATION "${CMAKE_INSTALL_DATADIR}/declutter")
+install(DIRECTORY planning/domains DESTINATION "${CMAKE_INSTALL_DATADIR}/declutter/planning")
+install(FILES LICENSE DESTINATION "${CMAKE_INSTALL_DATADIR}/doc/declutter")
+include(CMakePackageConfigHelpers)
+set(_cmake_dir "${CMAKE_INSTALL_LIBDIR}/cmake/declutter")
+install(EXPORT declutterTargets NAMESPACE declutter:: DESTINATION "${_cmake_dir}")
+configure_package_config_file(cmake/declutterConfig.cmake.in "${CMAKE_BINARY_DIR}/declutterConfig.cmake"
+                              INSTALL_DESTINATION "${_cmake_dir}" PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file("${CMAKE_BINARY_DIR}/declutterConfigVersion.cmake"
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_BINARY_DIR}/declutterConfig.cmake" "${CMAKE_BINARY_DIR}/declutterConfigVersion.cmake"
+        DESTINATION "${_cmake_dir}")
 
 enable_testing()
 add_subdirectory(tests)

@@ -65,3 +65,10 @@ if(DECLUTTER_PYTHON)
                    ${DECLUTTER_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/repository/test_repository.py)
   set_tests_properties("repository: references, docs and the planner's includes" PROPERTIES TIMEOUT 120)
 endif()
+
+# The installed package works for another project: install into a temporary prefix, build and run
+# tests/install/consumer against it (find_package(declutter), declutter::perception, declutter::pddl).
+add_test(NAME "install: a consumer project builds against the installed tree"
+         COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/test_tmp_install -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
+set_tests_properties("install: a consumer project builds against the installed tree" PROPERTIES TIMEOUT 600)

@@ -20,9 +20,12 @@ if(DECLUTTER_WITH_ROS)
   message(STATUS "declutter: building RosBackend over ROS 1 (roscpp ${ROSCPP_VERSION})")
   file(GLOB _ros_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cc")
   add_library(declutter_ros STATIC ${_ros_srcs})
-  target_include_directories(declutter_ros PUBLIC "${CMAKE_SOURCE_DIR}" "${DECLUTTER_ROS_MSGS_INCLUDE}")
+  target_include_directories(declutter_ros PUBLIC "$<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>"
+                                                  "$<INSTALL_INTERFACE:${DECLUTTER_INSTALL_INCLUDEDIR}>"
+                                                  "${DECLUTTER_ROS_MSGS_INCLUDE}")
   target_link_libraries(declutter_ros PUBLIC declutter_control PkgConfig::ROSCPP)
   target_compile_definitions(declutter_ros PUBLIC DECLUTTER_WITH_ROS=1)
+  declutter_install_library(declutter_ros control/ros)
 else()
   message(STATUS "declutter: RosBackend not built (ROS 1 packages not found or DECLUTTER_WITH_ROS=OFF)")
 endif()
