@@ -1,4 +1,5 @@
 #include "perception/tabletop.h"
+#include "perception/tabletop_stages.h"
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
@@ -19,6 +20,8 @@
 #include <ctime>
 #include <limits>
 #include <map>
+#include <optional>
+#include <utility>
 #include <unordered_map>
 
 #include "common/error.h"
@@ -238,46 +241,6 @@ double ThreadCpuMs() {
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 double MsSince(double t0_ms) { return ThreadCpuMs() - t0_ms;
-}
-
-/// Points of the frame in B with their pixel indices (NaN and out-of-range depths dropped),
-/// optionally thinned to one point per voxel (the one with the smallest pixel index).
-void FrameToPoints(const DepthFrame& frame, const SegmentationConfig& config, std::vector<Eigen::Vector3f>* points_B,
-                   std::vector<int>* pixels) {
-  const CameraIntrinsics& k = frame.intrinsics;
-  const Eigen::Matrix3f R = frame.X_BC.linear().cast<float>();
-  const Eigen::Vector3f t = frame.X_BC.translation().cast<float>();
-  const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
-  points_B->clear();
-  pixels->clear();
-  points_B->reserve(frame.size());
-  pixels->reserve(frame.size());
-  for (int v = 0; v < k.height; ++v) {
-    for (int u = 0; u < k.width; ++u) {
-      const int index = v * k.width + u;
-      const float z = frame.depth_m[index];
-      if (!std::isfinite(z) || z < config.min_range_m || z > config.max_range_m) continue;
-      const Eigen::Vector3f p_C((u - static_cast<float>(k.cx)) * z * inv_fx, (v - static_cast<float>(k.cy)) * z * inv_fy, z);
-      points_B->push_back(R * p_C + t);
-      pixels->push_back(index);
-    }
-  }
-  if (config.input_voxel_m <= 0) return;
-  const double inv_leaf = 1.0 / config.input_voxel_m;
-  std::unordered_map<std::uint64_t, int> first_in_voxel;
-  first_in_voxel.reserve(points_B->size() / 4 + 1);
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < points_B->size(); ++i) {
-    const Eigen::Vector3f& p = (*points_B)[i];
-    const auto cell = [&](float x) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x * inv_leaf)) & 0x1FFFFF); };
-    const std::uint64_t key = cell(p.x()) | (cell(p.y()) << 21) | (cell(p.z()) << 42);
-    if (!first_in_voxel.emplace(key, static_cast<int>(i)).second) continue;
-    (*points_B)[kept] = p;
-    (*pixels)[kept] = (*pixels)[i];
-    ++kept;
-  }
-  points_B->resize(kept);
-  pixels->resize(kept);
 }
 
 /// Merges side fragments (see SegmentationConfig): segments are visited by decreasing footprint area;
@@ -925,36 +888,50 @@ SegmentationResult Fail(SegmentationResult r, PerceptionStatus status, std::stri
 
 }  // namespace
 
-SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationConfig& config) {
-  ValidateSegmentationConfig(config);
-  const double t_start = ThreadCpuMs();
-  const auto wall_start = std::chrono::steady_clock::now();
-  SegmentationResult r;
+// ---------------------------------------------------------------------------------------------------
+// The stages (perception/tabletop_stages.h)
+// ---------------------------------------------------------------------------------------------------
+
+void FrameToPoints(const DepthFrame& frame, const SegmentationConfig& config, std::vector<Eigen::Vector3f>* points_B,
+                   std::vector<int>* pixels) {
   const CameraIntrinsics& k = frame.intrinsics;
-  if (k.width <= 0 || k.height <= 0 || frame.depth_m.empty())
-    return Fail(std::move(r), PerceptionStatus::kEmptyFrame,
-                "the frame has no pixels (" + std::to_string(k.width) + " x " + std::to_string(k.height) + ", " +
-                    std::to_string(frame.depth_m.size()) + " depth values)");
-  if (frame.depth_m.size() != frame.size() || (!frame.rgb.empty() && frame.rgb.size() != 3 * frame.size()) ||
-      !(k.fx > 0) || !(k.fy > 0))
-    return Fail(std::move(r), PerceptionStatus::kInvalidFrame,
-                "depth has " + std::to_string(frame.depth_m.size()) + " values and rgb " +
-                    std::to_string(frame.rgb.size()) + " bytes for a " + std::to_string(k.width) + " x " +
-                    std::to_string(k.height) + " frame (fx " + std::to_string(k.fx) + ", fy " + std::to_string(k.fy) + ")");
+  const Eigen::Matrix3f R = frame.X_BC.linear().cast<float>();
+  const Eigen::Vector3f t = frame.X_BC.translation().cast<float>();
+  const float inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
+  points_B->clear();
+  pixels->clear();
+  points_B->reserve(frame.size());
+  pixels->reserve(frame.size());
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const int index = v * k.width + u;
+      const float z = frame.depth_m[index];
+      if (!std::isfinite(z) || z < config.min_range_m || z > config.max_range_m) continue;
+      const Eigen::Vector3f p_C((u - static_cast<float>(k.cx)) * z * inv_fx, (v - static_cast<float>(k.cy)) * z * inv_fy, z);
+      points_B->push_back(R * p_C + t);
+      pixels->push_back(index);
+    }
+  }
+  if (config.input_voxel_m <= 0) return;
+  const double inv_leaf = 1.0 / config.input_voxel_m;
+  std::unordered_map<std::uint64_t, int> first_in_voxel;
+  first_in_voxel.reserve(points_B->size() / 4 + 1);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < points_B->size(); ++i) {
+    const Eigen::Vector3f& p = (*points_B)[i];
+    const auto cell = [&](float x) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(x * inv_leaf)) & 0x1FFFFF); };
+    const std::uint64_t key = cell(p.x()) | (cell(p.y()) << 21) | (cell(p.z()) << 42);
+    if (!first_in_voxel.emplace(key, static_cast<int>(i)).second) continue;
+    (*points_B)[kept] = p;
+    (*pixels)[kept] = (*pixels)[i];
+    ++kept;
+  }
+  points_B->resize(kept);
+  pixels->resize(kept);
+}
 
-  // 1. Points in B.
-  double t0 = ThreadCpuMs();
-  std::vector<Eigen::Vector3f> points;
-  FrameToPoints(frame, config, &points, &r.input_pixels);
-  r.times.points_ms = MsSince(t0);
-  if (points.empty())
-    return Fail(std::move(r), PerceptionStatus::kNoValidDepth,
-                "no pixel has a finite depth in [" + std::to_string(config.min_range_m) + ", " +
-                    std::to_string(config.max_range_m) + "] m");
-  const Eigen::Vector3d p_BC = frame.X_BC.translation();
-
-  // 2. Table plane: RANSAC on an even subsample, for a plane within table_max_tilt_deg of horizontal.
-  t0 = ThreadCpuMs();
+std::optional<TablePlane> FitTablePlane(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& p_BC,
+                                        const SegmentationConfig& config, std::string* why) {
   const std::size_t stride = (points.size() + config.table_ransac_max_points - 1) / config.table_ransac_max_points;
   pcl::PointCloud<pcl::PointXYZ>::Ptr sample(new pcl::PointCloud<pcl::PointXYZ>);
   sample->reserve(points.size() / stride + 1);
@@ -973,39 +950,36 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     sac.setInputCloud(sample);
     sac.segment(sample_inliers, coefficients);
   }
-  r.times.plane_ms = MsSince(t0);
-  if (coefficients.values.size() != 4 || sample_inliers.indices.empty())
-    return Fail(std::move(r), PerceptionStatus::kNoTable,
-                "RANSAC found no plane within " + std::to_string(config.table_max_tilt_deg) + " deg of horizontal");
+  if (coefficients.values.size() != 4 || sample_inliers.indices.empty()) {
+    *why = "RANSAC found no plane within " + std::to_string(config.table_max_tilt_deg) + " deg of horizontal";
+    return std::nullopt;
+  }
   const Eigen::Vector4d abcd(coefficients.values[0], coefficients.values[1], coefficients.values[2], coefficients.values[3]);
-  if (!abcd.allFinite() || std::abs(TablePlane{abcd.head<3>().normalized(), abcd[3] / abcd.head<3>().norm()}.Height(p_BC)) < 1e-6)
-    return Fail(std::move(r), PerceptionStatus::kNoTable, "the plane RANSAC found passes through the camera");
-  const TablePlane table = OrientedTablePlane(abcd, p_BC);
-  r.scene.table = table;
+  if (!abcd.allFinite() || std::abs(TablePlane{abcd.head<3>().normalized(), abcd[3] / abcd.head<3>().norm()}.Height(p_BC)) < 1e-6) {
+    *why = "the plane RANSAC found passes through the camera";
+    return std::nullopt;
+  }
+  return OrientedTablePlane(abcd, p_BC);
+}
 
-  // Heights of all points; table inliers and candidates above the table.
+std::vector<float> PointHeights(const std::vector<Eigen::Vector3f>& points, const TablePlane& table) {
   std::vector<float> height(points.size());
   const Eigen::Vector3f n = table.normal_B.cast<float>();
   const float d = static_cast<float>(table.offset_m);
-  int num_inliers = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    height[i] = n.dot(points[i]) + d;
-    if (std::abs(height[i]) <= config.table_distance_m) ++num_inliers;
-  }
-  r.num_table_inliers = num_inliers;
-  if (num_inliers < 3 || num_inliers < config.table_min_fraction * points.size())
-    return Fail(std::move(r), PerceptionStatus::kNoTable,
-                "the best plane holds " + std::to_string(num_inliers) + " of " + std::to_string(points.size()) +
-                    " points, fewer than table_min_fraction " + std::to_string(config.table_min_fraction));
+  for (std::size_t i = 0; i < points.size(); ++i) height[i] = n.dot(points[i]) + d;
+  return height;
+}
 
-  // 3. Table outline: the plane maps image rows and columns to lines, so the convex hull of the table
-  // inliers is the hull of each row's and each column's extreme inliers (a few hundred points instead of
-  // a few hundred thousand).
-  t0 = ThreadCpuMs();
+std::vector<Eigen::Vector3f> TableOutline(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& height,
+                                          const std::vector<int>& pixels, const CameraIntrinsics& k,
+                                          const TablePlane& table, const SegmentationConfig& config) {
+  DECLUTTER_THROW_UNLESS(height.size() == points.size() && pixels.size() == points.size(), height.size(), pixels.size(),
+                         points.size());
+  const Eigen::Vector3f n = table.normal_B.cast<float>();
   std::vector<int> row_min(k.height, -1), row_max(k.height, -1), col_min(k.width, -1), col_max(k.width, -1);
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (std::abs(height[i]) > config.table_distance_m) continue;
-    const int px = r.input_pixels[i];
+    const int px = pixels[i];
     const int v = px / k.width, u = px % k.width;
     const int ii = static_cast<int>(i);
     if (row_min[v] < 0) row_min[v] = ii;  // points come in pixel order: the first of a row has the smallest u
@@ -1014,171 +988,209 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     col_max[u] = ii;
   }
   pcl::PointCloud<pcl::PointXYZ>::Ptr extremes(new pcl::PointCloud<pcl::PointXYZ>);
-  {
-    std::vector<char> taken(points.size(), 0);
-    const auto add = [&](int i) {
-      if (i < 0 || taken[i]) return;
-      taken[i] = 1;
-      const Eigen::Vector3f q = points[i] - height[i] * n;  // onto the plane
-      extremes->push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
-    };
-    for (int v = 0; v < k.height; ++v) add(row_min[v]), add(row_max[v]);
-    for (int u = 0; u < k.width; ++u) add(col_min[u]), add(col_max[u]);
-  }
-  pcl::PointCloud<pcl::PointXYZ>::Ptr hull_cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  {
-    pcl::ConvexHull<pcl::PointXYZ> hull;
-    hull.setDimension(2);
-    hull.setInputCloud(extremes);
-    std::vector<pcl::Vertices> polygons;
-    hull.reconstruct(*hull_cloud, polygons);
-  }
-  r.times.hull_ms = MsSince(t0);
-  if (hull_cloud->size() < 3)
-    return Fail(std::move(r), PerceptionStatus::kNoTable, "the table inliers have a degenerate outline");
-  {
-    // Counter-clockwise seen from above.
-    std::vector<Eigen::Vector3d> outline;
-    for (const auto& p : *hull_cloud) outline.emplace_back(p.x, p.y, p.z);
-    Eigen::Vector3d area = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < outline.size(); ++i) area += outline[i].cross(outline[(i + 1) % outline.size()]);
-    if (area.dot(table.normal_B) < 0) std::reverse(outline.begin(), outline.end());
-    r.scene.table_hull_B = std::move(outline);
-  }
+  std::vector<char> taken(points.size(), 0);
+  const auto add = [&](int i) {
+    if (i < 0 || taken[i]) return;
+    taken[i] = 1;
+    const Eigen::Vector3f q = points[i] - height[i] * n;  // onto the plane
+    extremes->push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
+  };
+  for (int v = 0; v < k.height; ++v) add(row_min[v]), add(row_max[v]);
+  for (int u = 0; u < k.width; ++u) add(col_min[u]), add(col_max[u]);
+  std::vector<Eigen::Vector3f> outline;
+  if (extremes->empty()) return outline;
+  pcl::PointCloud<pcl::PointXYZ> hull_cloud;
+  pcl::ConvexHull<pcl::PointXYZ> hull;
+  hull.setDimension(2);
+  hull.setInputCloud(extremes);
+  std::vector<pcl::Vertices> polygons;
+  hull.reconstruct(hull_cloud, polygons);
+  outline.reserve(hull_cloud.size());
+  for (const auto& p : hull_cloud) outline.emplace_back(p.x, p.y, p.z);
+  return outline;
+}
 
-  // 4. Points above the table, inside its outline (polygonal prism; the view point is the camera, so that
-  // "above" is the camera's side of the plane: docs/facts/mujoco.md).
-  t0 = ThreadCpuMs();
+std::vector<Eigen::Vector3d> CounterClockwiseOutline(const std::vector<Eigen::Vector3f>& hull, const TablePlane& table) {
+  std::vector<Eigen::Vector3d> outline;
+  for (const auto& p : hull) outline.emplace_back(p.x(), p.y(), p.z());
+  Eigen::Vector3d area = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < outline.size(); ++i) area += outline[i].cross(outline[(i + 1) % outline.size()]);
+  if (area.dot(table.normal_B) < 0) std::reverse(outline.begin(), outline.end());
+  return outline;
+}
+
+std::vector<int> PointsAboveTable(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& height,
+                                  const std::vector<Eigen::Vector3f>& outline, const Eigen::Vector3d& p_BC,
+                                  const SegmentationConfig& config) {
   std::vector<int> candidates;
   for (std::size_t i = 0; i < points.size(); ++i)
     if (height[i] >= config.min_object_height_m && height[i] <= config.max_object_height_m) candidates.push_back(static_cast<int>(i));
   std::vector<int> above;  // indices into points
-  if (!candidates.empty()) {
-    pcl::PointCloud<pcl::PointXYZ>::Ptr cand_cloud(new pcl::PointCloud<pcl::PointXYZ>);
-    cand_cloud->reserve(candidates.size());
-    for (int i : candidates) cand_cloud->push_back(pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z()));
-    pcl::ExtractPolygonalPrismData<pcl::PointXYZ> prism;
-    prism.setInputCloud(cand_cloud);
-    prism.setInputPlanarHull(hull_cloud);
-    prism.setViewPoint(static_cast<float>(p_BC.x()), static_cast<float>(p_BC.y()), static_cast<float>(p_BC.z()));
-    // The candidates are already within the height limits; the prism's own limits, measured from the
-    // hull's fitted plane, are widened by the inlier distance so they never cut them again.
-    prism.setHeightLimits(config.min_object_height_m - config.table_distance_m,
-                          config.max_object_height_m + config.table_distance_m);
-    pcl::PointIndices inside;
-    prism.segment(inside);
-    above.reserve(inside.indices.size());
-    for (int j : inside.indices) above.push_back(candidates[j]);
-    std::sort(above.begin(), above.end());
-  }
-  r.num_above_table = static_cast<int>(above.size());
-  r.times.prism_ms = MsSince(t0);
+  if (candidates.empty() || outline.size() < 3) return above;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr hull_cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& p : outline) hull_cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cand_cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cand_cloud->reserve(candidates.size());
+  for (int i : candidates) cand_cloud->push_back(pcl::PointXYZ(points[i].x(), points[i].y(), points[i].z()));
+  pcl::ExtractPolygonalPrismData<pcl::PointXYZ> prism;
+  prism.setInputCloud(cand_cloud);
+  prism.setInputPlanarHull(hull_cloud);
+  prism.setViewPoint(static_cast<float>(p_BC.x()), static_cast<float>(p_BC.y()), static_cast<float>(p_BC.z()));
+  // The candidates are already within the height limits; the prism's own limits, measured from the
+  // hull's fitted plane, are widened by the inlier distance so they never cut them again.
+  prism.setHeightLimits(config.min_object_height_m - config.table_distance_m,
+                        config.max_object_height_m + config.table_distance_m);
+  pcl::PointIndices inside;
+  prism.segment(inside);
+  above.reserve(inside.indices.size());
+  for (int j : inside.indices) above.push_back(candidates[j]);
+  std::sort(above.begin(), above.end());
+  return above;
+}
 
-  // 5. VCCS supervoxels and LCCP segments.
-  std::map<std::uint32_t, std::vector<int>> segments;  // segment key -> indices into `above` (ascending)
-  std::vector<char> flat_point;  // per point of `above`: its supervoxel faces up
+namespace {
+
+/// VCCS's output for the points above the table.
+struct Supervoxels {
+  std::map<std::uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr> clusters;  ///< by supervoxel label
+  std::multimap<std::uint32_t, std::uint32_t> adjacency;                     ///< label -> adjacent labels
+  pcl::PointCloud<pcl::PointXYZL>::Ptr labeled;   ///< per point of `above`: its label (LCCP relabels it)
+  std::vector<std::uint32_t> sv_of_point;         ///< per point of `above`: its supervoxel label
+};
+
+/// VCCS supervoxels of the points `above` (colour from the frame's RGB where present, grey otherwise).
+Supervoxels ExtractSupervoxels(const DepthFrame& frame, const std::vector<Eigen::Vector3f>& points,
+                               const std::vector<int>& pixels, const std::vector<int>& above,
+                               const SegmentationConfig& config) {
+  pcl::PointCloud<pcl::PointXYZRGBA>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZRGBA>);
+  cloud->reserve(above.size());
+  const bool has_rgb = !frame.rgb.empty();
+  for (int i : above) {
+    pcl::PointXYZRGBA p;
+    p.x = points[i].x();
+    p.y = points[i].y();
+    p.z = points[i].z();
+    const int px = pixels[i];
+    p.r = has_rgb ? frame.rgb[3 * px] : 128;
+    p.g = has_rgb ? frame.rgb[3 * px + 1] : 128;
+    p.b = has_rgb ? frame.rgb[3 * px + 2] : 128;
+    p.a = 255;
+    cloud->push_back(p);
+  }
+  pcl::SupervoxelClustering<pcl::PointXYZRGBA> vccs(static_cast<float>(config.voxel_resolution_m),
+                                                    static_cast<float>(config.seed_resolution_m));
+  vccs.setUseSingleCameraTransform(false);  // the cloud is in B, not in a camera frame
+  vccs.setColorImportance(static_cast<float>(config.color_importance));
+  vccs.setSpatialImportance(static_cast<float>(config.spatial_importance));
+  vccs.setNormalImportance(static_cast<float>(config.normal_importance));
+  vccs.setInputCloud(cloud);
+  Supervoxels sv;
+  vccs.extract(sv.clusters);
+  vccs.getSupervoxelAdjacency(sv.adjacency);
+  sv.labeled = vccs.getLabeledCloud();
+  sv.sv_of_point.resize(sv.labeled->size());
+  for (std::size_t j = 0; j < sv.labeled->size(); ++j) sv.sv_of_point[j] = (*sv.labeled)[j].label;
+  return sv;
+}
+
+/// LCCP segments of the supervoxels, as segment key -> indices into `above` (see AboveTableSegments).
+std::map<std::uint32_t, std::vector<int>> LccpSegments(Supervoxels* sv, std::size_t num_above, const SegmentationConfig& config) {
+  if (!sv->clusters.empty()) {
+    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp;
+    lccp.setConcavityToleranceThreshold(static_cast<float>(config.concavity_tolerance_deg));
+    lccp.setSanityCheck(config.sanity_check);
+    lccp.setSmoothnessCheck(config.smoothness_check, static_cast<float>(config.voxel_resolution_m),
+                            static_cast<float>(config.seed_resolution_m), static_cast<float>(config.smoothness_threshold));
+    lccp.setKFactor(static_cast<std::uint32_t>(config.k_factor));
+    lccp.setMinSegmentSize(static_cast<std::uint32_t>(config.min_segment_size));
+    lccp.setInputSupervoxels(sv->clusters, sv->adjacency);
+    lccp.segment();
+    lccp.relabelCloud(*sv->labeled);
+  }
+  const pcl::PointCloud<pcl::PointXYZL>& labeled = *sv->labeled;
+  DECLUTTER_DEMAND(labeled.size() == num_above, labeled.size(), num_above);
+  std::map<std::uint32_t, std::vector<int>> by_label;
+  for (std::size_t j = 0; j < labeled.size(); ++j) by_label[sv->clusters.empty() ? 0 : labeled[j].label].push_back(static_cast<int>(j));
+  // LCCP numbers its segments in an order that depends on memory addresses (its boost graph keeps
+  // vertices in pointer-ordered sets): re-key every segment by its first point, so that the same
+  // frame always gives the same objects in the same order.
+  std::map<std::uint32_t, std::vector<int>> segments;
+  for (auto& [label, members] : by_label) segments[label == 0 ? 0 : static_cast<std::uint32_t>(members.front()) + 1] = std::move(members);
+  return segments;
+}
+
+/// Per point of `above`: its supervoxel's normal is within top_max_tilt_deg of the table normal.
+std::vector<char> FlatPoints(const Supervoxels& sv, const TablePlane& table, const SegmentationConfig& config) {
+  const Eigen::Vector3f n = table.normal_B.cast<float>();
+  const float cos_tilt = static_cast<float>(std::cos(config.top_max_tilt_deg * M_PI / 180.0));
+  std::map<std::uint32_t, char> flat_sv;
+  for (const auto& [label, cluster] : sv.clusters) {
+    const Eigen::Vector3f normal(cluster->normal_.normal_x, cluster->normal_.normal_y, cluster->normal_.normal_z);
+    flat_sv[label] = normal.allFinite() && std::abs(normal.dot(n)) >= cos_tilt * normal.norm();
+  }
+  std::vector<char> flat_point(sv.sv_of_point.size(), 0);
+  for (std::size_t j = 0; j < sv.sv_of_point.size(); ++j) {
+    const auto it = flat_sv.find(sv.sv_of_point[j]);
+    flat_point[j] = it != flat_sv.end() && it->second;
+  }
+  return flat_point;
+}
+
+}  // namespace
+
+AboveTableSegments SegmentAboveTable(const DepthFrame& frame, const std::vector<Eigen::Vector3f>& points,
+                                     const std::vector<float>& height, const std::vector<int>& pixels,
+                                     const std::vector<int>& above, const TablePlane& table,
+                                     const SegmentationConfig& config) {
+  AboveTableSegments out;
+  double t0 = 0;
   if (!above.empty()) {
     t0 = ThreadCpuMs();
-    pcl::PointCloud<pcl::PointXYZRGBA>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZRGBA>);
-    cloud->reserve(above.size());
-    const bool has_rgb = !frame.rgb.empty();
-    for (int i : above) {
-      pcl::PointXYZRGBA p;
-      p.x = points[i].x();
-      p.y = points[i].y();
-      p.z = points[i].z();
-      const int px = r.input_pixels[i];
-      p.r = has_rgb ? frame.rgb[3 * px] : 128;
-      p.g = has_rgb ? frame.rgb[3 * px + 1] : 128;
-      p.b = has_rgb ? frame.rgb[3 * px + 2] : 128;
-      p.a = 255;
-      cloud->push_back(p);
-    }
-    pcl::SupervoxelClustering<pcl::PointXYZRGBA> vccs(static_cast<float>(config.voxel_resolution_m),
-                                                      static_cast<float>(config.seed_resolution_m));
-    vccs.setUseSingleCameraTransform(false);  // the cloud is in B, not in a camera frame
-    vccs.setColorImportance(static_cast<float>(config.color_importance));
-    vccs.setSpatialImportance(static_cast<float>(config.spatial_importance));
-    vccs.setNormalImportance(static_cast<float>(config.normal_importance));
-    vccs.setInputCloud(cloud);
-    std::map<std::uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr> supervoxels;
-    vccs.extract(supervoxels);
-    std::multimap<std::uint32_t, std::uint32_t> adjacency;
-    vccs.getSupervoxelAdjacency(adjacency);
-    pcl::PointCloud<pcl::PointXYZL>::Ptr labeled = vccs.getLabeledCloud();
-    std::vector<std::uint32_t> sv_of_point(labeled->size());
-    for (std::size_t j = 0; j < labeled->size(); ++j) sv_of_point[j] = (*labeled)[j].label;
-    r.num_supervoxels = static_cast<int>(supervoxels.size());
-    r.times.supervoxels_ms = MsSince(t0);
+    Supervoxels sv = ExtractSupervoxels(frame, points, pixels, above, config);
+    out.num_supervoxels = static_cast<int>(sv.clusters.size());
+    out.supervoxels_ms = MsSince(t0);
 
     t0 = ThreadCpuMs();
-    if (!supervoxels.empty()) {
-      pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp;
-      lccp.setConcavityToleranceThreshold(static_cast<float>(config.concavity_tolerance_deg));
-      lccp.setSanityCheck(config.sanity_check);
-      lccp.setSmoothnessCheck(config.smoothness_check, static_cast<float>(config.voxel_resolution_m),
-                              static_cast<float>(config.seed_resolution_m), static_cast<float>(config.smoothness_threshold));
-      lccp.setKFactor(static_cast<std::uint32_t>(config.k_factor));
-      lccp.setMinSegmentSize(static_cast<std::uint32_t>(config.min_segment_size));
-      lccp.setInputSupervoxels(supervoxels, adjacency);
-      lccp.segment();
-      lccp.relabelCloud(*labeled);
-    }
-    DECLUTTER_DEMAND(labeled->size() == above.size(), labeled->size(), above.size());
-    std::map<std::uint32_t, std::vector<int>> by_label;
-    for (std::size_t j = 0; j < labeled->size(); ++j) by_label[supervoxels.empty() ? 0 : (*labeled)[j].label].push_back(static_cast<int>(j));
-    // LCCP numbers its segments in an order that depends on memory addresses (its boost graph keeps
-    // vertices in pointer-ordered sets): re-key every segment by its first point, so that the same
-    // frame always gives the same objects in the same order.
-    for (auto& [label, members] : by_label) segments[label == 0 ? 0 : static_cast<std::uint32_t>(members.front()) + 1] = std::move(members);
-    r.num_lccp_segments = static_cast<int>(segments.size()) - (segments.count(0) ? 1 : 0);
-    {
-      const Eigen::Vector3f n = table.normal_B.cast<float>();
-      const float cos_tilt = static_cast<float>(std::cos(config.top_max_tilt_deg * M_PI / 180.0));
-      std::map<std::uint32_t, char> flat_sv;
-      for (const auto& [label, sv] : supervoxels) {
-        const Eigen::Vector3f normal(sv->normal_.normal_x, sv->normal_.normal_y, sv->normal_.normal_z);
-        flat_sv[label] = normal.allFinite() && std::abs(normal.dot(n)) >= cos_tilt * normal.norm();
-      }
-      flat_point.resize(sv_of_point.size(), 0);
-      for (std::size_t j = 0; j < sv_of_point.size(); ++j) {
-        const auto it = flat_sv.find(sv_of_point[j]);
-        flat_point[j] = it != flat_sv.end() && it->second;
-      }
-    }
-    if (config.split_multi_top && !supervoxels.empty()) {
+    out.segments = LccpSegments(&sv, above.size(), config);
+    out.num_lccp_segments = static_cast<int>(out.segments.size()) - (out.segments.count(0) ? 1 : 0);
+    out.flat_point = FlatPoints(sv, table, config);
+    if (config.split_multi_top && !sv.clusters.empty()) {
       std::vector<TopSurface> tops =
-          FindTops(supervoxels, adjacency, sv_of_point, points, height, above, table, frame, config);
+          FindTops(sv.clusters, sv.adjacency, sv.sv_of_point, points, height, above, table, frame, config);
       if (config.find_ledges) {
-        std::vector<TopSurface> ledges = FindLedges(k, r.input_pixels, above, points, height, tops, table, config);
-        r.num_ledges = static_cast<int>(ledges.size());
+        std::vector<TopSurface> ledges = FindLedges(frame.intrinsics, pixels, above, points, height, tops, table, config);
+        out.num_ledges = static_cast<int>(ledges.size());
         for (auto& l : ledges) {
-          for (int j : l.members) flat_point[j] = 1;  // a ledge is a top of its own for the fragment merge
+          for (int j : l.members) out.flat_point[j] = 1;  // a ledge is a top of its own for the fragment merge
           tops.push_back(std::move(l));
         }
       }
-      r.num_split_segments = SplitMultiTopSegments(tops, points, height, above, table, frame, config, &segments);
+      out.num_split_segments = SplitMultiTopSegments(tops, points, height, above, table, frame, config, &out.segments);
     }
-    r.times.lccp_ms = MsSince(t0);
+    out.lccp_ms = MsSince(t0);
   }
   // The pieces of a top that an object on it splits are joined first, so that a side fragment
   // running along the whole object (past the object on it) finds it as one footprint.
   if (config.merge_occluded_tops) {
     t0 = ThreadCpuMs();
-    r.num_joined_top_pieces = MergeOccludedTops(points, height, above, flat_point, table, frame, config, &segments);
-    r.times.lccp_ms += MsSince(t0);
+    out.num_joined_top_pieces = MergeOccludedTops(points, height, above, out.flat_point, table, frame, config, &out.segments);
+    out.lccp_ms += MsSince(t0);
   }
   if (config.merge_side_fragments) {
     t0 = ThreadCpuMs();
-    r.num_merged_fragments = MergeSideFragments(points, height, above, flat_point, table, config, &segments);
-    r.times.lccp_ms += MsSince(t0);
+    out.num_merged_fragments = MergeSideFragments(points, height, above, out.flat_point, table, config, &out.segments);
+    out.lccp_ms += MsSince(t0);
   }
+  return out;
+}
 
-  // 6. Objects.
-  t0 = ThreadCpuMs();
+void BuildObjects(const DepthFrame& frame, const std::vector<Eigen::Vector3f>& points, const std::vector<int>& pixels_of_points,
+                  const std::vector<int>& above, std::map<std::uint32_t, std::vector<int>> segments,
+                  const TablePlane& table, const SegmentationConfig& config, SegmentationResult* r) {
+  const CameraIntrinsics& k = frame.intrinsics;
   std::vector<char> votes, scratch;
-  if (config.clean_edges || config.snap_side_points) votes = VotingPixels(frame, config, r.input_pixels);
-  if (config.clean_edges) r.num_edge_points_removed = CleanSegmentEdges(k, r.input_pixels, above, votes, config, &segments);
+  if (config.clean_edges || config.snap_side_points) votes = VotingPixels(frame, config, pixels_of_points);
+  if (config.clean_edges) r->num_edge_points_removed = CleanSegmentEdges(k, pixels_of_points, above, votes, config, &segments);
   if (config.snap_side_points) scratch.assign(frame.size(), 0);
   for (const auto& [label, members] : segments) {
     if (label == 0 || static_cast<int>(members.size()) < config.min_points_per_object) {
@@ -1187,10 +1199,10 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
       s.num_points = static_cast<int>(members.size());
       for (int j : members) {
         s.centroid_B += points[above[j]].cast<double>();
-        s.pixels.push_back(r.input_pixels[above[j]]);
+        s.pixels.push_back(pixels_of_points[above[j]]);
       }
       s.centroid_B /= static_cast<double>(members.size());
-      r.dropped.push_back(std::move(s));
+      r->dropped.push_back(std::move(s));
       continue;
     }
     std::vector<Eigen::Vector3d> object_points;
@@ -1199,14 +1211,101 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     pixels.reserve(members.size());
     for (int j : members) {
       object_points.push_back(points[above[j]].cast<double>());
-      pixels.push_back(r.input_pixels[above[j]]);
+      pixels.push_back(pixels_of_points[above[j]]);
     }
     if (config.snap_side_points)
-      r.num_side_points_snapped += SnapSidePoints(k, pixels, votes, table, config, &scratch, &object_points);
-    r.scene.objects.push_back(
-        MakeTabletopObject(ObjectId(static_cast<std::int32_t>(r.scene.objects.size())), std::move(object_points), table));
-    r.object_pixels.push_back(std::move(pixels));
+      r->num_side_points_snapped += SnapSidePoints(k, pixels, votes, table, config, &scratch, &object_points);
+    r->scene.objects.push_back(
+        MakeTabletopObject(ObjectId(static_cast<std::int32_t>(r->scene.objects.size())), std::move(object_points), table));
+    r->object_pixels.push_back(std::move(pixels));
   }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The pipeline
+// ---------------------------------------------------------------------------------------------------
+
+namespace {
+
+/// Why a frame cannot be segmented at all (kEmptyFrame, kInvalidFrame), or nullopt.
+std::optional<std::pair<PerceptionStatus, std::string>> CheckFrame(const DepthFrame& frame) {
+  const CameraIntrinsics& k = frame.intrinsics;
+  if (k.width <= 0 || k.height <= 0 || frame.depth_m.empty())
+    return std::make_pair(PerceptionStatus::kEmptyFrame,
+                          "the frame has no pixels (" + std::to_string(k.width) + " x " + std::to_string(k.height) + ", " +
+                              std::to_string(frame.depth_m.size()) + " depth values)");
+  if (frame.depth_m.size() != frame.size() || (!frame.rgb.empty() && frame.rgb.size() != 3 * frame.size()) ||
+      !(k.fx > 0) || !(k.fy > 0))
+    return std::make_pair(PerceptionStatus::kInvalidFrame,
+                          "depth has " + std::to_string(frame.depth_m.size()) + " values and rgb " +
+                              std::to_string(frame.rgb.size()) + " bytes for a " + std::to_string(k.width) + " x " +
+                              std::to_string(k.height) + " frame (fx " + std::to_string(k.fx) + ", fy " + std::to_string(k.fy) + ")");
+  return std::nullopt;
+}
+
+}  // namespace
+
+SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationConfig& config) {
+  ValidateSegmentationConfig(config);
+  const double t_start = ThreadCpuMs();
+  const auto wall_start = std::chrono::steady_clock::now();
+  SegmentationResult r;
+  if (const auto bad = CheckFrame(frame)) return Fail(std::move(r), bad->first, bad->second);
+
+  // 1. Points in B.
+  double t0 = ThreadCpuMs();
+  std::vector<Eigen::Vector3f> points;
+  FrameToPoints(frame, config, &points, &r.input_pixels);
+  r.times.points_ms = MsSince(t0);
+  if (points.empty())
+    return Fail(std::move(r), PerceptionStatus::kNoValidDepth,
+                "no pixel has a finite depth in [" + std::to_string(config.min_range_m) + ", " +
+                    std::to_string(config.max_range_m) + "] m");
+  const Eigen::Vector3d p_BC = frame.X_BC.translation();
+
+  // 2. Table plane, 3. heights above it.
+  t0 = ThreadCpuMs();
+  std::string why;
+  const std::optional<TablePlane> plane = FitTablePlane(points, p_BC, config, &why);
+  r.times.plane_ms = MsSince(t0);
+  if (!plane) return Fail(std::move(r), PerceptionStatus::kNoTable, why);
+  const TablePlane table = *plane;
+  r.scene.table = table;
+  const std::vector<float> height = PointHeights(points, table);
+  r.num_table_inliers = static_cast<int>(
+      std::count_if(height.begin(), height.end(), [&](float h) { return std::abs(h) <= config.table_distance_m; }));
+  if (r.num_table_inliers < 3 || r.num_table_inliers < config.table_min_fraction * points.size())
+    return Fail(std::move(r), PerceptionStatus::kNoTable,
+                "the best plane holds " + std::to_string(r.num_table_inliers) + " of " + std::to_string(points.size()) +
+                    " points, fewer than table_min_fraction " + std::to_string(config.table_min_fraction));
+
+  // 4. Table outline.
+  t0 = ThreadCpuMs();
+  const std::vector<Eigen::Vector3f> outline = TableOutline(points, height, r.input_pixels, frame.intrinsics, table, config);
+  r.times.hull_ms = MsSince(t0);
+  if (outline.size() < 3) return Fail(std::move(r), PerceptionStatus::kNoTable, "the table inliers have a degenerate outline");
+  r.scene.table_hull_B = CounterClockwiseOutline(outline, table);
+
+  // 5. Points above the table, inside its outline.
+  t0 = ThreadCpuMs();
+  const std::vector<int> above = PointsAboveTable(points, height, outline, p_BC, config);
+  r.num_above_table = static_cast<int>(above.size());
+  r.times.prism_ms = MsSince(t0);
+
+  // 6. Segments.
+  AboveTableSegments s = SegmentAboveTable(frame, points, height, r.input_pixels, above, table, config);
+  r.num_supervoxels = s.num_supervoxels;
+  r.num_lccp_segments = s.num_lccp_segments;
+  r.num_ledges = s.num_ledges;
+  r.num_split_segments = s.num_split_segments;
+  r.num_joined_top_pieces = s.num_joined_top_pieces;
+  r.num_merged_fragments = s.num_merged_fragments;
+  r.times.supervoxels_ms = s.supervoxels_ms;
+  r.times.lccp_ms = s.lccp_ms;
+
+  // 7. Objects.
+  t0 = ThreadCpuMs();
+  BuildObjects(frame, points, r.input_pixels, above, std::move(s.segments), table, config, &r);
   r.times.objects_ms = MsSince(t0);
   r.times.total_ms = MsSince(t_start);
   r.times.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count();
