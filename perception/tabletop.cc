@@ -1,6 +1,8 @@
 #include "perception/tabletop.h"
 #include "perception/tabletop_stages.h"
 
+#include "perception/lccp.h"
+
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
 #include <pcl/point_cloud.h>
@@ -8,10 +10,12 @@
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/segmentation/extract_polygonal_prism_data.h>
-#include <pcl/segmentation/lccp_segmentation.h>
 #include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
 #include <pcl/surface/convex_hull.h>
+// Instantiated here from PCL's own implementation rather than taken from libpcl_surface, which
+// pulls in VTK at start-up (issue 16); the hull itself is qhull's.
+#include <pcl/surface/impl/convex_hull.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -1095,25 +1099,30 @@ Supervoxels ExtractSupervoxels(const DepthFrame& frame, const std::vector<Eigen:
 
 /// LCCP segments of the supervoxels, as segment key -> indices into `above` (see AboveTableSegments).
 std::map<std::uint32_t, std::vector<int>> LccpSegments(Supervoxels* sv, std::size_t num_above, const SegmentationConfig& config) {
+  // LCCP over the supervoxels, in canonical order (perception/lccp.h: PCL's LCCPSegmentation orders
+  // its graph by heap addresses; VCCS itself is deterministic).
+  std::map<std::uint32_t, std::uint32_t> segment_of_sv;
   if (!sv->clusters.empty()) {
-    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp;
-    lccp.setConcavityToleranceThreshold(static_cast<float>(config.concavity_tolerance_deg));
-    lccp.setSanityCheck(config.sanity_check);
-    lccp.setSmoothnessCheck(config.smoothness_check, static_cast<float>(config.voxel_resolution_m),
-                            static_cast<float>(config.seed_resolution_m), static_cast<float>(config.smoothness_threshold));
-    lccp.setKFactor(static_cast<std::uint32_t>(config.k_factor));
-    lccp.setMinSegmentSize(static_cast<std::uint32_t>(config.min_segment_size));
-    lccp.setInputSupervoxels(sv->clusters, sv->adjacency);
-    lccp.segment();
-    lccp.relabelCloud(*sv->labeled);
+    LccpParams lccp;
+    lccp.concavity_tolerance_deg = static_cast<float>(config.concavity_tolerance_deg);
+    lccp.sanity_check = config.sanity_check;
+    lccp.smoothness_check = config.smoothness_check;
+    lccp.voxel_resolution_m = static_cast<float>(config.voxel_resolution_m);
+    lccp.seed_resolution_m = static_cast<float>(config.seed_resolution_m);
+    lccp.smoothness_threshold = static_cast<float>(config.smoothness_threshold);
+    lccp.k_factor = static_cast<unsigned>(config.k_factor);
+    lccp.min_segment_size = static_cast<unsigned>(config.min_segment_size);
+    segment_of_sv = LccpSegment(sv->clusters, sv->adjacency, lccp);
   }
   const pcl::PointCloud<pcl::PointXYZL>& labeled = *sv->labeled;
   DECLUTTER_DEMAND(labeled.size() == num_above, labeled.size(), num_above);
   std::map<std::uint32_t, std::vector<int>> by_label;
-  for (std::size_t j = 0; j < labeled.size(); ++j) by_label[sv->clusters.empty() ? 0 : labeled[j].label].push_back(static_cast<int>(j));
-  // LCCP numbers its segments in an order that depends on memory addresses (its boost graph keeps
-  // vertices in pointer-ordered sets): re-key every segment by its first point, so that the same
-  // frame always gives the same objects in the same order.
+  for (std::size_t j = 0; j < labeled.size(); ++j) {
+    const auto it = segment_of_sv.find(labeled[j].label);  // label 0: no supervoxel
+    by_label[it == segment_of_sv.end() ? 0 : it->second].push_back(static_cast<int>(j));
+  }
+  // Every segment keyed by its first point (ascending), so that objects keep their order whatever
+  // the segment numbers.
   std::map<std::uint32_t, std::vector<int>> segments;
   for (auto& [label, members] : by_label) segments[label == 0 ? 0 : static_cast<std::uint32_t>(members.front()) + 1] = std::move(members);
   return segments;

@@ -35,6 +35,7 @@
 #include "tools/batch_dir.h"
 #include "tools/batch_summary.h"
 #include "tools/cli.h"
+#include "tools/planner_check.h"
 #include "tools/episode_output.h"
 
 namespace declutter::tools {
@@ -67,6 +68,8 @@ constexpr const char* kBatchHelp =
     "  --episode-timeout SEC  kill an episode's process after SEC wall seconds (default 900)\n"
     "  --retry-failed         also re-run episodes recorded as crashed or killed\n"
     "run options passed to every episode (see `declutter run --help`): --planner, --search,\n"
+    "  --fast-downward (--planner fast-downward where no Fast Downward is found: exit 6 before any\n"
+    "  episode starts),\n"
     "  --perception, --push, --max-actions, --noise, --config / --executor-config FILE, --too-wide,\n"
     "  --object-set, --images, --video. Their values (and the config file's contents) make the\n"
     "  configuration hash; --images and --video do not change results and are left out of it.\n\n"
@@ -458,6 +461,11 @@ int RunBatch(const std::vector<std::string>& tokens) {
     if (!args.Has(opt.name)) continue;
     o.run_options.push_back("--" + opt.name);
     if (opt.takes_value) o.run_options.push_back(args.Str(opt.name, ""));
+  }
+  if (const std::string missing = MissingPlannerMessage(args.Str("planner", "builtin"), args.Str("fast-downward", ""));
+      !missing.empty()) {
+    std::fprintf(stderr, "declutter batch: --planner fast-downward: %s\n", missing.c_str());
+    return static_cast<int>(ExitCode::kUnavailable);
   }
   const BatchSummary summary = RunEpisodesBatch(o);
   std::printf("%s", FormatSummary(summary).c_str());
