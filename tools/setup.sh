@@ -14,6 +14,8 @@ PACKAGES=(
   libpcl-dev libfcl-dev libccd-dev libeigen3-dev
   liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev
   nlohmann-json3-dev libpng-dev catch2
+  # episode images (cairo + DejaVu), the rollout video (ffmpeg, ffprobe), the report's browser test
+  libcairo2-dev fonts-dejavu-core ffmpeg chromium
   # python3: repository checks (tests/repository/, pytest) and the Fast Downward stand-in of the
   # contract tests (tests/pddl/fast_downward_standin.py)
   python3 python3-pytest
