@@ -5,7 +5,7 @@
 //
 //   declutter-plan   plan, validate, bench planner, bench startup     (the PDDL planner alone)
 //   declutter-scene  scene, info                                       (MuJoCo physics, no renderer)
-//   declutter-core   run, replay, batch, merge, perceive, predicates, render, the other benches
+//   declutter-core   run, replay, batch, merge, report, perceive, predicates, render, the other benches
 //                    (MuJoCo, the off-screen renderer, PCL without its VTK parts, FCL)
 //   declutter-ros    sim-bridge, bench ros, run --backend ros          (ROS 1)
 //
@@ -45,6 +45,7 @@ const std::vector<Route>& Commands() {
       {"predicates", "core", "symbolic state (facts with reasons) of a scene, with a top view"},
       {"render", "core", "render a scene's synthetic Kinect frame (depth, RGB, labels, cloud)"},
       {"replay", "core", "re-run a recorded episode and check it reproduces"},
+      {"report", "core", "write a static HTML report of an episode or a batch"},
       {"run", "core", "run one clearing episode in the simulator and record it"},
       {"scene", "scene", "generate a random clutter scene, or check a scene file"},
       {"sim-bridge", "ros", "run the simulated world as a ROS node behaving like the real robot's drivers"},
