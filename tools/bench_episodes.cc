@@ -11,6 +11,7 @@
 #include "tools/batch_dir.h"
 #include "tools/batch_summary.h"
 #include "tools/cli.h"
+#include "tools/planner_check.h"
 #include "tools/episode_output.h"
 
 namespace declutter::tools {
@@ -21,7 +22,8 @@ int RemoveEntry(const char* path, const struct stat*, int, struct FTW*) { return
 constexpr const char* kHelp =
     "usage: declutter bench episodes [--count K] [--objects A..B] [--seed S] [--jobs J] [--out DIR]\n"
     "                                [--object-set default|thesis] [--perception M] [--push M]\n"
-    "                                [--planner P] [--search A] [--too-wide F] [--episode-timeout SEC]\n\n"
+    "                                [--planner P] [--search A] [--fast-downward PATH] [--too-wide F]\n"
+    "                                [--episode-timeout SEC]\n\n"
     "Runs K seeded random clearing episodes (default 100 scenes of 3..10 objects within reach, 3..7\n"
     "with --object-set thesis,\n"
     "seeds S..S+K-1, 2 parallel processes) like `declutter batch`, on the generator's default mix\n"
@@ -37,12 +39,13 @@ constexpr const char* kHelp =
     "seed). A target counts as met on the measured value; the intervals say how far the figure can\n"
     "be trusted. Also reported, without a target: actions per object, wall time per action.\n"
     "Output in DIR (default bench_episodes/), started afresh (its results and episodes are removed\n"
-    "first). Like every bench, it reports the targets and exits 0; bad options exit 2.\n";
+    "first). Like every bench, it reports the targets and exits 0; bad options exit 2. --planner,\n"
+    "--search and --fast-downward as for `declutter run` (exit 6 where --planner fast-downward finds none).\n";
 
 int Run(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"count"}, {"objects"}, {"seed"}, {"jobs"}, {"out"}, {"perception"}, {"push"}, {"planner"}, {"search"},
-             {"too-wide"}, {"object-set"}, {"episode-timeout"}},
+             {"fast-downward"}, {"too-wide"}, {"object-set"}, {"episode-timeout"}},
             "bench episodes");
   args.RequirePositional(0, "no positional arguments");
   BatchOptions o;
@@ -58,8 +61,13 @@ int Run(const std::vector<std::string>& tokens) {
   o.episode_timeout_s = args.Double("episode-timeout", 900.0);
   if (!(o.episode_timeout_s > 0)) throw BadInput("declutter bench episodes: --episode-timeout must be > 0 seconds");
   const std::string object_set = args.Choice("object-set", "default", {"default", "thesis"});
-  for (const char* opt : {"perception", "push", "planner", "search", "too-wide"})
+  for (const char* opt : {"perception", "push", "planner", "search", "fast-downward", "too-wide"})
     if (args.Has(opt)) o.run_options.insert(o.run_options.end(), {std::string("--") + opt, args.Str(opt, "")});
+  if (const std::string missing = MissingPlannerMessage(args.Str("planner", "builtin"), args.Str("fast-downward", ""));
+      !missing.empty()) {
+    std::fprintf(stderr, "declutter bench episodes: --planner fast-downward: %s\n", missing.c_str());
+    return static_cast<int>(ExitCode::kUnavailable);
+  }
   if (args.Has("object-set")) o.run_options.insert(o.run_options.end(), {"--object-set", object_set});
   // A fresh start: a benchmark measures this build on these seeds, not a resumed mix of builds.
   MakeDirectories(o.out);
@@ -88,9 +96,9 @@ int Run(const std::vector<std::string>& tokens) {
               static_cast<unsigned long long>(o.seed + o.count - 1), object_set.c_str(),
               args.Has("too-wide") ? (", too-wide share " + args.Str("too-wide", "")).c_str() : "");
   char target[32];
-  std::snprintf(target, sizeof target, ">= %.2f", removal_target);
-  row("removable objects removed [%]", FormatRate(removable, true), target, removable.value >= removal_target);
-  row("all objects removed [%]", FormatRate(all, true), "", true, false);
+  std::snprintf(target, sizeof target, ">= %.0f %%", 100 * removal_target);
+  row("removable objects removed", FormatRate(removable, true), target, removable.value >= removal_target);
+  row("all objects removed", FormatRate(all, true), "", true, false);
   row("disturbances per action", FormatRate(disturbances, false), "<= 0.1", disturbances.value <= 0.1);
   const auto by_outcome = OutcomeCounts(s);
   std::string failures;
