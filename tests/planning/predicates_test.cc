@@ -62,8 +62,9 @@ GroundAtom BlockDir(const std::string& blocker, const std::string& pushed, const
 }
 
 const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kY = Eigen::Vector3d::UnitY();
-// 4 cm along x (the closing axis), 6 cm along y, 5 cm high: graspable, fingers close along x.
-const Eigen::Vector3d kSize(0.04, 0.06, 0.05);
+// 4 cm along x (the closing axis), 7.5 cm along y (wider than the 7 cm opening, so no grasp closes
+// across it), 5 cm high: graspable, fingers close along x only.
+const Eigen::Vector3d kSize(0.04, 0.075, 0.05);
 
 PredicateConfig FixedPushes(double multiple) {
   PredicateConfig c;

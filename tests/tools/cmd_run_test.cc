@@ -74,11 +74,11 @@ TEST_CASE("declutter batch runs disjoint shards that merge into one summary", "[
 }
 
 TEST_CASE("declutter run: an empty table seen while an object remains is missed_objects, not cleared", "[tools]") {
-  // A 4 mm plate lies within the table plane's RANSAC tolerance: the segmentation sees an empty table,
-  // the simulator's ground truth an object on it.
+  // A 4 mm plate (6 x 10 cm, removable) lies within the table plane's RANSAC tolerance: the
+  // segmentation sees an empty table, the simulator's ground truth an object on it.
   const std::string scene = Tmp("plate_scene.json"), out = Tmp("plate_episode");
   WriteTextFile(scene, R"({"name": "plate", "objects": [
-    {"id": 0, "shape": "box", "size_m": [0.10, 0.10, 0.004], "position_m": [0.55, 0.0, 0.002]}]})");
+    {"id": 0, "shape": "box", "size_m": [0.06, 0.10, 0.004], "position_m": [0.55, 0.0, 0.002]}]})");
   auto r = Declutter("run --scene " + scene + " --seed 0 --out " + out);
   INFO(r.output);
   CHECK(r.exit_code == 3);
