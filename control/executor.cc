@@ -17,6 +17,8 @@
 #include "control/object_tracker.h"
 #include "planning/backtracking.h"
 #include "planning/gripper_model.h"
+#include "pddl/grounder.h"
+#include "pddl/parser.h"
 #include "pddl/planner.h"
 
 namespace declutter::control {
@@ -237,7 +239,7 @@ std::string LayoutSignature(const perception::TabletopScene& scene) {
 
 planning::Feasibility Executor::CheckAction(const planning::SymbolicState& state, const pddl::PlanStep& action,
                                             const JointVector& q_now, int drops, double pregrasp_distance_m,
-                                            std::map<std::string, MotionResult>* motions) const {
+                                            std::map<std::string, MotionResult>* motions, double push_length_m) const {
   planning::Feasibility verdict;
   const planning::SymbolicObject* object = action.args.empty() ? nullptr : state.FindObject(action.args[0]);
   if (!object) {
@@ -272,12 +274,13 @@ planning::Feasibility Executor::CheckAction(const planning::SymbolicState& state
       PushTarget target;
       target.X_BG_start = p.X_BG_start;
       target.direction_B = p.direction_B;
-      target.push_length_m = p.length_m;
+      const double length_m = push_length_m > 0 ? push_length_m : p.length_m;
+      target.push_length_m = length_m;
       target.gap_m = p.gap_m;
       if (object->geometry.grasp.graspable) {
         GraspTarget future;
         Eigen::Isometry3d X = object->geometry.grasp.X_BG;
-        X.translation() += p.length_m * p.direction_B;
+        X.translation() += length_m * p.direction_B;
         future.X_BG = X;
         future.pregrasp_distance_m = pregrasp_distance_m;
         target.future_grasp = future;
@@ -292,400 +295,633 @@ planning::Feasibility Executor::CheckAction(const planning::SymbolicState& state
   return verdict;
 }
 
-EpisodeOutcome Executor::Run(EpisodeRecord* record) {
-  DECLUTTER_THROW_UNLESS(record != nullptr);
-  const auto t_episode = Clock::now();
-  const planning::GripperModel gripper(DefaultGripperDimensions());
-  planning::PredicateConfig predicate_config = config_.predicates;
-  if (config_.push == PushMode::kFixed) predicate_config.geometry.push_length_rule = planning::PushLengthRule::kFixedMultiple;
-  const std::string planner_name = config_.planner == "builtin" ? config_.search : "fast-downward";
-  std::unique_ptr<pddl::Planner> planner = pddl::MakePlanner(planner_name, config_.fast_downward_path);
-  const std::string domain = planning::TableClearingDomainPddl();
+Action Action::Grasp(ObjectId object) {
+  Action a;
+  a.type = Type::kGrasp;
+  a.object = object;
+  return a;
+}
+
+Action Action::Push(ObjectId object, int direction, double length_m) {
+  Action a;
+  a.type = Type::kPush;
+  a.object = object;
+  a.direction = direction;
+  a.length_m = length_m;
+  return a;
+}
+
+pddl::PlanStep Action::ToPlanStep() const {
+  pddl::PlanStep s;
+  s.action = is_grasp() ? "grasp" : "push";
+  s.args = {planning::ObjectName(object)};
+  if (!is_grasp()) {
+    const auto& names = planning::DirectionNames();
+    s.args.push_back(direction >= 0 && direction < static_cast<int>(names.size()) ? names[direction]
+                                                                                   : "dir?" + std::to_string(direction));
+  }
+  return s;
+}
+
+std::string Action::Text() const { return ToPlanStep().Text(); }
+
+Action ActionFromPlanStep(const pddl::PlanStep& step, const planning::SymbolicState& state) {
+  const planning::SymbolicObject* object = step.args.empty() ? nullptr : state.FindObject(step.args[0]);
+  if (!object) throw BadInput("action " + step.Text() + ": no such object in the state");
+  if (step.action == "grasp" && step.args.size() == 1) return Action::Grasp(object->id);
+  if (step.action == "push" && step.args.size() == 2) {
+    const int k = DirectionIndex(step.args[1]);
+    if (k < 0) throw BadInput("action " + step.Text() + ": unknown direction " + step.args[1]);
+    Action a = Action::Push(object->id, k, object->geometry.push[k].length_m);
+    a.direction_B = object->geometry.push[k].direction_B;
+    return a;
+  }
+  throw BadInput("action " + step.Text() + ": not a grasp or a push");
+}
+
+// Everything an episode carries from phase to phase and step to step.
+struct Executor::Episode {
+  EpisodeRecord* record = nullptr;
+  Clock::time_point t_episode;
+  planning::GripperModel gripper{DefaultGripperDimensions()};
+  planning::PredicateConfig predicate_config;
+  std::unique_ptr<pddl::Planner> planner;
+  std::string domain;
   pddl::SearchLimits limits;
-  limits.time_limit_s = config_.planner_time_limit_s;
 
   ObjectTracker tracker;
   std::map<std::string, int> layout_seen;
   // Push-loop memory (issue 8, thesis §3.4): per object, where it was before each push since the
   // last grasp, and the push directions forbidden because they would repeat a cycle.
-  PushLoopGuard loop_guard(config_.loop_return_distance_m);
+  PushLoopGuard loop_guard;
 
-  const std::vector<TrueObject> truth_start = ground_truth_ ? ground_truth_->Objects() : std::vector<TrueObject>{};
   int objects_start = 0, removable_start = 0;
-  for (const auto& t : truth_start) {
-    objects_start += t.place == ObjectPlace::kOnTable;
-    removable_start += t.place == ObjectPlace::kOnTable && t.removable;
-  }
   int perceived_start = -1;  // objects perception counted at the first frame (-1: no frame yet)
-
   int grasps = 0, pushes = 0, failed_grasps = 0, backtracks = 0, disturbances = 0, toppled = 0, loop_breaks = 0,
       failed_executions = 0, relaxed_actions = 0;
   std::map<std::string, double> stage_time_s = {{"sense", 0},    {"segmentation", 0}, {"predicates", 0},
                                                 {"planning", 0}, {"motion", 0},       {"execution", 0}};
-  const double sim_t0 = ground_truth_ ? ground_truth_->sim_time_s() : 0.0;
+  double sim_t0 = 0.0;
   EpisodeOutcome outcome = EpisodeOutcome::kActionBudget;
-  int budget = config_.max_actions;
+  int budget = 0;
+  bool done = false;
+  int step = -1;  // the index of the current step
 
-  auto update_metrics = [&]() {
-    nlohmann::json m = {{"actions", grasps + pushes}, {"grasps", grasps},
-                        {"pushes", pushes},               {"failed_grasps", failed_grasps},
-                        {"backtracks", backtracks},       {"disturbances", disturbances},
-                        {"toppled", toppled},             {"loop_breaks", loop_breaks},
-                        {"failed_executions", failed_executions}, {"relaxed_actions", relaxed_actions},
-                        {"wall_time_s", Since(t_episode)}};
-    if (perceived_start >= 0) m["perceived_start"] = perceived_start;
-    m["sim_time_s"] = ground_truth_ ? ground_truth_->sim_time_s() - sim_t0 : 0.0;
-    m["stage_time_s"] = stage_time_s;
-    if (ground_truth_) {
-      int removed = 0, removed_removable = 0, on_table = 0, dropped = 0;
-      for (const auto& t : ground_truth_->Objects()) {
-        removed += t.place == ObjectPlace::kInBin;
-        removed_removable += t.place == ObjectPlace::kInBin && t.removable;
-        on_table += t.place == ObjectPlace::kOnTable;
-        dropped += t.place == ObjectPlace::kOffTable;
-      }
-      m["objects_start"] = objects_start;
-      m["removable_start"] = removable_start;
-      m["removed"] = removed;
-      m["removed_removable"] = removed_removable;
-      m["left_on_table"] = on_table;
-      m["dropped"] = dropped;
+  // The current step: from Sense() to the end of Act().
+  nlohmann::json sj;
+  StepArtifacts artifacts;
+  perception::DepthFrame frame;
+  perception::SegmentationResult segmentation;
+  perception::TabletopScene scene;
+  std::unique_ptr<planning::SymbolicState> state;
+  planning::TableClearingProblem problem;  // before backtracking: objects, facts, loop-breaking facts
+  planning::BacktrackingResult plan;
+  std::map<std::string, MotionResult> motions;
+  std::size_t rung = 0;
+  Decision decision;
+  bool decided = false;
+
+  explicit Episode(double loop_return_distance_m) : loop_guard(loop_return_distance_m) {}
+};
+
+Executor::~Executor() = default;
+
+bool Executor::done() const { return !episode_ || episode_->done; }
+EpisodeOutcome Executor::outcome() const { return episode_ ? episode_->outcome : EpisodeOutcome::kActionBudget; }
+const Decision* Executor::decision() const { return episode_ && episode_->decided ? &episode_->decision : nullptr; }
+
+void Executor::UpdateMetrics() {
+  Episode& e = *episode_;
+  nlohmann::json m = {{"actions", e.grasps + e.pushes}, {"grasps", e.grasps},
+                      {"pushes", e.pushes},               {"failed_grasps", e.failed_grasps},
+                      {"backtracks", e.backtracks},       {"disturbances", e.disturbances},
+                      {"toppled", e.toppled},             {"loop_breaks", e.loop_breaks},
+                      {"failed_executions", e.failed_executions}, {"relaxed_actions", e.relaxed_actions},
+                      {"wall_time_s", Since(e.t_episode)}};
+  if (e.perceived_start >= 0) m["perceived_start"] = e.perceived_start;
+  m["sim_time_s"] = ground_truth_ ? ground_truth_->sim_time_s() - e.sim_t0 : 0.0;
+  m["stage_time_s"] = e.stage_time_s;
+  if (ground_truth_) {
+    int removed = 0, removed_removable = 0, on_table = 0, dropped = 0;
+    for (const auto& t : ground_truth_->Objects()) {
+      removed += t.place == ObjectPlace::kInBin;
+      removed_removable += t.place == ObjectPlace::kInBin && t.removable;
+      on_table += t.place == ObjectPlace::kOnTable;
+      dropped += t.place == ObjectPlace::kOffTable;
     }
-    m["plan_edit_distance"] = LevenshteinDistance(record->first_plan, record->executed);
-    record->metrics = m;
-  };
+    m["objects_start"] = e.objects_start;
+    m["removable_start"] = e.removable_start;
+    m["removed"] = removed;
+    m["removed_removable"] = removed_removable;
+    m["left_on_table"] = on_table;
+    m["dropped"] = dropped;
+  }
+  m["plan_edit_distance"] = LevenshteinDistance(e.record->first_plan, e.record->executed);
+  e.record->metrics = m;
+}
+
+// Record: the episode ends with `outcome`; the final record goes to on_step.
+void Executor::End(EpisodeOutcome outcome) {
+  Episode& e = *episode_;
+  e.outcome = outcome;
+  e.done = true;
+  e.decided = false;
+  UpdateMetrics();
+  e.record->outcome = ToString(outcome);
+  if (on_step) on_step(*e.record, StepArtifacts{});
+}
+
+// The robot (or the simulation) cannot go on: the record so far stands, with the reason.
+void Executor::EndWithBackendFailure(const BackendFailure& failure) {
+  Episode& e = *episode_;
+  e.outcome = EpisodeOutcome::kBackendFailure;
+  e.done = true;
+  e.decided = false;
+  UpdateMetrics();
+  e.record->metrics["error"] = failure.what();
+  e.record->outcome = ToString(e.outcome);
+  if (on_step) on_step(*e.record, StepArtifacts{});
+}
+
+bool Executor::Begin(EpisodeRecord* record) {
+  DECLUTTER_THROW_UNLESS(record != nullptr);
+  episode_ = std::make_unique<Episode>(config_.loop_return_distance_m);
+  Episode& e = *episode_;
+  e.record = record;
+  e.t_episode = Clock::now();
+  e.predicate_config = config_.predicates;
+  if (config_.push == PushMode::kFixed) e.predicate_config.geometry.push_length_rule = planning::PushLengthRule::kFixedMultiple;
+  const std::string planner_name = config_.planner == "builtin" ? config_.search : "fast-downward";
+  e.planner = pddl::MakePlanner(planner_name, config_.fast_downward_path);
+  e.domain = planning::TableClearingDomainPddl();
+  e.limits.time_limit_s = config_.planner_time_limit_s;
+
+  const std::vector<TrueObject> truth_start = ground_truth_ ? ground_truth_->Objects() : std::vector<TrueObject>{};
+  for (const auto& t : truth_start) {
+    e.objects_start += t.place == ObjectPlace::kOnTable;
+    e.removable_start += t.place == ObjectPlace::kOnTable && t.removable;
+  }
+  e.sim_t0 = ground_truth_ ? ground_truth_->sim_time_s() : 0.0;
+  e.budget = config_.max_actions;
 
   // The start counts are in the record before anything moves, so an episode whose process dies
   // early still says what was on its table.
-  update_metrics();
+  UpdateMetrics();
   if (on_step) on_step(*record, StepArtifacts{});
-  {
-    const ExecutionReport home = backend_->home();
-    if (!home.reached) {
-      record->outcome = ToString(EpisodeOutcome::kBackendFailure);
-      update_metrics();
-      record->metrics["error"] = "could not reach home: " + home.message;
-      return EpisodeOutcome::kBackendFailure;
-    }
+  const ExecutionReport home = backend_->home();
+  if (!home.reached) {
+    e.outcome = EpisodeOutcome::kBackendFailure;
+    e.done = true;
+    record->outcome = ToString(EpisodeOutcome::kBackendFailure);
+    UpdateMetrics();
+    record->metrics["error"] = "could not reach home: " + home.message;
+    return false;
   }
+  return true;
+}
 
-  // Every iteration either executes one action or ends the episode; the action budget bounds it.
-  try {
-    for (int step = 0;; ++step) {
-      if (Since(t_episode) > config_.wall_time_budget_s) {
-        outcome = EpisodeOutcome::kWallTimeBudget;
-        break;
-      }
-      if (ground_truth_ && ground_truth_->sim_time_s() - sim_t0 > config_.sim_time_budget_s) {
-        outcome = EpisodeOutcome::kSimTimeBudget;
-        break;
-      }
-      nlohmann::json sj = {{"index", step}};
-      StepArtifacts artifacts;
+// Sense: budgets, frame -> segmentation -> tracked objects; the stop rules that need no plan.
+bool Executor::Sense() {
+  Episode& e = *episode_;
+  EpisodeRecord* record = e.record;
+  ++e.step;
+  if (Since(e.t_episode) > config_.wall_time_budget_s) {
+    End(EpisodeOutcome::kWallTimeBudget);
+    return false;
+  }
+  if (ground_truth_ && ground_truth_->sim_time_s() - e.sim_t0 > config_.sim_time_budget_s) {
+    End(EpisodeOutcome::kSimTimeBudget);
+    return false;
+  }
+  e.sj = {{"index", e.step}};
+  e.artifacts = StepArtifacts{};
+  nlohmann::json& sj = e.sj;
+  StepArtifacts& artifacts = e.artifacts;
 
-      // Sense and segment.
-      perception::DepthFrame frame;
-      perception::SegmentationResult segmentation;
-      perception::TabletopScene scene;
-      auto t0 = Clock::now();
-      if (config_.perception == PerceptionMode::kDepth || on_step) {
-        frame = backend_->sense();
-        artifacts.frame = &frame;
-      }
-      AddTime("sense", "sense_s", Since(t0), &stage_time_s, &sj);
-      t0 = Clock::now();
-      if (config_.perception == PerceptionMode::kDepth) {
-        segmentation = perception::SegmentTabletop(frame, config_.segmentation);
-        if (segmentation.status != perception::PerceptionStatus::kOk) {
-          sj["perception"] = {{"status", perception::ToString(segmentation.status)}, {"message", segmentation.message}};
-          record->steps.push_back(sj);
-          outcome = EpisodeOutcome::kPerceptionFailed;
-          break;
-        }
-        scene = segmentation.scene;
-        artifacts.segmentation = &segmentation;
-        std::vector<Eigen::Vector3d> centroids;
-        for (const auto& o : scene.objects) centroids.push_back(o.centroid_B);
-        const std::vector<ObjectId> ids = tracker.Assign(centroids);
-        for (std::size_t i = 0; i < ids.size(); ++i) scene.objects[i].id = ids[i];
-        sj["perception"] = {{"status", "ok"}, {"objects", scene.objects.size()},
-                            {"dropped_segments", segmentation.dropped.size()}};
-      } else {
-        scene = ground_truth_->Tabletop();
-      }
-      AddTime("segmentation", "segmentation_s", Since(t0), &stage_time_s, &sj);
-      artifacts.scene = &scene;
-      // The budget comes from what perception counts at the first frame, as on the real robot: no
-      // decision of the loop reads the simulator's ground truth.
-      if (perceived_start < 0) perceived_start = static_cast<int>(scene.objects.size());
-      if (budget == 0) budget = 3 * perceived_start + 5;
-      nlohmann::json seen = nlohmann::json::array();
-      for (const auto& o : scene.objects)
-        seen.push_back({{"id", o.id.value()}, {"centroid_m", ToJson(o.centroid_B)}, {"points", o.points_B.size()}});
-      sj["objects"] = seen;
-      if (scene.objects.empty()) {
-        // Cleared only if the simulator agrees: objects perception did not see (missed, merged into
-        // the table, fallen among others) are a failure of their own.
-        outcome = EpisodeOutcome::kCleared;
-        if (ground_truth_) {
-          nlohmann::json left = nlohmann::json::array();
-          for (const auto& t : ground_truth_->Objects())
-            if (t.place == ObjectPlace::kOnTable) left.push_back(t.id.value());
-          if (!left.empty()) {
-            sj["missed_objects"] = left;
-            outcome = EpisodeOutcome::kMissedObjects;
-          }
-        }
-        record->steps.push_back(sj);
-        break;
-      }
-      if (++layout_seen[LayoutSignature(scene)] > config_.max_state_repeats) {
-        record->steps.push_back(sj);
-        outcome = EpisodeOutcome::kRepeatedState;
-        break;
-      }
-
-      // Push loops (thesis §3.4): an object pushed since the last grasp that is back where an earlier
-      // push of it started has gone round a cycle. Forbid the directions it was pushed in from there
-      // (until the next grasp), so the memoryless planner cannot send it round again.
-      nlohmann::json loops = nlohmann::json::array();
-      for (const auto& o : scene.objects)
-        for (const Eigen::Vector3d& d : loop_guard.Check(o.id, o.centroid_B))
-          loops.push_back({{"object", planning::ObjectName(o.id)}, {"direction_m", ToJson(d)}});
-      loop_breaks = loop_guard.breaks();
-      if (!loops.empty()) sj["push_loops_broken"] = loops;
-
-      // Symbolic state and plan, first with the predicates as configured, then down the fallback
-      // ladder (ExecutorConfig::relaxations) while no plan is found. The last rung tried stands.
-      const JointVector q_now = backend_->joints();
-      std::unique_ptr<planning::SymbolicState> state_ptr;
-      planning::TableClearingProblem problem;
-      planning::BacktrackingResult plan;
-      std::map<std::string, MotionResult> motions;
-      double predicates_s = 0, planning_s = 0, motion_time_s = 0;
-      nlohmann::json unclearable;
-      std::size_t rung = 0;
-      for (;; ++rung) {
-        planning::PredicateConfig rung_config = predicate_config;
-        if (rung > 0) {
-          rung_config.contact_tolerance_m = config_.relaxations[rung - 1].contact_tolerance_m;
-          rung_config.grasp_clearance_m = config_.relaxations[rung - 1].grasp_clearance_m;
-        }
-        t0 = Clock::now();
-        state_ptr = std::make_unique<planning::SymbolicState>(planning::ComputeSymbolicState(scene, gripper, rung_config));
-        predicates_s += Since(t0);
-        const planning::SymbolicState& state = *state_ptr;
-
-        problem = planning::ToProblem(state, "step_" + std::to_string(step));
-        // Push-loop breaking: directions forbidden for an object become ik_unfeasible_dir facts.
-        for (const auto& so : state.objects) {
-          for (int k = 0; k < 4; ++k) {
-            const bool forbid = config_.push == PushMode::kOff || loop_guard.Forbidden(so.id, so.geometry.frame.directions_B[k]);
-            if (forbid) problem.init.push_back({"ik_unfeasible_dir", {so.name, planning::DirectionNames()[k]}});
-          }
-        }
-
-        // Plan with IK backtracking; the oracle builds (and caches) the motion of an action.
-        motions.clear();
-        auto oracle = [&](const pddl::PlanStep& action) {
-          const auto t_oracle = Clock::now();
-          const planning::Feasibility verdict =
-              CheckAction(state, action, q_now, grasps, rung_config.geometry.pregrasp_distance_m, &motions);
-          motion_time_s += Since(t_oracle);
-          return verdict;
-        };
-        t0 = Clock::now();
-        plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
-        unclearable = nlohmann::json();
-        if (plan.outcome == planning::BacktrackingOutcome::kNoPlan && plan.planner_status == pddl::PlanStatus::kUnsolvable &&
-            problem.goal_removed.size() > 1) {
-          // Proven: not every object can be cleared, whatever the order (e.g. two too-wide objects that
-          // block each other's neighbours). Keep in the goal only the objects that can be removed on
-          // their own, and clear those; the others are reported with what blocks them.
-          std::vector<std::string> clearable, left;
-          for (const auto& o : problem.goal_removed) {
-            planning::TableClearingProblem single = problem;
-            single.goal_removed = {o};
-            pddl::PlanningInput input;
-            input.domain_text = domain;
-            input.problem_text = planning::WriteProblemPddl(single);
-            (planner->Solve(input, limits).status == pddl::PlanStatus::kSolved ? clearable : left).push_back(o);
-          }
-          unclearable = left;
-          if (!clearable.empty()) {
-            problem.goal_removed = clearable;
-            plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
-          }
-        }
-        planning_s += Since(t0);
-        const bool found = plan.outcome == planning::BacktrackingOutcome::kFeasible && !plan.plan.empty();
-        if (found || rung == config_.relaxations.size()) break;
-      }
-      const planning::SymbolicState& state = *state_ptr;
-      AddTime("predicates", "predicates_s", predicates_s, &stage_time_s, &sj);
-      artifacts.state = &state;
-      artifacts.relaxation_rung = static_cast<int>(rung);
-      if (rung > 0) {
-        sj["relaxation"] = {{"rung", rung},
-                            {"contact_tolerance_m", config_.relaxations[rung - 1].contact_tolerance_m},
-                            {"grasp_clearance_m", config_.relaxations[rung - 1].grasp_clearance_m}};
-      }
-      if (!unclearable.is_null()) sj["unclearable_objects"] = unclearable;
-      nlohmann::json facts = nlohmann::json::array();
-      for (const auto& f : state.facts) {
-        std::string text = "(" + f.atom.predicate;
-        for (const auto& a : f.atom.args) text += " " + a;
-        facts.push_back({{"fact", text + ")"}, {"reason", f.reason}});
-      }
-      sj["facts"] = facts;
-      nlohmann::json geometry = nlohmann::json::array();
-      for (const auto& so : state.objects) {
-        const auto& g = so.geometry;
-        const Eigen::Vector3d x_G = g.grasp.X_BG.linear().col(0);
-        nlohmann::json pushes = nlohmann::json::array();
-        for (const auto& p : g.push) pushes.push_back({{"length_m", p.length_m}, {"cost", p.cost}, {"off_table", p.off_table}});
-        geometry.push_back({{"object", so.name},
-                            {"extents_m", ToJson(g.frame.extents_m)},
-                            {"top_m", g.frame.top_height_m},
-                            {"graspable", g.grasp.graspable},
-                            {"grasp_reason", g.grasp.reason},
-                            {"grasp_position_m", ToJson(Eigen::Vector3d(g.grasp.X_BG.translation()))},
-                            {"grasp_closing_yaw_rad", std::atan2(x_G.y(), x_G.x())},
-                            {"pushes", pushes}});
-      }
-      sj["geometry"] = geometry;
-      sj["fcl_queries"] = state.stats.fcl_queries;
-      AddTime("planning", "planning_s", planning_s - motion_time_s, &stage_time_s, &sj);
-      AddTime("motion", "motion_s", motion_time_s, &stage_time_s, &sj);
-      artifacts.problem_pddl = planning::WriteProblemPddl(plan.problem);
-      backtracks += static_cast<int>(plan.rejected.size());
-      nlohmann::json plan_text = nlohmann::json::array();
-      for (const auto& s : plan.plan) plan_text.push_back(s.Text());
-      sj["plan"] = plan_text;
-      sj["plan_cost"] = plan.cost;
-      sj["planner_iterations"] = plan.iterations;
-      nlohmann::json rejected = nlohmann::json::array();
-      for (const auto& r : plan.rejected) rejected.push_back({{"action", r.action.Text()}, {"reason", r.reason}});
-      sj["rejected"] = rejected;
-      sj["dropped_objects"] = plan.dropped_objects;
-      if (step == 0) {
-        record->first_plan.clear();
-        for (const auto& s : plan.plan) record->first_plan.push_back(s.Text());
-      }
-      if (plan.outcome != planning::BacktrackingOutcome::kFeasible || plan.plan.empty()) {
-        // Why the remaining objects cannot be cleared.
-        nlohmann::json reasons = nlohmann::json::array();
-        for (const auto& so : state.objects) {
-          nlohmann::json why = {{"object", so.name}};
-          if (!so.geometry.grasp.graspable) why["grasp"] = "not graspable: " + so.geometry.grasp.reason;
-          if (std::find(plan.dropped_objects.begin(), plan.dropped_objects.end(), so.name) != plan.dropped_objects.end())
-            why["unreachable"] = "every action infeasible";
-          // What blocks it: the facts naming it as the blocked object.
-          nlohmann::json blocked = nlohmann::json::array();
-          for (const auto& f : state.facts)
-            if (f.atom.args.size() >= 2 && f.atom.args[1] == so.name && f.atom.args[0] != so.name) {
-              std::string text = "(" + f.atom.predicate;
-              for (const auto& a : f.atom.args) text += " " + a;
-              blocked.push_back(text + ")");
-            }
-          if (!blocked.empty()) why["blocked_by"] = blocked;
-          reasons.push_back(why);
-        }
-        sj["no_plan"] = {{"outcome", planning::ToString(plan.outcome)}, {"planner", plan.planner_message}, {"objects", reasons}};
-        record->steps.push_back(sj);
-        outcome = EpisodeOutcome::kNoPlan;
-        artifacts.chosen_action = "no plan";  // the last images show what is left and what blocks it
-        if (on_step) on_step(*record, artifacts);
-        break;
-      }
-
-      // Execute the first action.
-      const pddl::PlanStep& action = plan.plan.front();
-      const planning::SymbolicObject* target = state.FindObject(action.args[0]);
-      DECLUTTER_DEMAND(target != nullptr, action.Text());
-      const perception::TabletopObject* seen_target = nullptr;
-      for (const auto& o : scene.objects)
-        if (o.id == target->id) seen_target = &o;
-      DECLUTTER_DEMAND(seen_target != nullptr, action.Text());
-      const MotionResult& motion = motions.at(action.Text());
-      artifacts.chosen_action = action.Text();
-      sj["action"] = action.Text();
-
-      const std::vector<TrueObject> before = ground_truth_ ? ground_truth_->Objects() : std::vector<TrueObject>{};
-      const ObjectId true_target = ground_truth_ ? NearestTrueObject(before, seen_target->centroid_B) : ObjectId();
-      t0 = Clock::now();
-      const MotionExecution exec = ExecuteMotion(motion.motion, backend_);
-      AddTime("execution", "execution_s", Since(t0), &stage_time_s, &sj);
-      sj["execution"] = {{"completed", exec.completed}, {"failed_segment", exec.failed_segment},
-                         {"message", exec.message}, {"duration_s", exec.duration_s},
-                         {"max_tracking_error_rad", exec.max_tracking_error_rad}, {"held_after_close", exec.held_after_close},
-                         {"opening_after_close_m", exec.opening_after_close_m}};
-      if (!exec.completed) {
-        ++failed_executions;
-        backend_->home();
-      }
-      record->executed.push_back(action.Text());
-      relaxed_actions += rung > 0;
-
-      const bool is_grasp = action.action == "grasp";
-      if (is_grasp) {
-        ++grasps;
-        loop_guard.NoteGrasp();
-      } else {
-        ++pushes;
-      }
-
-      // Ground-truth effects: did the grasp land in the bin, what else moved.
-      if (ground_truth_) {
-        const std::vector<TrueObject> after = ground_truth_->Objects();
-        nlohmann::json disturbed = nlohmann::json::array();
-        bool target_in_bin = false;
-        for (const auto& t : after)
-          if (t.id == true_target) target_in_bin = t.place == ObjectPlace::kInBin;
-        for (const Disturbance& d :
-             FindDisturbances(before, after, true_target, config_.disturbance_translation_m, config_.disturbance_rotation_rad)) {
-          ++disturbances;
-          toppled += d.toppled;
-          disturbed.push_back({{"id", d.id.value()}, {"moved_m", d.moved_m}, {"turned_rad", d.turned_rad}, {"toppled", d.toppled}});
-        }
-        if (is_grasp && !target_in_bin) ++failed_grasps;
-        sj["true_target"] = true_target.value();
-        sj["grasp_succeeded"] = is_grasp ? nlohmann::json(target_in_bin) : nlohmann::json();
-        sj["disturbed"] = disturbed;
-        sj["truth_after"] = TrueStateJson(after);
-      }
-
-      // Tracking and push-loop bookkeeping.
-      if (is_grasp) {
-        if (exec.held_after_close) tracker.NoteRemoved(target->id);
-      } else {
-        const int k = DirectionIndex(action.args[1]);
-        const planning::PushGeometry& p = target->geometry.push[k];
-        tracker.NotePush(target->id, p.length_m * p.direction_B);
-        loop_guard.NotePush(target->id, seen_target->centroid_B, p.direction_B);
-      }
-
+  // Sense and segment.
+  e.frame = perception::DepthFrame();
+  e.segmentation = perception::SegmentationResult();
+  e.scene = perception::TabletopScene();
+  auto t0 = Clock::now();
+  if (config_.perception == PerceptionMode::kDepth || on_step) {
+    e.frame = backend_->sense();
+    artifacts.frame = &e.frame;
+  }
+  AddTime("sense", "sense_s", Since(t0), &e.stage_time_s, &sj);
+  t0 = Clock::now();
+  if (config_.perception == PerceptionMode::kDepth) {
+    e.segmentation = perception::SegmentTabletop(e.frame, config_.segmentation);
+    if (e.segmentation.status != perception::PerceptionStatus::kOk) {
+      sj["perception"] = {{"status", perception::ToString(e.segmentation.status)}, {"message", e.segmentation.message}};
       record->steps.push_back(sj);
-      update_metrics();
-      if (on_step) on_step(*record, artifacts);
-      if (grasps + pushes >= budget) {
-        outcome = EpisodeOutcome::kActionBudget;
-        break;
+      End(EpisodeOutcome::kPerceptionFailed);
+      return false;
+    }
+    e.scene = e.segmentation.scene;
+    artifacts.segmentation = &e.segmentation;
+    std::vector<Eigen::Vector3d> centroids;
+    for (const auto& o : e.scene.objects) centroids.push_back(o.centroid_B);
+    const std::vector<ObjectId> ids = e.tracker.Assign(centroids);
+    for (std::size_t i = 0; i < ids.size(); ++i) e.scene.objects[i].id = ids[i];
+    sj["perception"] = {{"status", "ok"}, {"objects", e.scene.objects.size()},
+                        {"dropped_segments", e.segmentation.dropped.size()}};
+  } else {
+    e.scene = ground_truth_->Tabletop();
+  }
+  AddTime("segmentation", "segmentation_s", Since(t0), &e.stage_time_s, &sj);
+  artifacts.scene = &e.scene;
+  // The budget comes from what perception counts at the first frame, as on the real robot: no
+  // decision of the loop reads the simulator's ground truth.
+  if (e.perceived_start < 0) e.perceived_start = static_cast<int>(e.scene.objects.size());
+  if (e.budget == 0) e.budget = 3 * e.perceived_start + 5;
+  nlohmann::json seen = nlohmann::json::array();
+  for (const auto& o : e.scene.objects)
+    seen.push_back({{"id", o.id.value()}, {"centroid_m", ToJson(o.centroid_B)}, {"points", o.points_B.size()}});
+  sj["objects"] = seen;
+  if (e.scene.objects.empty()) {
+    // Cleared only if the simulator agrees: objects perception did not see (missed, merged into
+    // the table, fallen among others) are a failure of their own.
+    EpisodeOutcome outcome = EpisodeOutcome::kCleared;
+    if (ground_truth_) {
+      nlohmann::json left = nlohmann::json::array();
+      for (const auto& t : ground_truth_->Objects())
+        if (t.place == ObjectPlace::kOnTable) left.push_back(t.id.value());
+      if (!left.empty()) {
+        sj["missed_objects"] = left;
+        outcome = EpisodeOutcome::kMissedObjects;
       }
     }
-  } catch (const BackendFailure& e) {
-    // The robot (or the simulation) cannot go on: the record so far stands, with the reason.
-    outcome = EpisodeOutcome::kBackendFailure;
-    update_metrics();
-    record->metrics["error"] = e.what();
-    record->outcome = ToString(outcome);
-    if (on_step) on_step(*record, StepArtifacts{});
-    return outcome;
+    record->steps.push_back(sj);
+    End(outcome);
+    return false;
   }
-  update_metrics();
-  record->outcome = ToString(outcome);
-  if (on_step) on_step(*record, StepArtifacts{});
-  return outcome;
+  if (++e.layout_seen[LayoutSignature(e.scene)] > config_.max_state_repeats) {
+    record->steps.push_back(sj);
+    End(EpisodeOutcome::kRepeatedState);
+    return false;
+  }
+  return true;
+}
+
+// Decide: push-loop breaking -> predicates -> plan -> IK backtracking, down the fallback ladder.
+bool Executor::Decide() {
+  Episode& e = *episode_;
+  EpisodeRecord* record = e.record;
+  nlohmann::json& sj = e.sj;
+  StepArtifacts& artifacts = e.artifacts;
+  const perception::TabletopScene& scene = e.scene;
+  const int step = e.step;
+
+  // Push loops (thesis §3.4): an object pushed since the last grasp that is back where an earlier
+  // push of it started has gone round a cycle. Forbid the directions it was pushed in from there
+  // (until the next grasp), so the memoryless planner cannot send it round again.
+  nlohmann::json loops = nlohmann::json::array();
+  for (const auto& o : scene.objects)
+    for (const Eigen::Vector3d& d : e.loop_guard.Check(o.id, o.centroid_B))
+      loops.push_back({{"object", planning::ObjectName(o.id)}, {"direction_m", ToJson(d)}});
+  e.loop_breaks = e.loop_guard.breaks();
+  if (!loops.empty()) sj["push_loops_broken"] = loops;
+
+  // Symbolic state and plan, first with the predicates as configured, then down the fallback
+  // ladder (ExecutorConfig::relaxations) while no plan is found. The last rung tried stands.
+  const JointVector q_now = backend_->joints();
+  planning::TableClearingProblem problem;
+  double predicates_s = 0, planning_s = 0, motion_time_s = 0;
+  nlohmann::json unclearable;
+  std::size_t rung = 0;
+  std::unique_ptr<pddl::Planner>& planner = e.planner;
+  const std::string& domain = e.domain;
+  const pddl::SearchLimits& limits = e.limits;
+  planning::BacktrackingResult& plan = e.plan;
+  std::map<std::string, MotionResult>& motions = e.motions;
+  for (;; ++rung) {
+    planning::PredicateConfig rung_config = e.predicate_config;
+    if (rung > 0) {
+      rung_config.contact_tolerance_m = config_.relaxations[rung - 1].contact_tolerance_m;
+      rung_config.grasp_clearance_m = config_.relaxations[rung - 1].grasp_clearance_m;
+    }
+    auto t0 = Clock::now();
+    e.state = std::make_unique<planning::SymbolicState>(planning::ComputeSymbolicState(scene, e.gripper, rung_config));
+    predicates_s += Since(t0);
+    const planning::SymbolicState& state = *e.state;
+
+    problem = planning::ToProblem(state, "step_" + std::to_string(step));
+    // Push-loop breaking: directions forbidden for an object become ik_unfeasible_dir facts.
+    for (const auto& so : state.objects) {
+      for (int k = 0; k < 4; ++k) {
+        const bool forbid = config_.push == PushMode::kOff || e.loop_guard.Forbidden(so.id, so.geometry.frame.directions_B[k]);
+        if (forbid) problem.init.push_back({"ik_unfeasible_dir", {so.name, planning::DirectionNames()[k]}});
+      }
+    }
+
+    // Plan with IK backtracking; the oracle builds (and caches) the motion of an action.
+    motions.clear();
+    auto oracle = [&](const pddl::PlanStep& action) {
+      const auto t_oracle = Clock::now();
+      const planning::Feasibility verdict =
+          CheckAction(state, action, q_now, e.grasps, rung_config.geometry.pregrasp_distance_m, &motions);
+      motion_time_s += Since(t_oracle);
+      return verdict;
+    };
+    t0 = Clock::now();
+    plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+    unclearable = nlohmann::json();
+    if (plan.outcome == planning::BacktrackingOutcome::kNoPlan && plan.planner_status == pddl::PlanStatus::kUnsolvable &&
+        problem.goal_removed.size() > 1) {
+      // Proven: not every object can be cleared, whatever the order (e.g. two too-wide objects that
+      // block each other's neighbours). Keep in the goal only the objects that can be removed on
+      // their own, and clear those; the others are reported with what blocks them.
+      std::vector<std::string> clearable, left;
+      for (const auto& o : problem.goal_removed) {
+        planning::TableClearingProblem single = problem;
+        single.goal_removed = {o};
+        pddl::PlanningInput input;
+        input.domain_text = domain;
+        input.problem_text = planning::WriteProblemPddl(single);
+        (planner->Solve(input, limits).status == pddl::PlanStatus::kSolved ? clearable : left).push_back(o);
+      }
+      unclearable = left;
+      if (!clearable.empty()) {
+        problem.goal_removed = clearable;
+        plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+      }
+    }
+    planning_s += Since(t0);
+    const bool found = plan.outcome == planning::BacktrackingOutcome::kFeasible && !plan.plan.empty();
+    if (found || rung == config_.relaxations.size()) break;
+  }
+  e.problem = problem;
+  e.rung = rung;
+  const planning::SymbolicState& state = *e.state;
+  AddTime("predicates", "predicates_s", predicates_s, &e.stage_time_s, &sj);
+  artifacts.state = &state;
+  artifacts.relaxation_rung = static_cast<int>(rung);
+  if (rung > 0) {
+    sj["relaxation"] = {{"rung", rung},
+                        {"contact_tolerance_m", config_.relaxations[rung - 1].contact_tolerance_m},
+                        {"grasp_clearance_m", config_.relaxations[rung - 1].grasp_clearance_m}};
+  }
+  if (!unclearable.is_null()) sj["unclearable_objects"] = unclearable;
+  nlohmann::json facts = nlohmann::json::array();
+  for (const auto& f : state.facts) {
+    std::string text = "(" + f.atom.predicate;
+    for (const auto& a : f.atom.args) text += " " + a;
+    facts.push_back({{"fact", text + ")"}, {"reason", f.reason}});
+  }
+  sj["facts"] = facts;
+  nlohmann::json geometry = nlohmann::json::array();
+  for (const auto& so : state.objects) {
+    const auto& g = so.geometry;
+    const Eigen::Vector3d x_G = g.grasp.X_BG.linear().col(0);
+    nlohmann::json pushes = nlohmann::json::array();
+    for (const auto& p : g.push) pushes.push_back({{"length_m", p.length_m}, {"cost", p.cost}, {"off_table", p.off_table}});
+    geometry.push_back({{"object", so.name},
+                        {"extents_m", ToJson(g.frame.extents_m)},
+                        {"top_m", g.frame.top_height_m},
+                        {"graspable", g.grasp.graspable},
+                        {"grasp_reason", g.grasp.reason},
+                        {"grasp_position_m", ToJson(Eigen::Vector3d(g.grasp.X_BG.translation()))},
+                        {"grasp_closing_yaw_rad", std::atan2(x_G.y(), x_G.x())},
+                        {"pushes", pushes}});
+  }
+  sj["geometry"] = geometry;
+  sj["fcl_queries"] = state.stats.fcl_queries;
+  AddTime("planning", "planning_s", planning_s - motion_time_s, &e.stage_time_s, &sj);
+  AddTime("motion", "motion_s", motion_time_s, &e.stage_time_s, &sj);
+  artifacts.problem_pddl = planning::WriteProblemPddl(plan.problem);
+  e.backtracks += static_cast<int>(plan.rejected.size());
+  nlohmann::json plan_text = nlohmann::json::array();
+  for (const auto& s : plan.plan) plan_text.push_back(s.Text());
+  sj["plan"] = plan_text;
+  sj["plan_cost"] = plan.cost;
+  sj["planner_iterations"] = plan.iterations;
+  nlohmann::json rejected = nlohmann::json::array();
+  for (const auto& r : plan.rejected) rejected.push_back({{"action", r.action.Text()}, {"reason", r.reason}});
+  sj["rejected"] = rejected;
+  sj["dropped_objects"] = plan.dropped_objects;
+  if (step == 0) {
+    record->first_plan.clear();
+    for (const auto& s : plan.plan) record->first_plan.push_back(s.Text());
+  }
+  if (plan.outcome != planning::BacktrackingOutcome::kFeasible || plan.plan.empty()) {
+    // Why the remaining objects cannot be cleared.
+    nlohmann::json reasons = nlohmann::json::array();
+    for (const auto& so : state.objects) {
+      nlohmann::json why = {{"object", so.name}};
+      if (!so.geometry.grasp.graspable) why["grasp"] = "not graspable: " + so.geometry.grasp.reason;
+      if (std::find(plan.dropped_objects.begin(), plan.dropped_objects.end(), so.name) != plan.dropped_objects.end())
+        why["unreachable"] = "every action infeasible";
+      // What blocks it: the facts naming it as the blocked object.
+      nlohmann::json blocked = nlohmann::json::array();
+      for (const auto& f : state.facts)
+        if (f.atom.args.size() >= 2 && f.atom.args[1] == so.name && f.atom.args[0] != so.name) {
+          std::string text = "(" + f.atom.predicate;
+          for (const auto& a : f.atom.args) text += " " + a;
+          blocked.push_back(text + ")");
+        }
+      if (!blocked.empty()) why["blocked_by"] = blocked;
+      reasons.push_back(why);
+    }
+    sj["no_plan"] = {{"outcome", planning::ToString(plan.outcome)}, {"planner", plan.planner_message}, {"objects", reasons}};
+    record->steps.push_back(sj);
+    artifacts.chosen_action = "no plan";  // the last images show what is left and what blocks it
+    e.outcome = EpisodeOutcome::kNoPlan;
+    if (on_step) on_step(*record, artifacts);
+    End(EpisodeOutcome::kNoPlan);
+    return false;
+  }
+
+  e.decision = Decision{};
+  e.decision.frame = artifacts.frame;
+  e.decision.segmentation = artifacts.segmentation;
+  e.decision.scene = &e.scene;
+  e.decision.state = &state;
+  e.decision.plan = &plan;
+  e.decision.relaxation_rung = static_cast<int>(rung);
+  e.decision.chosen = ActionFromPlanStep(plan.plan.front(), state);
+  e.decision.step = &e.sj;
+  e.decided = true;
+  return true;
+}
+
+// Act: execute the action -> execution report -> ground-truth effects -> bookkeeping.
+void Executor::Execute(const Action& action, const MotionResult& motion) {
+  Episode& e = *episode_;
+  EpisodeRecord* record = e.record;
+  nlohmann::json& sj = e.sj;
+  const std::string text = action.Text();
+  const perception::TabletopObject* seen_target = nullptr;
+  for (const auto& o : e.scene.objects)
+    if (o.id == action.object) seen_target = &o;
+  DECLUTTER_DEMAND(seen_target != nullptr, text);
+  e.artifacts.chosen_action = text;
+  sj["action"] = text;
+
+  const std::vector<TrueObject> before = ground_truth_ ? ground_truth_->Objects() : std::vector<TrueObject>{};
+  const ObjectId true_target = ground_truth_ ? NearestTrueObject(before, seen_target->centroid_B) : ObjectId();
+  const auto t0 = Clock::now();
+  const MotionExecution exec = ExecuteMotion(motion.motion, backend_);
+  AddTime("execution", "execution_s", Since(t0), &e.stage_time_s, &sj);
+  sj["execution"] = {{"completed", exec.completed}, {"failed_segment", exec.failed_segment},
+                     {"message", exec.message}, {"duration_s", exec.duration_s},
+                     {"max_tracking_error_rad", exec.max_tracking_error_rad}, {"held_after_close", exec.held_after_close},
+                     {"opening_after_close_m", exec.opening_after_close_m}};
+  if (!exec.completed) {
+    ++e.failed_executions;
+    backend_->home();
+  }
+  record->executed.push_back(text);
+  e.relaxed_actions += e.rung > 0;
+
+  const bool is_grasp = action.is_grasp();
+  if (is_grasp) {
+    ++e.grasps;
+    e.loop_guard.NoteGrasp();
+  } else {
+    ++e.pushes;
+  }
+
+  // Ground-truth effects: did the grasp land in the bin, what else moved.
+  if (ground_truth_) {
+    const std::vector<TrueObject> after = ground_truth_->Objects();
+    nlohmann::json disturbed = nlohmann::json::array();
+    bool target_in_bin = false;
+    for (const auto& t : after)
+      if (t.id == true_target) target_in_bin = t.place == ObjectPlace::kInBin;
+    for (const Disturbance& d :
+         FindDisturbances(before, after, true_target, config_.disturbance_translation_m, config_.disturbance_rotation_rad)) {
+      ++e.disturbances;
+      e.toppled += d.toppled;
+      disturbed.push_back({{"id", d.id.value()}, {"moved_m", d.moved_m}, {"turned_rad", d.turned_rad}, {"toppled", d.toppled}});
+    }
+    if (is_grasp && !target_in_bin) ++e.failed_grasps;
+    sj["true_target"] = true_target.value();
+    sj["grasp_succeeded"] = is_grasp ? nlohmann::json(target_in_bin) : nlohmann::json();
+    sj["disturbed"] = disturbed;
+    sj["truth_after"] = TrueStateJson(after);
+  }
+
+  // Tracking and push-loop bookkeeping.
+  if (is_grasp) {
+    if (exec.held_after_close) e.tracker.NoteRemoved(action.object);
+  } else {
+    e.tracker.NotePush(action.object, action.length_m * action.direction_B);
+    e.loop_guard.NotePush(action.object, seen_target->centroid_B, action.direction_B);
+  }
+}
+
+// Record: the step joins the record; the action budget.
+void Executor::RecordStep() {
+  Episode& e = *episode_;
+  e.record->steps.push_back(e.sj);
+  UpdateMetrics();
+  if (on_step) on_step(*e.record, e.artifacts);
+  if (e.grasps + e.pushes >= e.budget) End(EpisodeOutcome::kActionBudget);
+}
+
+bool Executor::Observe() {
+  if (done()) return false;
+  episode_->decided = false;
+  try {
+    return Sense() && Decide();
+  } catch (const BackendFailure& failure) {
+    EndWithBackendFailure(failure);
+    return false;
+  }
+}
+
+bool Executor::Act(const std::optional<Action>& override_action) {
+  if (done()) return false;
+  Episode& e = *episode_;
+  if (!e.decided) throw Error("executor: Act() without a decision (call Observe() first)");
+  const planning::SymbolicState& state = *e.state;
+  Action action = e.decision.chosen;
+  const MotionResult* motion = nullptr;
+  MotionResult caller_motion;
+  if (!override_action) {
+    motion = &e.motions.at(action.Text());
+  } else {
+    // The caller's action: an object of this step's state, a push direction of it, and a motion
+    // that passes the same IK check as the planner's actions. Nothing changes if it does not.
+    action = *override_action;
+    const planning::SymbolicObject* object = state.FindObject(planning::ObjectName(action.object));
+    if (!object) {
+      std::string names;
+      for (const auto& so : state.objects) names += " " + so.name;
+      throw BadInput("action " + action.Text() + ": no object " + planning::ObjectName(action.object) +
+                     " in this step's state (objects:" + names + ")");
+    }
+    if (!action.is_grasp()) {
+      if (action.direction < 0 || action.direction >= 4)
+        throw BadInput("action " + action.Text() + ": direction must be 0..3, got " + std::to_string(action.direction));
+      if (!(action.length_m >= 0) || !std::isfinite(action.length_m))
+        throw BadInput("action " + action.Text() + ": length_m must be >= 0 (0: the planner's length)");
+      const planning::PushGeometry& p = object->geometry.push[action.direction];
+      action.direction_B = p.direction_B;
+      if (action.length_m == 0) action.length_m = p.length_m;
+    }
+    const pddl::PlanStep step = action.ToPlanStep();
+    const double planned_length =
+        action.is_grasp() ? 0.0 : object->geometry.push[action.direction].length_m;
+    const auto cached = e.motions.find(step.Text());
+    if (cached != e.motions.end() && action.length_m == planned_length) {
+      caller_motion = cached->second;
+    } else {
+      std::map<std::string, MotionResult> motions;
+      planning::PredicateConfig rung_config = e.predicate_config;
+      const planning::Feasibility verdict =
+          CheckAction(state, step, backend_->joints(), e.grasps, rung_config.geometry.pregrasp_distance_m, &motions,
+                      action.is_grasp() ? 0.0 : action.length_m);
+      if (!motions.count(step.Text()))
+        throw BadInput("action " + step.Text() + ": infeasible: " + verdict.reason);
+      caller_motion = motions[step.Text()];
+    }
+    if (!caller_motion.ok())
+      throw BadInput("action " + step.Text() + ": infeasible: " + caller_motion.segment + ": " + caller_motion.reason);
+    motion = &caller_motion;
+    e.sj["action_source"] = "caller";
+  }
+  e.decided = false;
+  try {
+    Execute(action, *motion);
+    RecordStep();
+  } catch (const BackendFailure& failure) {
+    EndWithBackendFailure(failure);
+  }
+  return !done();
+}
+
+bool Executor::Step(const std::optional<Action>& action) { return Observe() && Act(action); }
+
+EpisodeOutcome Executor::Run(EpisodeRecord* record) {
+  // Every step either executes one action or ends the episode; the action budget bounds the loop.
+  if (Begin(record))
+    while (Observe() && Act()) {
+    }
+  return outcome();
+}
+
+std::vector<Action> Executor::LegalActions() const {
+  std::vector<Action> legal;
+  if (!decision()) return legal;
+  const Episode& e = *episode_;
+  const pddl::PddlDomain domain = pddl::ParseDomain(e.domain, "table_clearing.pddl");
+  const pddl::PddlProblem problem = pddl::ParseProblem(planning::WriteProblemPddl(e.problem), "problem", domain);
+  const pddl::GroundTask task = pddl::Ground(domain, problem);
+  const std::set<int> init(task.init.begin(), task.init.end());
+  for (std::size_t i = 0; i < task.operators.size(); ++i) {
+    const pddl::GroundOperator& op = task.operators[i];
+    bool holds = true;
+    for (int a : op.pre.pos) holds = holds && init.count(a) > 0;
+    for (int a : op.pre.neg) holds = holds && init.count(a) == 0;
+    if (!holds) continue;
+    pddl::PlanStep step;
+    step.action = task.action_names[op.action];
+    for (int arg : op.args) step.args.push_back(task.object_names[arg]);
+    legal.push_back(ActionFromPlanStep(step, *e.state));
+  }
+  std::sort(legal.begin(), legal.end(), [](const Action& a, const Action& b) { return a.Text() < b.Text(); });
+  return legal;
 }
 
 }  // namespace declutter::control

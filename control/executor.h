@@ -13,6 +13,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -143,12 +144,64 @@ struct StepArtifacts {
   std::string problem_pddl;                            ///< the PDDL problem of this step
 };
 
-/// Runs episodes on one backend.
+/// An action crossing the planner/executor boundary, as a typed value (the record keeps its PDDL
+/// text, Text()). Objects are named by their id in the step's state: the tracked id with depth
+/// perception, the scene id with ground truth (planning::ObjectName gives "o<id>").
+struct Action {
+  enum class Type { kGrasp, kPush };
+  Type type = Type::kGrasp;
+  ObjectId object;              ///< the object grasped or pushed
+  int direction = -1;           ///< push: which of the object's four push directions (planning::DirectionNames)
+  /// Push: unit direction in B and length [m], filled from the state the action was planned in. A
+  /// caller's override may give length_m > 0 to push farther or shorter than the planner's length.
+  Eigen::Vector3d direction_B = Eigen::Vector3d::Zero();
+  double length_m = 0.0;
+
+  static Action Grasp(ObjectId object);
+  static Action Push(ObjectId object, int direction, double length_m = 0.0);
+  bool is_grasp() const { return type == Type::kGrasp; }
+  /// The PDDL text, e.g. "(grasp o3)", "(push o3 dir1)".
+  std::string Text() const;
+  /// The PDDL plan step.
+  pddl::PlanStep ToPlanStep() const;
+};
+
+/// The typed action of plan step `step` in `state` (a push's direction and length from the object's
+/// geometry). Throws BadInput naming the step for an unknown action, object or direction.
+Action ActionFromPlanStep(const pddl::PlanStep& step, const planning::SymbolicState& state);
+
+/// What the sense and decide phases of the current step produced (valid from Observe() returning
+/// true until the next Act()).
+struct Decision {
+  const perception::DepthFrame* frame = nullptr;  ///< the frame sensed (null in ground-truth mode without on_step)
+  const perception::SegmentationResult* segmentation = nullptr;  ///< its segmentation (null in ground-truth mode)
+  const perception::TabletopScene* scene = nullptr;  ///< the tracked objects
+  const planning::SymbolicState* state = nullptr;    ///< the symbolic state on the rung that stood
+  const planning::BacktrackingResult* plan = nullptr;///< the plan after IK backtracking (feasible, non-empty)
+  int relaxation_rung = 0;                           ///< the fallback ladder's rung (0: the predicates as configured)
+  Action chosen;                                     ///< the declutter policy's choice: the plan's first action
+  const nlohmann::json* step = nullptr;              ///< the step's record so far
+};
+
+/// Runs episodes on one backend. An episode is a loop over named phases that every caller shares:
+///
+///     Begin(record);                     // start counts, arm home
+///     while (Observe() && Act()) {}      // Observe = sense + decide; Act = act + record
+///
+/// Run() is exactly that loop. An outside caller (the Python module) steps it the same way and may
+/// pass its own action to Act(); whatever it does, the stop rules, budgets and record are the same.
+/// Sense: frame -> segmentation -> tracked objects (or the ground truth's objects); ends the
+/// episode on budgets, an empty table, a perception failure or a repeated layout. Decide: push-loop
+/// breaking -> predicates -> plan -> IK backtracking, down the fallback ladder; ends it when no
+/// plan exists. Act: execute -> execution report -> ground-truth effects -> tracker and loop guard
+/// bookkeeping -> record; ends it on the action budget. A BackendFailure in any phase ends it with
+/// outcome backend_failure, the record kept.
 class Executor {
  public:
   /// `ground_truth` may be null (a real robot). `world` gives the bin and home poses.
   Executor(Backend* backend, const GroundTruth* ground_truth, const Kinematics* kinematics, WorldSpec world,
            ExecutorConfig config);
+  ~Executor();
 
   /// Called after every step with the record so far and the step's artifacts.
   std::function<void(const EpisodeRecord&, const StepArtifacts&)> on_step;
@@ -156,20 +209,55 @@ class Executor {
   /// Runs one episode to its end and returns its outcome; `*record` holds everything.
   EpisodeOutcome Run(EpisodeRecord* record);
 
+  /// Starts an episode recorded in `*record` (which must outlive it): the start counts, the arm
+  /// home. False if the episode already ended (home not reached: backend_failure).
+  bool Begin(EpisodeRecord* record);
+  /// Sense and decide for the next step. True when an action is ready (decision()); false when
+  /// the episode ended (outcome()).
+  bool Observe();
+  /// Executes `action` (default: the decision's chosen action) and records the step. True while
+  /// the episode goes on. A caller's action must name an object of the state and, for a push, one
+  /// of its directions, and must pass the IK check; else BadInput is thrown and nothing changes
+  /// (the same decision stands). Such a step is recorded with "action_source": "caller".
+  bool Act(const std::optional<Action>& action = std::nullopt);
+  /// One whole step: Observe() and, if an action is ready, Act(action). True while the episode goes on.
+  bool Step(const std::optional<Action>& action = std::nullopt);
+
+  /// The current step's decision (Observe() returned true and Act() has not run yet), else null.
+  const Decision* decision() const;
+  /// The actions whose PDDL preconditions hold in the current decision's problem (the push-loop
+  /// breaking's forbidden directions included), unchecked by IK; empty without a decision.
+  std::vector<Action> LegalActions() const;
+  /// True once the episode has ended (or before Begin()).
+  bool done() const;
+  /// The outcome (kActionBudget's "running" placeholder until done()).
+  EpisodeOutcome outcome() const;
+  const ExecutorConfig& config() const { return config_; }
+
  private:
+  struct Episode;
   /// The IK backtracking's oracle (thesis Algorithm 1): builds the motion of `action` in `state`
   /// from `q_now` (a grasp also turned by 180 deg, the fingers being interchangeable), stores it in
   /// `*motions` under the action's text and says whether it is feasible. `drops` is the number of
-  /// grasps so far (which bin quadrant the drop goes to).
+  /// grasps so far (which bin quadrant the drop goes to). `push_length_m` > 0 replaces the state's
+  /// push length.
   planning::Feasibility CheckAction(const planning::SymbolicState& state, const pddl::PlanStep& action,
                                     const JointVector& q_now, int drops, double pregrasp_distance_m,
-                                    std::map<std::string, MotionResult>* motions) const;
+                                    std::map<std::string, MotionResult>* motions, double push_length_m = 0) const;
+  bool Sense();
+  bool Decide();
+  void Execute(const Action& action, const MotionResult& motion);
+  void RecordStep();
+  void End(EpisodeOutcome outcome);
+  void EndWithBackendFailure(const BackendFailure& e);
+  void UpdateMetrics();
 
   Backend* backend_;
   const GroundTruth* ground_truth_;
   const Kinematics* kinematics_;
   WorldSpec world_;
   ExecutorConfig config_;
+  std::unique_ptr<Episode> episode_;
 };
 
 }  // namespace declutter::control
