@@ -8,7 +8,7 @@
 /// - `thesis`, the thesis' lab objects (ThesisCatalogue: 6 x 15 x 6 cm boxes, 8 cm cubes, ...) in its
 ///   kinds of clusters: touching rows, a box on a box, boxes standing on a side face.
 /// Objects are placed as real clutter — most next to an earlier object with a small gap, some
-/// resting on another — inside the band of top-down reach (0.3-0.8 m from the J1 axis) unless asked
+/// resting on another — inside the band of top-down reach (0.3-0.8 m from the J1 axis, docs/facts/mujoco.md) unless asked
 /// for unreachable ones; then settled by simulation in the full world (arm at home), with objects
 /// that fell off, toppled, kept moving or ended unsupported re-placed, a bounded number of times.
 /// Which objects are removable is not the generator's business: sim::IsRemovable decides it from
