@@ -53,6 +53,8 @@ add_subdirectory(control)
 add_subdirectory(control/ros)
 add_subdirectory(sim)
 add_subdirectory(tools)
+# The Python module (python/CMakeLists.txt: built when pybind11 and a Python with numpy are found).
+add_subdirectory(python)
 if(DECLUTTER_WITH_ROS)
   target_link_libraries(declutter PRIVATE declutter_ros)
 endif()

@@ -388,6 +388,14 @@ Executor::~Executor() = default;
 
 bool Executor::done() const { return !episode_ || episode_->done; }
 EpisodeOutcome Executor::outcome() const { return episode_ ? episode_->outcome : EpisodeOutcome::kActionBudget; }
+const StepArtifacts& Executor::current_artifacts() const {
+  static const StepArtifacts kNone;
+  return episode_ ? episode_->artifacts : kNone;
+}
+const nlohmann::json& Executor::current_step() const {
+  static const nlohmann::json kNone;
+  return episode_ ? episode_->sj : kNone;
+}
 const Decision* Executor::decision() const { return episode_ && episode_->decided ? &episode_->decision : nullptr; }
 
 void Executor::UpdateMetrics() {
@@ -485,6 +493,8 @@ bool Executor::Sense() {
   Episode& e = *episode_;
   EpisodeRecord* record = e.record;
   ++e.step;
+  e.artifacts = StepArtifacts{};
+  e.sj = nlohmann::json();
   if (Since(e.t_episode) > config_.wall_time_budget_s) {
     End(EpisodeOutcome::kWallTimeBudget);
     return false;

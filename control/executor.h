@@ -228,6 +228,12 @@ class Executor {
   /// The actions whose PDDL preconditions hold in the current decision's problem (the push-loop
   /// breaking's forbidden directions included), unchecked by IK; empty without a decision.
   std::vector<Action> LegalActions() const;
+  /// What the current step sensed and decided so far (frame, segmentation, scene, state): valid
+  /// from Observe() until the next Observe(), also when Observe() ended the episode (empty where
+  /// it ended before sensing).
+  const StepArtifacts& current_artifacts() const;
+  /// The current step's record so far (null JSON before the first Observe()).
+  const nlohmann::json& current_step() const;
   /// True once the episode has ended (or before Begin()).
   bool done() const;
   /// The outcome (kActionBudget's "running" placeholder until done()).

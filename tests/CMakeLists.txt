@@ -72,3 +72,18 @@ if(DECLUTTER_PYTHON)
                    ${DECLUTTER_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/repository/test_repository.py)
   set_tests_properties("repository: references, docs and the planner's includes" PROPERTIES TIMEOUT 120)
 endif()
+
+# The Python module (python/, issue 18): pytest with the module from the build tree, the CLI beside it,
+# and the examples (tiny scenes). Only where the module is built.
+if(TARGET declutter_python AND DECLUTTER_PYTHON_MODULE_PYTHON)
+  execute_process(COMMAND "${DECLUTTER_PYTHON_MODULE_PYTHON}" -c "import pytest" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+  if(_rc EQUAL 0)
+    add_test(NAME "python: the declutter module, the same episode as the CLI, the examples"
+             COMMAND ${CMAKE_COMMAND} -E env PYTHONDONTWRITEBYTECODE=1 PYTHONPATH=${CMAKE_BINARY_DIR}/python
+                     DECLUTTER_SOURCE_DIR=${CMAKE_SOURCE_DIR} DECLUTTER_BINARY_DIR=${CMAKE_BINARY_DIR}
+                     ${DECLUTTER_PYTHON_MODULE_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties("python: the declutter module, the same episode as the CLI, the examples" PROPERTIES TIMEOUT 900)
+  else()
+    message(STATUS "declutter: ${DECLUTTER_PYTHON_MODULE_PYTHON} has no pytest: the Python module's tests are not registered")
+  endif()
+endif()

@@ -20,6 +20,7 @@
 #include "tools/cli.h"
 #include "tools/episode_output.h"
 #include "tools/episode_seed.h"
+#include "tools/sim_episode.h"
 #ifdef DECLUTTER_WITH_ROS
 #include "control/ros/ros_backend.h"
 #endif
@@ -90,15 +91,6 @@ constexpr const char* kReplayHelp =
     "first diverged. The re-run is written to --out (default: a sibling directory DIR.replay).\n"
     "exit codes: 0 reproduced, 7 diverged, 2 bad input.\n";
 
-struct EpisodeSpec {
-  sim::Scene scene;
-  nlohmann::json scene_json;  // exactly what the record stores; `scene` is read from it
-  std::uint64_t seed = 0;
-  bool noise = true;
-  control::ExecutorConfig config;
-  nlohmann::json config_json = nlohmann::json::object();  // the config file's JSON merged with the options
-};
-
 int ExitCodeFor(control::EpisodeOutcome outcome) {
   switch (outcome) {
     case control::EpisodeOutcome::kCleared: return static_cast<int>(ExitCode::kOk);
@@ -113,40 +105,11 @@ int ExitCodeFor(control::EpisodeOutcome outcome) {
 // Runs one episode and writes its directory; returns the outcome and fills `*record`.
 control::EpisodeOutcome RunEpisode(const EpisodeSpec& spec, const EpisodeOutputOptions& output,
                                    const std::string& command_line, control::EpisodeRecord* record) {
-  sim::SimWorld world(spec.scene);
-  sim::KinectConfig kinect_config;
-  kinect_config.noise.enabled = spec.noise;
-  sim::SyntheticKinect kinect(world.model(), kinect_config, EpisodeKinectSeed(spec.seed));
-  sim::SimBackend backend(&world, {}, [&](sim::SimWorld& w) { return kinect.Capture(w.data()); });
-  sim::SimGroundTruth truth(&world);
-  const control::Kinematics kinematics;
-  control::Executor executor(&backend, &truth, &kinematics, spec.scene.world, spec.config);
-
-  const std::string config_text = spec.config_json.dump();
-  record->header = {{"format", "declutter-episode-1"},
-                    {"build_revision", BuildRevision()},
-                    {"command", command_line},
-                    {"seed", spec.seed},
-                    {"noise", spec.noise},
-                    {"images", output.images},
-                    {"config", spec.config_json},
-                    {"effective_config", spec.config.ToJson()},
-                    {"config_hash", HashHex(config_text)},
-                    {"kinect", sim::ToJson(kinect_config)},
-                    {"scene", spec.scene_json},
-                    {"scene_hash", HashHex(spec.scene_json.dump())}};
-  EpisodeWriter writer(output);
-  executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) { writer.OnStep(r, a); };
-  control::EpisodeOutcome outcome;
-  try {
-    outcome = executor.Run(record);
-  } catch (...) {
-    record->outcome = "crashed";
-    writer.Finish(*record);  // keep what was recorded so far
-    throw;
-  }
-  const std::string video = writer.Finish(*record);
+  SimEpisode episode(spec, output, command_line);
+  const control::EpisodeOutcome outcome = episode.Run();
+  const std::string video = episode.Finish();
   if (!video.empty()) std::fprintf(stderr, "%s\n", video.c_str());
+  *record = episode.record();
   return outcome;
 }
 
@@ -262,8 +225,7 @@ int RunRun(const std::vector<std::string>& tokens) {
   // The episode starts from the scene exactly as its record stores it (text round trip), so that
   // `declutter replay` starts from bit-identical poses.
   if (backend == "sim") {
-    spec.scene_json = ParseJson(sim::SceneToText(spec.scene), "scene");
-    spec.scene = sim::SceneFromJson(spec.scene_json, "scene", DefaultWorldSpec());
+    SetSceneFromRecordText(spec.scene, &spec);
   }
   nlohmann::json config_json = !executor_config.empty() ? LoadJsonFile(executor_config) : nlohmann::json::object();
   spec.config_json = MergeOptions(config_json, args);

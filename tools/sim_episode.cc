@@ -1,0 +1,67 @@
+#include "tools/sim_episode.h"
+
+#include "common/hash.h"
+#include "common/json_reader.h"
+#include "common/paths.h"
+#include "sim/scene_io.h"
+#include "tools/episode_seed.h"
+
+namespace declutter::tools {
+
+void SetSceneFromRecordText(const sim::Scene& scene, EpisodeSpec* spec) {
+  spec->scene_json = ParseJson(sim::SceneToText(scene), "scene");
+  spec->scene = sim::SceneFromJson(spec->scene_json, "scene", DefaultWorldSpec());
+}
+
+SimEpisode::SimEpisode(const EpisodeSpec& spec, const EpisodeOutputOptions& output, const std::string& command_line)
+    : output_(output) {
+  world_ = std::make_unique<sim::SimWorld>(spec.scene);
+  kinect_config_.noise.enabled = spec.noise;
+  kinect_ = std::make_unique<sim::SyntheticKinect>(world_->model(), kinect_config_, EpisodeKinectSeed(spec.seed));
+  backend_ = std::make_unique<sim::SimBackend>(world_.get(), sim::SimBackendConfig{},
+                                               [this](sim::SimWorld& w) { return kinect_->Capture(w.data()); });
+  truth_ = std::make_unique<sim::SimGroundTruth>(world_.get());
+  executor_ = std::make_unique<control::Executor>(backend_.get(), truth_.get(), &kinematics_, spec.scene.world, spec.config);
+
+  const std::string config_text = spec.config_json.dump();
+  record_.header = {{"format", "declutter-episode-1"},
+                    {"build_revision", BuildRevision()},
+                    {"command", command_line},
+                    {"seed", spec.seed},
+                    {"noise", spec.noise},
+                    {"images", output.images},
+                    {"config", spec.config_json},
+                    {"effective_config", spec.config.ToJson()},
+                    {"config_hash", HashHex(config_text)},
+                    {"kinect", sim::ToJson(kinect_config_)},
+                    {"scene", spec.scene_json},
+                    {"scene_hash", HashHex(spec.scene_json.dump())}};
+  if (!output_.dir.empty()) writer_ = std::make_unique<EpisodeWriter>(output_);
+  executor_->on_step = [this](const control::EpisodeRecord& r, const control::StepArtifacts& a) {
+    if (writer_) writer_->OnStep(r, a);
+    last_artifacts_ = a;
+    if (on_step) on_step(r, a);
+  };
+}
+
+SimEpisode::~SimEpisode() = default;
+
+control::EpisodeOutcome SimEpisode::Run() {
+  control::EpisodeOutcome outcome;
+  try {
+    outcome = executor_->Run(&record_);
+  } catch (...) {
+    FinishCrashed();
+    throw;
+  }
+  return outcome;
+}
+
+std::string SimEpisode::Finish() { return writer_ ? writer_->Finish(record_) : std::string(); }
+
+void SimEpisode::FinishCrashed() {
+  record_.outcome = "crashed";
+  if (writer_) writer_->Finish(record_);  // keep what was recorded so far
+}
+
+}  // namespace declutter::tools
