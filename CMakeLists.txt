@@ -41,6 +41,9 @@ function(declutter_module name dir)
   add_library(${name} STATIC ${_srcs})
   target_include_directories(${name} PUBLIC "${CMAKE_SOURCE_DIR}")
   target_link_libraries(${name} PUBLIC ${ARGN})
+  # Position-independent (-fPIC), so that the Python module (python/) can link the libraries into a
+  # shared object.
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
 add_subdirectory(common)

@@ -31,11 +31,7 @@ pybind11_add_module(declutter_python MODULE NO_EXTRAS declutter_module.cc
                     ${CMAKE_SOURCE_DIR}/tools/sim_episode.cc ${CMAKE_SOURCE_DIR}/tools/episode_output.cc)
 target_link_libraries(declutter_python PRIVATE declutter_sim declutter_control declutter_planning declutter_perception
                       declutter_pddl declutter_common)
-# The static libraries (position-independent executables' code, Debian's default -fPIE) are linked into
-# a shared object: -Bsymbolic binds their symbols inside it. Thread-local data needs real PIC (the
-# local-exec TLS model of PIE cannot be relocated in a shared object): the two libraries with
-# thread_local buffers (pddl/search.cc, sim/kinect_noise.cc) are compiled with -fPIC.
-target_link_options(declutter_python PRIVATE -Wl,-Bsymbolic)
-set_target_properties(declutter_pddl declutter_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The project's static libraries are compiled position-independent (declutter_module in the top
+# CMakeLists.txt), so they link into this shared object.
 set_target_properties(declutter_python PROPERTIES OUTPUT_NAME declutter LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python")
 set(DECLUTTER_PYTHON_MODULE_PYTHON "${DECLUTTER_PYTHON_MODULE_PYTHON}" PARENT_SCOPE)
