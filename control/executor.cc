@@ -295,6 +295,7 @@ planning::Feasibility Executor::CheckAction(const planning::SymbolicState& state
   return verdict;
 }
 
+<<<<<<< HEAD
 Action Action::Grasp(ObjectId object) {
   Action a;
   a.type = Type::kGrasp;
@@ -347,6 +348,18 @@ struct Executor::Episode {
   planning::PredicateConfig predicate_config;
   std::unique_ptr<pddl::Planner> planner;
   std::string domain;
+=======
+EpisodeOutcome Executor::Run(EpisodeRecord* record) {
+  DECLUTTER_THROW_UNLESS(record != nullptr);
+  const auto t_episode = Clock::now();
+  const planning::GripperModel gripper(DefaultGripperDimensions());
+  planning::PredicateConfig predicate_config = config_.predicates;
+  if (config_.push == PushMode::kFixed) predicate_config.geometry.push_length_rule = planning::PushLengthRule::kFixedMultiple;
+  std::unique_ptr<pddl::Planner> planner =
+      pddl::MakePlanner(pddl::PlannerName(config_.planner, config_.search), config_.fast_downward_path);
+  record->header["planner"] = planner->Describe();  // program, version, configuration, encoding
+  const std::string domain = planning::TableClearingDomainPddl();
+>>>>>>> main
   pddl::SearchLimits limits;
 
   ObjectTracker tracker;

@@ -20,7 +20,7 @@ namespace declutter::tools {
 
 const std::vector<ForwardedOption>& RunOptionsForwarded() {
   static const std::vector<ForwardedOption> options = {
-      {"planner"},      {"search"},          {"perception"},         {"push"},     {"max-actions"},
+      {"planner"},      {"search"},          {"fast-downward"},      {"perception"},         {"push"},     {"max-actions"},
       {"noise"},        {"config", true, true}, {"executor-config", true, true}, {"too-wide"}, {"object-set"},
       {"images", false, false, false},       {"video", false, false, false}};
   return options;

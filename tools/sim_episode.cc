@@ -37,6 +37,13 @@ SimEpisode::SimEpisode(const EpisodeSpec& spec, const EpisodeOutputOptions& outp
                     {"scene", spec.scene_json},
                     {"scene_hash", HashHex(spec.scene_json.dump())}};
   if (!output_.dir.empty()) writer_ = std::make_unique<EpisodeWriter>(output_);
+  // The rollout video: the world's state sampled at the frame rate of simulated time while it runs
+  // (the observer only reads, so the episode is the same with and without it).
+  if (writer_ && output_.video) {
+    trace_ = std::make_unique<sim::StateTrace>(world_->model(), output_.video_fps);
+    world_->set_step_observer([t = trace_.get()](const mjData& d) { t->Observe(d); });
+    writer_->AttachVideo(world_->model(), trace_.get());
+  }
   executor_->on_step = [this](const control::EpisodeRecord& r, const control::StepArtifacts& a) {
     if (writer_) writer_->OnStep(r, a);
     last_artifacts_ = a;
@@ -44,7 +51,9 @@ SimEpisode::SimEpisode(const EpisodeSpec& spec, const EpisodeOutputOptions& outp
   };
 }
 
-SimEpisode::~SimEpisode() = default;
+SimEpisode::~SimEpisode() {
+  if (world_) world_->set_step_observer({});
+}
 
 control::EpisodeOutcome SimEpisode::Run() {
   control::EpisodeOutcome outcome;
@@ -54,12 +63,17 @@ control::EpisodeOutcome SimEpisode::Run() {
     FinishCrashed();
     throw;
   }
+  world_->set_step_observer({});
   return outcome;
 }
 
-std::string SimEpisode::Finish() { return writer_ ? writer_->Finish(record_) : std::string(); }
+std::string SimEpisode::Finish() {
+  world_->set_step_observer({});
+  return writer_ ? writer_->Finish(record_) : std::string();
+}
 
 void SimEpisode::FinishCrashed() {
+  world_->set_step_observer({});
   record_.outcome = "crashed";
   if (writer_) writer_->Finish(record_);  // keep what was recorded so far
 }

@@ -14,6 +14,7 @@
 #include "control/executor.h"
 #include "control/kinematics.h"
 #include "sim/kinect.h"
+#include "sim/rollout_video.h"
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 #include "sim/sim_ground_truth.h"
@@ -69,6 +70,7 @@ class SimEpisode {
   control::Kinematics kinematics_;
   std::unique_ptr<control::Executor> executor_;
   std::unique_ptr<EpisodeWriter> writer_;
+  std::unique_ptr<sim::StateTrace> trace_;  // the rollout video's samples (output.video)
   control::EpisodeRecord record_;
   control::StepArtifacts last_artifacts_;
 };
