@@ -52,11 +52,9 @@ function(declutter_module name dir)
   target_include_directories(${name} PUBLIC "$<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>"
                                             "$<INSTALL_INTERFACE:${DECLUTTER_INSTALL_INCLUDEDIR}>")
   target_link_libraries(${name} PUBLIC ${ARGN})
-<<<<<<< HEAD
   # Position-independent (-fPIC), so that the Python module (python/) can link the libraries into a
   # shared object.
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-=======
   declutter_install_library(${name} ${dir})
 endfunction()
 
@@ -70,7 +68,6 @@ function(declutter_install_library name dir)
           ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}")
   file(GLOB _headers "${CMAKE_SOURCE_DIR}/${dir}/*.h")
   install(FILES ${_headers} DESTINATION "${DECLUTTER_INSTALL_INCLUDEDIR}/${dir}")
->>>>>>> main
 endfunction()
 
 add_subdirectory(common)

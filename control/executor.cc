@@ -295,7 +295,6 @@ planning::Feasibility Executor::CheckAction(const planning::SymbolicState& state
   return verdict;
 }
 
-<<<<<<< HEAD
 Action Action::Grasp(ObjectId object) {
   Action a;
   a.type = Type::kGrasp;
@@ -348,18 +347,6 @@ struct Executor::Episode {
   planning::PredicateConfig predicate_config;
   std::unique_ptr<pddl::Planner> planner;
   std::string domain;
-=======
-EpisodeOutcome Executor::Run(EpisodeRecord* record) {
-  DECLUTTER_THROW_UNLESS(record != nullptr);
-  const auto t_episode = Clock::now();
-  const planning::GripperModel gripper(DefaultGripperDimensions());
-  planning::PredicateConfig predicate_config = config_.predicates;
-  if (config_.push == PushMode::kFixed) predicate_config.geometry.push_length_rule = planning::PushLengthRule::kFixedMultiple;
-  std::unique_ptr<pddl::Planner> planner =
-      pddl::MakePlanner(pddl::PlannerName(config_.planner, config_.search), config_.fast_downward_path);
-  record->header["planner"] = planner->Describe();  // program, version, configuration, encoding
-  const std::string domain = planning::TableClearingDomainPddl();
->>>>>>> main
   pddl::SearchLimits limits;
 
   ObjectTracker tracker;
@@ -472,8 +459,8 @@ bool Executor::Begin(EpisodeRecord* record) {
   e.t_episode = Clock::now();
   e.predicate_config = config_.predicates;
   if (config_.push == PushMode::kFixed) e.predicate_config.geometry.push_length_rule = planning::PushLengthRule::kFixedMultiple;
-  const std::string planner_name = config_.planner == "builtin" ? config_.search : "fast-downward";
-  e.planner = pddl::MakePlanner(planner_name, config_.fast_downward_path);
+  e.planner = pddl::MakePlanner(pddl::PlannerName(config_.planner, config_.search), config_.fast_downward_path);
+  record->header["planner"] = e.planner->Describe();  // program, version, configuration, encoding
   e.domain = planning::TableClearingDomainPddl();
   e.limits.time_limit_s = config_.planner_time_limit_s;
 

@@ -73,7 +73,6 @@ if(DECLUTTER_PYTHON)
   set_tests_properties("repository: references, docs and the planner's includes" PROPERTIES TIMEOUT 120)
 endif()
 
-<<<<<<< HEAD
 # The Python module (python/, issue 18): pytest with the module from the build tree, the CLI beside it,
 # and the examples (tiny scenes). Only where the module is built.
 if(TARGET declutter_python AND DECLUTTER_PYTHON_MODULE_PYTHON)
@@ -88,11 +87,10 @@ if(TARGET declutter_python AND DECLUTTER_PYTHON_MODULE_PYTHON)
     message(STATUS "declutter: ${DECLUTTER_PYTHON_MODULE_PYTHON} has no pytest: the Python module's tests are not registered")
   endif()
 endif()
-=======
+
 # The installed package works for another project: install into a temporary prefix, build and run
 # tests/install/consumer against it (find_package(declutter), declutter::perception, declutter::pddl).
 add_test(NAME "install: a consumer project builds against the installed tree"
          COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_BINARY_DIR}/test_tmp_install -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
 set_tests_properties("install: a consumer project builds against the installed tree" PROPERTIES TIMEOUT 600)
->>>>>>> main
