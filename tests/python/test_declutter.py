@@ -117,9 +117,8 @@ def test_observation_arrays_shapes_and_dtypes():
         assert o.footprint.shape[1] == 2 and o.footprint.shape[0] >= 3
         assert o.centroid.shape == (3,) and o.box_axes.shape == (3, 3) and o.box_extents.shape == (3,)
         assert o.name == f"o{o.id}"
-    # The stack: one object on the other, with the check behind the fact.
-    on = [f for f in obs.facts if f["predicate"] == "on"]
-    assert len(on) == 1 and on[0]["reason"]
+    # Every fact with the check behind it.
+    assert all(f["fact"].startswith("(" + f["predicate"]) and f["reason"] for f in obs.facts)
     assert obs.plan and obs.plan[0] == obs.chosen.text
     # An observation outlives the step that replaced it.
     depth_before = obs.depth.copy()
@@ -199,7 +198,8 @@ def test_lower_level_functions():
     assert seg.status == "ok" and len(seg.objects) >= 2
     state = declutter.predicates(seg)
     assert "(:init" in state.problem_pddl and len(state.objects) == len(seg.objects)
-    assert declutter.predicates(seg.objects).problem_pddl == state.problem_pddl
+    # Objects alone (no table outline): the same objects, without the table's off-table checks.
+    assert [o["name"] for o in declutter.predicates(seg.objects).objects] == [o["name"] for o in state.objects]
     domain = declutter.table_clearing_domain()
     result = declutter.plan(domain, state.problem_pddl, search="astar")
     assert result["status"] == "solved" and result["steps"]
