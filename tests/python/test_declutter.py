@@ -221,6 +221,9 @@ def test_examples_run(tmp_path, example):
     assert r.returncode == 0, r.stdout + r.stderr
     with open(record) as f:
         rec = json.load(f)
-    # The grasp-only baseline may stop by itself (no legal grasp): its record then says "running".
-    assert rec["metrics"]["actions"] >= 1
-    assert rec["outcome"] != "running" or example == "grasp_only.py"
+    if example == "grasp_only.py":
+        # This scene needs a push first: the baseline finds no legal grasp and stops by itself, its
+        # record still "running" (the executor's stop rules did not end it).
+        assert "no legal grasp" in r.stdout or rec["metrics"]["grasps"] >= 1
+    else:
+        assert rec["outcome"] != "running" and rec["metrics"]["actions"] >= 1
