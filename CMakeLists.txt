@@ -52,6 +52,9 @@ function(declutter_module name dir)
   target_include_directories(${name} PUBLIC "$<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>"
                                             "$<INSTALL_INTERFACE:${DECLUTTER_INSTALL_INCLUDEDIR}>")
   target_link_libraries(${name} PUBLIC ${ARGN})
+  # Position-independent (-fPIC), so that the Python module (python/) can link the libraries into a
+  # shared object.
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   declutter_install_library(${name} ${dir})
 endfunction()
 
@@ -77,6 +80,8 @@ add_subdirectory(control)
 add_subdirectory(control/ros)
 add_subdirectory(sim)
 add_subdirectory(tools)
+# The Python module (python/CMakeLists.txt: built when pybind11 and a Python with numpy are found).
+add_subdirectory(python)
 if(DECLUTTER_WITH_ROS)
   target_link_libraries(declutter-ros PRIVATE declutter_ros)
 endif()

@@ -15,7 +15,7 @@ function(declutter_program name)
 endfunction()
 
 set(_episode_support "${_t}/episode_output.cc" "${_t}/perception_run.cc" "${_t}/batch_summary.cc" "${_t}/batch_dir.cc"
-                     "${_t}/planner_check.cc")
+                     "${_t}/planner_check.cc" "${_t}/sim_episode.cc")
 
 declutter_program(plan
   SOURCES "${_t}/cmd_plan.cc" "${_t}/bench_planner.cc" "${_t}/bench_startup.cc"
