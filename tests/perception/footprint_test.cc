@@ -6,12 +6,14 @@
 
 #include <cmath>
 
+#include "common/paths.h"
 #include "common/world_spec.h"
 #include "perception/evaluation.h"
 #include "perception/polygon_2d.h"
 #include "perception/tabletop.h"
 #include "sim/ground_truth.h"
 #include "sim/scene_generator.h"
+#include "sim/scene_io.h"
 #include "sim/kinect.h"
 #include "sim/world.h"
 #include "tests/perception/synthetic_frame.h"
@@ -209,18 +211,16 @@ TEST_CASE("Rendered: a top split by the box standing across it is one object", "
 }
 
 TEST_CASE("Rendered: ledges of boxes under boxes of nearly their size split the stacks (a generated scene)", "[perception][rendered]") {
-  // Scene 35 of `declutter bench perception --seed 1`: 9 objects, stacks among them. The visible rim
-  // of a lower box is too narrow for a flat supervoxel; found in the image as a ledge, it is a top,
-  // and the segment holding the stack is split between the two tops.
-  sim::GeneratorConfig generator;
-  generator.num_objects = 9;
-  const sim::GeneratorResult generated = sim::GenerateScene(generator, 17601878939759434474ull, DefaultWorldSpec());
-  REQUIRE(generated.complete);
+  // Scene 35 of `declutter bench perception --seed 1` as the generator made it before issue 15 (9
+  // objects, stacks among them; kept as a file, since the generator's sizes have changed since). The
+  // visible rim of a lower box is too narrow for a flat supervoxel; found in the image as a ledge, it
+  // is a top, and the segment holding the stack is split between the two tops.
+  const std::vector<sim::SceneObject> objects = sim::LoadScene(DataPath("tests/perception/data/ledge_stacks_scene.json")).objects;
   const std::uint64_t noise_seed = 1294689203150832878ull;
   SegmentationConfig no_ledges;
   no_ledges.find_ledges = false;
-  const RenderedFootprints with = SegmentRendered(generated.scene.objects, noise_seed, SegmentationConfig{});
-  const RenderedFootprints without = SegmentRendered(generated.scene.objects, noise_seed, no_ledges);
+  const RenderedFootprints with = SegmentRendered(objects, noise_seed, SegmentationConfig{});
+  const RenderedFootprints without = SegmentRendered(objects, noise_seed, no_ledges);
   INFO("ledges " << with.result.num_ledges << "; matched " << with.errors.size() << " with, " << without.errors.size()
                  << " without, of " << with.true_objects);
   CHECK(with.result.num_ledges >= 1);

@@ -101,7 +101,8 @@ void CheckScenario(const std::string& expect_path) {
     // Scene ids of the grasped objects, in order, from the ground truth recorded with each step.
     std::vector<int> grasped;
     for (const auto& s : record.at("steps"))
-      if (s.value("grasp_succeeded", false)) grasped.push_back(s.at("true_target").get<int>());
+      if (s.contains("grasp_succeeded") && s["grasp_succeeded"].is_boolean() && s["grasp_succeeded"].get<bool>())
+        grasped.push_back(s.at("true_target").get<int>());  // pushes record null
     for (const auto& pair : expect["grasped_before"]) {
       const auto first = std::find(grasped.begin(), grasped.end(), pair[0].get<int>());
       const auto second = std::find(grasped.begin(), grasped.end(), pair[1].get<int>());
