@@ -36,7 +36,7 @@ constexpr int kInternalError = 1;
 
 const std::vector<Route>& Commands() {
   static const std::vector<Route> k = {
-      {"batch", "core", "run many seeded random episodes (parallel, shardable)"},
+      {"batch", "core", "run many seeded random episodes (parallel, shardable, resumable)"},
       {"bench", "", "run a benchmark (declutter bench --help lists the areas)"},
       {"info", "scene", "print the build and model summary"},
       {"merge", "core", "combine batch/shard results into one summary; compare two arms"},

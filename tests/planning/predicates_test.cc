@@ -62,9 +62,16 @@ GroundAtom BlockDir(const std::string& blocker, const std::string& pushed, const
 }
 
 const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kY = Eigen::Vector3d::UnitY();
-// 4 cm along x (the closing axis), 7.5 cm along y (wider than the 7 cm opening, so no grasp closes
-// across it), 5 cm high: graspable, fingers close along x only.
-const Eigen::Vector3d kSize(0.04, 0.075, 0.05);
+// 4 cm along x (the closing axis), 6 cm along y, 5 cm high: graspable, fingers close along x.
+const Eigen::Vector3d kSize(0.04, 0.06, 0.05);
+
+// Predicates whose grasps close across kSize's 4 cm side only: a 6 cm side fits the 7 cm opening
+// (grasp_width_margin_m 0 since issue 15), so the tests about one closing direction keep the 6 cm
+// side out with a 1.5 cm margin.
+PredicateConfig OneClosingDirection(PredicateConfig c = {}) {
+  c.geometry.grasp_width_margin_m = 0.015;
+  return c;
+}
 
 PredicateConfig FixedPushes(double multiple) {
   PredicateConfig c;
@@ -135,7 +142,7 @@ TEST_CASE("Two boxes 10 cm apart: pushes towards each other blocked by the sweep
 
 TEST_CASE("Grasps block each other exactly when the open fingers come within the clearance", "[planning][predicates]") {
   const GripperDimensions g = DefaultGripperDimensions();
-  const PredicateConfig config;
+  const PredicateConfig config = OneClosingDirection();
   // Fingers close along x; the outer finger face is opening/2 + thickness from the TCP, the other
   // box's face half its width + gap: the finger is within the clearance iff gap < threshold.
   const double threshold = 0.5 * g.opening_width_m + g.finger_thickness_m - 0.5 * kSize.x() + config.grasp_clearance_m;
@@ -196,7 +203,8 @@ TEST_CASE("An object at the table edge: the push off the table is blocked", "[pl
     CHECK(FactsOf(st, "block_dir").size() == 1);
   }
   SECTION("push until graspable, away from a neighbour that blocks the grasp") {
-    const auto st = Compute(MakeScene({Box(0, edge_x - 0.03, 0.0, kSize), Box(1, edge_x - 0.03 - 0.08, 0.0, kSize)}));
+    const auto st = Compute(MakeScene({Box(0, edge_x - 0.03, 0.0, kSize), Box(1, edge_x - 0.03 - 0.08, 0.0, kSize)}),
+                            OneClosingDirection());
     std::cout << FormatState(st);
     REQUIRE(st.Holds({"block_grasp", {"o1", "o0"}}));
     const Fact* off = st.Find(BlockDir("o0", "o0", Dir(st, "o0", kX)));
