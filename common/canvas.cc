@@ -121,14 +121,9 @@ void Canvas::Arrow(Eigen::Vector2d from, Eigen::Vector2d to, Color color, double
   Polygon(tip, &color, nullptr);
 }
 
-void Canvas::Polygon(const std::vector<Eigen::Vector2d>& points, const Color* fill, const Color* stroke, double width,
-                     double fill_alpha) {
-  if (points.size() < 2) return;
-  cairo_t* cr = impl_->cr;
-  cairo_new_path(cr);
-  cairo_move_to(cr, points[0].x(), points[0].y());
-  for (std::size_t i = 1; i < points.size(); ++i) cairo_line_to(cr, points[i].x(), points[i].y());
-  cairo_close_path(cr);
+namespace {
+// Fills and/or strokes the current path, then clears it.
+void FillAndStroke(cairo_t* cr, const Color* fill, double fill_alpha, const Color* stroke, double width) {
   if (fill) {
     SetSource(cr, *fill, fill_alpha);
     if (stroke) cairo_fill_preserve(cr); else cairo_fill(cr);
@@ -140,6 +135,18 @@ void Canvas::Polygon(const std::vector<Eigen::Vector2d>& points, const Color* fi
   }
   cairo_new_path(cr);
 }
+}  // namespace
+
+void Canvas::Polygon(const std::vector<Eigen::Vector2d>& points, const Color* fill, const Color* stroke, double width,
+                     double fill_alpha) {
+  if (points.size() < 2) return;
+  cairo_t* cr = impl_->cr;
+  cairo_new_path(cr);
+  cairo_move_to(cr, points[0].x(), points[0].y());
+  for (std::size_t i = 1; i < points.size(); ++i) cairo_line_to(cr, points[i].x(), points[i].y());
+  cairo_close_path(cr);
+  FillAndStroke(cr, fill, fill_alpha, stroke, width);
+}
 
 void Canvas::Rect(double x, double y, double w, double h, const Color* fill, const Color* stroke, double width,
                   double fill_alpha) {
@@ -150,16 +157,7 @@ void Canvas::Circle(Eigen::Vector2d center, double radius, const Color* fill, co
   cairo_t* cr = impl_->cr;
   cairo_new_path(cr);
   cairo_arc(cr, center.x(), center.y(), radius, 0, 2 * M_PI);
-  if (fill) {
-    SetSource(cr, *fill);
-    if (stroke) cairo_fill_preserve(cr); else cairo_fill(cr);
-  }
-  if (stroke) {
-    SetSource(cr, *stroke);
-    cairo_set_line_width(cr, width);
-    cairo_stroke(cr);
-  }
-  cairo_new_path(cr);
+  FillAndStroke(cr, fill, 1.0, stroke, width);
 }
 
 double Canvas::TextWidth(const std::string& text, double size, bool bold) const {

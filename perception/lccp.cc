@@ -1,5 +1,7 @@
 #include "perception/lccp.h"
 
+#include "perception/tabletop.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -11,6 +13,19 @@
 #include "common/error.h"
 
 namespace declutter::perception {
+
+LccpParams LccpParamsFrom(const SegmentationConfig& config) {
+  LccpParams p;
+  p.concavity_tolerance_deg = static_cast<float>(config.concavity_tolerance_deg);
+  p.sanity_check = config.sanity_check;
+  p.smoothness_check = config.smoothness_check;
+  p.voxel_resolution_m = static_cast<float>(config.voxel_resolution_m);
+  p.seed_resolution_m = static_cast<float>(config.seed_resolution_m);
+  p.smoothness_threshold = static_cast<float>(config.smoothness_threshold);
+  p.k_factor = static_cast<unsigned>(config.k_factor);
+  p.min_segment_size = static_cast<unsigned>(config.min_segment_size);
+  return p;
+}
 
 bool LccpConnectionIsConvex(const pcl::Supervoxel<pcl::PointXYZRGBA>& source, const pcl::Supervoxel<pcl::PointXYZRGBA>& target,
                             const LccpParams& params) {

@@ -30,6 +30,8 @@
 
 namespace declutter::perception {
 
+struct SegmentationConfig;
+
 /// LCCP's parameters (the fields of pcl::LCCPSegmentation's setters).
 struct LccpParams {
   float concavity_tolerance_deg = 10;  ///< concave edges with normals closer than this are kept
@@ -41,6 +43,9 @@ struct LccpParams {
   unsigned k_factor = 0;
   unsigned min_segment_size = 0;       ///< 0: no merging of small segments
 };
+
+/// The LCCP fields of a segmentation config.
+LccpParams LccpParamsFrom(const SegmentationConfig& config);
 
 /// Supervoxel label -> segment label (1, 2, ...) for every supervoxel of `supervoxels`.
 /// `adjacency` is VCCS's getSupervoxelAdjacency (each edge in both directions).

@@ -1102,18 +1102,7 @@ std::map<std::uint32_t, std::vector<int>> LccpSegments(Supervoxels* sv, std::siz
   // LCCP over the supervoxels, in canonical order (perception/lccp.h: PCL's LCCPSegmentation orders
   // its graph by heap addresses; VCCS itself is deterministic).
   std::map<std::uint32_t, std::uint32_t> segment_of_sv;
-  if (!sv->clusters.empty()) {
-    LccpParams lccp;
-    lccp.concavity_tolerance_deg = static_cast<float>(config.concavity_tolerance_deg);
-    lccp.sanity_check = config.sanity_check;
-    lccp.smoothness_check = config.smoothness_check;
-    lccp.voxel_resolution_m = static_cast<float>(config.voxel_resolution_m);
-    lccp.seed_resolution_m = static_cast<float>(config.seed_resolution_m);
-    lccp.smoothness_threshold = static_cast<float>(config.smoothness_threshold);
-    lccp.k_factor = static_cast<unsigned>(config.k_factor);
-    lccp.min_segment_size = static_cast<unsigned>(config.min_segment_size);
-    segment_of_sv = LccpSegment(sv->clusters, sv->adjacency, lccp);
-  }
+  if (!sv->clusters.empty()) segment_of_sv = LccpSegment(sv->clusters, sv->adjacency, LccpParamsFrom(config));
   const pcl::PointCloud<pcl::PointXYZL>& labeled = *sv->labeled;
   DECLUTTER_DEMAND(labeled.size() == num_above, labeled.size(), num_above);
   std::map<std::uint32_t, std::vector<int>> by_label;

@@ -110,13 +110,7 @@ TEST_CASE("canonical LCCP forms PCL's segments where PCL's order cannot matter",
 
   for (unsigned k : {0u, 1u}) {
     INFO("k = " << k);
-    LccpParams ours;
-    ours.concavity_tolerance_deg = static_cast<float>(c.concavity_tolerance_deg);
-    ours.smoothness_check = c.smoothness_check;
-    ours.sanity_check = c.sanity_check;
-    ours.voxel_resolution_m = static_cast<float>(c.voxel_resolution_m);
-    ours.seed_resolution_m = static_cast<float>(c.seed_resolution_m);
-    ours.smoothness_threshold = static_cast<float>(c.smoothness_threshold);
+    LccpParams ours = LccpParamsFrom(c);
     ours.k_factor = k;
     ours.min_segment_size = 0;
     const std::map<std::uint32_t, std::uint32_t> mine = LccpSegment(supervoxels, adjacency, ours);
