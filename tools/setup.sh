@@ -23,6 +23,11 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy
   # ROS 1 for RosBackend and `declutter sim-bridge` (optional at build time: DECLUTTER_WITH_ROS)
   libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev libstd-msgs-dev python3-rosmaster
+  # ... and the ROS integration around it (issue 22): tf2 (camera pose lookup, /tf from sim-bridge),
+  # RViz markers, rosbag recording and reading, robot_state_publisher and roslaunch (the launch file),
+  # rosout (/rosout aggregation under roslaunch)
+  libtf2-ros-dev libvisualization-msgs-dev librosbag-dev python3-rosbag ros-robot-state-publisher
+  python3-roslaunch rosout
   # Slurm job arrays (tools/slurm/; the CTest test labelled "slurm" brings up a one-node cluster)
   slurm-wlm munge
 )
