@@ -263,3 +263,46 @@ sensor_msgs::PointCloud2 CloudFromDepthFrame(const perception::DepthFrame& frame
 }
 
 }  // namespace declutter::control
+
+namespace declutter::control {
+
+sensor_msgs::CameraInfo CameraInfoMsg(const perception::CameraIntrinsics& k, const std::string& frame_id,
+                                      const ros::Time& stamp) {
+  sensor_msgs::CameraInfo info;
+  info.header.stamp = stamp;
+  info.header.frame_id = frame_id;
+  info.width = static_cast<std::uint32_t>(k.width);
+  info.height = static_cast<std::uint32_t>(k.height);
+  info.distortion_model = "plumb_bob";
+  info.D.assign(5, 0.0);
+  info.K = {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0};
+  info.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+  info.P = {k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
+  return info;
+}
+
+geometry_msgs::TransformStamped TransformMsg(const Eigen::Isometry3d& X, const std::string& parent,
+                                             const std::string& child, const ros::Time& stamp) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform.translation.x = X.translation().x();
+  t.transform.translation.y = X.translation().y();
+  t.transform.translation.z = X.translation().z();
+  const Eigen::Quaterniond q(X.linear());
+  t.transform.rotation.w = q.w();
+  t.transform.rotation.x = q.x();
+  t.transform.rotation.y = q.y();
+  t.transform.rotation.z = q.z();
+  return t;
+}
+
+Eigen::Isometry3d IsometryFromTransform(const geometry_msgs::Transform& t) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
+  X.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
+  return X;
+}
+
+}  // namespace declutter::control

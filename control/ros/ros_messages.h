@@ -57,3 +57,19 @@ perception::DepthFrame DepthFrameFromImage(const sensor_msgs::Image& image, cons
 sensor_msgs::PointCloud2 CloudFromDepthFrame(const perception::DepthFrame& frame, const std::string& frame_id);
 
 }  // namespace declutter::control
+
+#include <geometry_msgs/TransformStamped.h>
+
+namespace declutter::control {
+
+/// The CameraInfo a Kinect driver publishes beside its cloud: `intrinsics` as K and P, no distortion
+/// (plumb_bob, D = 0), R = identity, in frame `frame_id` stamped `stamp`.
+sensor_msgs::CameraInfo CameraInfoMsg(const perception::CameraIntrinsics& intrinsics, const std::string& frame_id,
+                                      const ros::Time& stamp);
+/// `X_PC` (frame `child` in frame `parent`) as a tf transform stamped `stamp`.
+geometry_msgs::TransformStamped TransformMsg(const Eigen::Isometry3d& X_PC, const std::string& parent,
+                                             const std::string& child, const ros::Time& stamp);
+/// The pose a tf transform describes (child in parent).
+Eigen::Isometry3d IsometryFromTransform(const geometry_msgs::Transform& transform);
+
+}  // namespace declutter::control

@@ -8,12 +8,15 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "common/gripper_dimensions.h"
 #include "common/paths.h"
 #include "common/rng.h"
+#include "control/robot_description.h"
+#include "sim/offscreen_renderer.h"
 #include "sim/world.h"
 
 using namespace declutter;
@@ -196,4 +199,102 @@ TEST_CASE("MJCF arm inertials, damping and effort limits match the URDF", "[sim]
     CHECK(m->actuator_ctrlrange[2 * a] == -joint->limits->effort);
     CHECK(m->actuator_ctrlrange[2 * a + 1] == joint->limits->effort);
   }
+}
+
+namespace {
+
+/// Pose of `link` in the root link of a URDF model for joint values `q` (by joint name; revolute:
+/// angle about the axis, prismatic: slide along it), walking the parent joints with urdfdom.
+Eigen::Isometry3d UrdfLinkPose(const urdf::ModelInterface& model, const std::string& link_name,
+                               const std::map<std::string, double>& q) {
+  urdf::LinkConstSharedPtr link = model.getLink(link_name);
+  REQUIRE(link);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  while (link->parent_joint) {
+    const urdf::JointConstSharedPtr& j = link->parent_joint;
+    Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
+    const auto it = q.find(j->name);
+    const double v = it == q.end() ? 0.0 : it->second;
+    if (j->type == urdf::Joint::REVOLUTE) motion = Eigen::AngleAxisd(v, axis.normalized());
+    if (j->type == urdf::Joint::PRISMATIC) motion.translation() = v * axis;
+    X = ToIsometry(j->parent_to_joint_origin_transform) * motion * X;
+    link = model.getLink(j->parent_link_name);
+  }
+  return X;
+}
+
+Eigen::Isometry3d MjBodyPose(const mjModel* m, const mjData* d, const char* name) {
+  const int b = mj_name2id(m, mjOBJ_BODY, name);
+  REQUIRE(b >= 0);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+  X.linear() = Eigen::Quaterniond(d->xquat[4 * b], d->xquat[4 * b + 1], d->xquat[4 * b + 2], d->xquat[4 * b + 3])
+                   .toRotationMatrix();
+  return X;
+}
+
+}  // namespace
+
+TEST_CASE("The generated robot description (WAM + gripper + camera) matches the MJCF world", "[sim][models]") {
+  const GripperDimensions g = DefaultGripperDimensions();
+  Scene scene;
+  scene.world = DefaultWorldSpec();
+  control::RobotDescriptionOptions names;
+  const std::string text = control::RobotDescriptionUrdf(g, scene.world, names);
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(text);
+  REQUIRE(urdf);
+  CHECK(urdf->getRoot()->name == "base_link");
+  // The gripper's joints and limits come from models/gripper.json.
+  for (const std::string& finger : names.gripper_joint_names) {
+    const urdf::JointConstSharedPtr j = urdf->getJoint(finger);
+    REQUIRE(j);
+    CHECK(j->type == urdf::Joint::PRISMATIC);
+    CHECK(j->limits->upper == Approx(0.5 * (g.opening_width_m - g.closed_width_m)).epsilon(1e-12));
+  }
+  for (const std::string& arm : names.arm_joint_names) CHECK(urdf->getJoint(arm));
+  CHECK_FALSE(urdf->getJoint("wam_j1"));
+
+  ModelPtr m = CompileMjcf(BuildWorldXml(scene));
+  DataPtr d(mj_makeData(m.get()));
+  const int tcp = mj_name2id(m.get(), mjOBJ_SITE, "gripper_tcp");
+  const int jl = m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, "gripper_left")];
+  const int jr = m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, "gripper_right")];
+  Rng rng(22);
+  double max_p = 0, max_r = 0;
+  auto compare = [&](const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {
+    max_p = std::max(max_p, (A.translation() - B.translation()).norm());
+    max_r = std::max(max_r, RotationError(A.linear(), B.linear()));
+  };
+  const UrdfChain chain = LoadChain();
+  for (int n = 0; n < 200; ++n) {
+    std::map<std::string, double> q;
+    const ArmVector qa = RandomQ(chain, &rng);
+    for (int i = 0; i < 7; ++i) {
+      d->qpos[i] = qa[i];
+      q[names.arm_joint_names[i]] = qa[i];
+    }
+    const double stroke = 0.5 * (g.opening_width_m - g.closed_width_m);
+    d->qpos[jl] = q[names.gripper_joint_names[0]] = rng.Uniform(0.0, stroke);
+    d->qpos[jr] = q[names.gripper_joint_names[1]] = rng.Uniform(0.0, stroke);
+    mj_kinematics(m.get(), d.get());
+    compare(UrdfLinkPose(*urdf, "gripper_palm", q), MjBodyPose(m.get(), d.get(), "gripper_palm"));
+    compare(UrdfLinkPose(*urdf, "gripper_finger_left", q), MjBodyPose(m.get(), d.get(), "gripper_finger_left"));
+    compare(UrdfLinkPose(*urdf, "gripper_finger_right", q), MjBodyPose(m.get(), d.get(), "gripper_finger_right"));
+    Eigen::Isometry3d X_tcp = Eigen::Isometry3d::Identity();
+    X_tcp.translation() = Eigen::Vector3d(d->site_xpos[3 * tcp], d->site_xpos[3 * tcp + 1], d->site_xpos[3 * tcp + 2]);
+    X_tcp.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * tcp);
+    compare(UrdfLinkPose(*urdf, "gripper_tcp", q), X_tcp);
+  }
+  INFO("gripper links: max position error " << max_p << " m, rotation error " << max_r << " rad");
+  CHECK(max_p < 1e-9);
+  CHECK(max_r < 1e-9);
+  // The camera's optical frame where the simulated Kinect renders from.
+  mj_forward(m.get(), d.get());
+  OffscreenRenderer renderer(m.get());
+  const Eigen::Isometry3d X_BC = renderer.CameraPose(*d);
+  const Eigen::Isometry3d X_urdf = UrdfLinkPose(*urdf, names.camera_frame, {});
+  CHECK((X_urdf.translation() - X_BC.translation()).norm() < 1e-9);
+  CHECK(RotationError(X_urdf.linear(), X_BC.linear()) < 1e-9);
+  CHECK(control::CameraPoseFromMount(scene.world.camera).isApprox(X_BC, 1e-12));
 }
