@@ -2,6 +2,8 @@
 
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include <chrono>
 #include <condition_variable>
@@ -53,6 +55,87 @@ struct RosBackend::Impl {
   sensor_msgs::ImageConstPtr image;
   sensor_msgs::CameraInfoConstPtr info;
   ros::Time frame_after;  // frames must be stamped after this
+  ros::Time arm_stamp;    // header stamp of the latest arm joint state
+
+  // The camera pose (house rule 1: found once at start, read afterwards).
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener;
+  std::string camera_frame;  // the frame checked at start (clouds must be in it)
+  bool sim_time = false;     // ROS time follows /clock
+
+  /// Seconds of ROS time since `t0` (simulated time with /use_sim_time, else the wall clock `w0`).
+  double Elapsed(const ros::Time& t0, Clock::time_point w0) const {
+    return sim_time ? (ros::Time::now() - t0).toSec() : SecondsSince(w0);
+  }
+
+  /// X_BC from tf: `frame` in base_frame at `stamp` (0 = latest), waiting at most tf_timeout_s
+  /// (wall-clock). Throws Error naming both frames and what tf said.
+  Eigen::Isometry3d LookupCamera(const std::string& frame, const ros::Time& stamp) {
+    const Clock::time_point deadline = Clock::now() + Seconds(c.tf_timeout_s);
+    std::string why;
+    // Bounded by `deadline`; each pass waits 10 ms.
+    for (;;) {
+      if (tf_buffer->canTransform(c.base_frame, frame, stamp, &why)) {
+        try {
+          return IsometryFromTransform(tf_buffer->lookupTransform(c.base_frame, frame, stamp).transform);
+        } catch (const tf2::TransformException& e) {
+          why = e.what();
+        }
+      }
+      if (Clock::now() >= deadline) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    throw Error("the camera frame \"" + frame + "\" is not known to tf relative to base_frame \"" + c.base_frame +
+                "\" (waited tf_timeout_s " + Num(c.tf_timeout_s) + " s" + (why.empty() ? "" : ": " + why) +
+                "); publish the camera's calibration on /tf_static (robot_state_publisher or a static_transform_publisher), "
+                "or set camera_pose_source \"config\"");
+  }
+
+  /// Checks the camera's frame before anything moves: the frame_id of the first CameraInfo on
+  /// camera_info_topic (waiting at most connect_timeout_s) must resolve in tf (camera_pose_source
+  /// tf) or equal camera_frame (config). Throws Error.
+  void CheckCameraFrame() {
+    sensor_msgs::CameraInfoConstPtr first;
+    ros::Subscriber sub = nh->subscribe<sensor_msgs::CameraInfo>(
+        c.camera_info_topic, 1,
+        boost::function<void(const sensor_msgs::CameraInfoConstPtr&)>([this, &first](const sensor_msgs::CameraInfoConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(mu);
+          if (!first) first = msg;
+          cv.notify_all();
+        }));
+    {
+      std::unique_lock<std::mutex> lock(mu);
+      cv.wait_until(lock, Clock::now() + Seconds(c.connect_timeout_s), [&] { return bool(first); });
+    }
+    sub.shutdown();
+    std::lock_guard<std::mutex> guard(mu);  // `first` is written under mu
+    if (!first)
+      throw Error("no sensor_msgs/CameraInfo on " + c.camera_info_topic + " within connect_timeout_s " +
+                  Num(c.connect_timeout_s) + " s: it names the camera's frame, which tf must place before anything "
+                  "moves (also with camera_pose_source \"config\", to check the frame)");
+    camera_frame = first->header.frame_id;
+    if (camera_frame.empty()) throw Error("the CameraInfo on " + c.camera_info_topic + " has an empty header.frame_id");
+    if (c.camera_pose_source == RosCameraPoseSource::kConfig && camera_frame != c.camera_frame)
+      throw Error("the camera publishes in frame \"" + camera_frame + "\" (CameraInfo on " + c.camera_info_topic +
+                  "), but the typed-in camera pose is for camera_frame \"" + c.camera_frame +
+                  "\": refusing to start (set camera_frame, or use camera_pose_source \"tf\")");
+  }
+
+  /// X_BC for a frame in `frame_id` stamped `stamp`; throws Error on a frame other than the one checked at start.
+  Eigen::Isometry3d CameraPose(const std::string& frame_id, const ros::Time& stamp, const std::string& topic) {
+    if (frame_id != camera_frame)
+      throw Error("the depth frame on " + topic + " is in frame \"" + frame_id + "\", not in the camera frame \"" +
+                  camera_frame + "\" " +
+                  (c.camera_pose_source == RosCameraPoseSource::kTf ? std::string("checked at start")
+                                                                    : std::string("of the configuration (camera_frame)")) +
+                  ": refusing to place it");
+    if (c.camera_pose_source == RosCameraPoseSource::kConfig) return c.X_BC();
+    try {
+      return LookupCamera(frame_id, stamp);
+    } catch (const Error&) {
+      return LookupCamera(frame_id, ros::Time(0));  // a static calibration: the latest is the one
+    }
+  }
 
   bool broken = false;
   std::string broken_reason;
@@ -69,6 +152,7 @@ struct RosBackend::Impl {
       for (int j = 0; j < kNumJoints; ++j) q(j) = arm[j];
       have_arm = true;
       arm_received = now;
+      arm_stamp = msg->header.stamp;
       ++arm_count;
     }
     if (got_grip) {
@@ -145,16 +229,18 @@ struct RosBackend::Impl {
     // robot whose master is gone is not one to start moving), and every later call is refused.
     if (!MasterOk(/*force=*/true))
       Break("stopped: the ROS master at " + RosMasterUri() + " is gone; the trajectory was not sent");
+    const ros::Time start_ros = ros::Time::now();
     arm_pub.publish(ToTrajectoryMsg(t, c.joint_names));
     const Clock::time_point start = Clock::now();
     const double duration = t.duration_s();
-    const Clock::time_point deadline = start + Seconds(duration + c.goal_time_tolerance_s);
+    // Wall-clock bound for simulated time that runs slower than real time (at least 1/20).
+    const Clock::time_point wall_deadline = start + Seconds(20.0 * (duration + c.goal_time_tolerance_s) + 10.0);
     const JointVector& q_goal = t.position.back();
     std::uint64_t seen = 0;
     auto finish = [&](bool reached, const std::string& message) {
       report.reached = reached;
       report.message = message;
-      report.duration_s = SecondsSince(start);
+      report.duration_s = Elapsed(start_ros, start);
       std::lock_guard<std::mutex> lock(mu);
       frame_after = ros::Time::now();
       return report;
@@ -164,14 +250,18 @@ struct RosBackend::Impl {
       JointVector q_meas;
       double age_s;
       std::uint64_t count;
+      ros::Time stamp;
       {
         std::unique_lock<std::mutex> lock(mu);
         cv.wait_for(lock, std::chrono::milliseconds(10), [&] { return arm_count != seen; });
         q_meas = q;
         age_s = SecondsSince(arm_received);
         count = arm_count;
+        stamp = arm_stamp;
       }
-      const double t_s = SecondsSince(start);
+      // On simulated time the measurement's own stamp says when it was taken (the simulation may
+      // run ahead of this process by many steps); on the robot, its arrival.
+      const double t_s = sim_time ? (stamp - start_ros).toSec() : SecondsSince(start);
       if (age_s > c.joint_state_timeout_s) {
         SendHold(q_meas);
         return finish(false, "stopped: joint states stopped arriving on " + c.joint_states_topic + " (none for " +
@@ -198,7 +288,7 @@ struct RosBackend::Impl {
         }
         if (t_s >= duration && (q_meas - q_goal).cwiseAbs().maxCoeff() <= c.goal_tolerance_rad) return finish(true, "");
       }
-      if (Clock::now() >= deadline) {
+      if (Elapsed(start_ros, start) >= duration + c.goal_time_tolerance_s || Clock::now() >= wall_deadline) {
         SendHold(q_meas);
         return finish(false, "stopped: goal not reached within goal_time_tolerance_s " + Num(c.goal_time_tolerance_s) +
                                  " s after the trajectory's end (error " +
@@ -222,12 +312,30 @@ RosBackend::RosBackend(RosBackendConfig config) : impl_(std::make_unique<Impl>()
   m.spinner = std::make_unique<ros::AsyncSpinner>(1, &m.queue);
   m.spinner->start();
   m.last_master_check = Clock::now();
+  m.sim_time = ros::Time::isSimTime();
+  if (m.sim_time) {  // ROS time is 0 until the first /clock
+    const Clock::time_point deadline = Clock::now() + Seconds(m.c.connect_timeout_s);
+    while (ros::Time::now().isZero()) {
+      if (Clock::now() >= deadline)
+        throw Error("/use_sim_time is set but nothing publishes /clock (waited connect_timeout_s " +
+                    Num(m.c.connect_timeout_s) + " s)");
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
   m.frame_after = ros::Time::now();
   m.FreshJoints();
+  // The camera frame, before anything moves.
+  if (m.c.camera_pose_source == RosCameraPoseSource::kTf) {
+    m.tf_buffer = std::make_unique<tf2_ros::Buffer>();
+    m.tf_listener = std::make_unique<tf2_ros::TransformListener>(*m.tf_buffer, ros::NodeHandle(), /*spin_thread=*/true);
+  }
+  m.CheckCameraFrame();
+  if (m.c.camera_pose_source == RosCameraPoseSource::kTf) m.LookupCamera(m.camera_frame, ros::Time(0));
 }
 
 RosBackend::~RosBackend() {
   if (!impl_) return;
+  impl_->tf_listener.reset();
   impl_->spinner->stop();
   impl_->joint_sub.shutdown();
   impl_->arm_pub.shutdown();
@@ -279,10 +387,11 @@ GripperReport RosBackend::gripper(GripperCommand command) {
   }
   if (!m.MasterOk(/*force=*/true))
     m.Break("stopped: the ROS master at " + RosMasterUri() + " is gone; the gripper command was not sent");
+  const ros::Time start_ros = ros::Time::now();
   m.gripper_pub.publish(HoldMsg(m.c.gripper_joint_names, target, m.c.gripper_motion_time_s));
   const Clock::time_point start = Clock::now();
-  const Clock::time_point deadline = start + Seconds(m.c.gripper_timeout_s);
-  std::deque<std::pair<Clock::time_point, double>> window;  // recent (time, gap) samples
+  const Clock::time_point wall_deadline = start + Seconds(20.0 * m.c.gripper_timeout_s);  // slow simulated time
+  std::deque<std::pair<double, double>> window;  // recent (ROS time since start, gap) samples
   auto finish = [&](const std::string& message) {
     report.message = message;
     std::lock_guard<std::mutex> lock(m.mu);
@@ -305,21 +414,20 @@ GripperReport RosBackend::gripper(GripperCommand command) {
       m.broken_reason = "the ROS master at " + RosMasterUri() + " went away during a gripper command";
       throw Error(m.broken_reason);
     }
-    const Clock::time_point now = Clock::now();
+    const double now = m.Elapsed(start_ros, start);
     if (have && age_s <= m.c.joint_state_timeout_s) {
       report.opening_m = gap;
       window.emplace_back(now, gap);
-      while (!window.empty() && std::chrono::duration<double>(now - window.front().first).count() > m.c.gripper_settle_s)
-        window.pop_front();
+      while (!window.empty() && now - window.front().first > m.c.gripper_settle_s) window.pop_front();
       double lo = gap, hi = gap;
       for (const auto& [when, g] : window) lo = std::min(lo, g), hi = std::max(hi, g);
-      const bool long_enough = SecondsSince(start) >= std::max(m.c.gripper_motion_time_s, m.c.gripper_settle_s);
+      const bool long_enough = now >= std::max(m.c.gripper_motion_time_s, m.c.gripper_settle_s);
       if (long_enough && hi - lo <= m.c.gripper_settle_tolerance_m) {
         report.holding = close && gap > closed_gap + m.c.gripper_holding_margin_m;
         return finish("");
       }
     }
-    if (now >= deadline) {
+    if (now >= m.c.gripper_timeout_s || Clock::now() >= wall_deadline) {
       if (!have || age_s > m.c.joint_state_timeout_s)
         return finish("no fresh gripper joint states (" + m.c.gripper_joint_names[0] + ", ...) on " +
                       m.c.joint_states_topic);
@@ -393,8 +501,13 @@ perception::DepthFrame RosBackend::sense() {
   }
   a.shutdown();
   b.shutdown();
-  perception::DepthFrame frame = points ? DepthFrameFromCloud(*cloud, m.c.intrinsics, m.c.X_BC())
-                                        : DepthFrameFromImage(*image, *info, m.c.X_BC());
+  const std::string& frame_id = points ? cloud->header.frame_id : image->header.frame_id;
+  const ros::Time stamp = points ? cloud->header.stamp : image->header.stamp;
+  const Eigen::Isometry3d X_BC = m.CameraPose(frame_id, stamp, points ? m.c.points_topic : m.c.depth_image_topic);
+  perception::DepthFrame frame = points ? DepthFrameFromCloud(*cloud, m.c.intrinsics, X_BC)
+                                        : DepthFrameFromImage(*image, *info, X_BC);
+  frame.metadata["camera_frame"] = frame_id;
+  frame.metadata["camera_pose_source"] = m.c.camera_pose_source == RosCameraPoseSource::kTf ? "tf" : "config";
   frame.metadata["backend"] = "ros";
   return frame;
 }

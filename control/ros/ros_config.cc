@@ -151,6 +151,11 @@ void RosBackendConfig::Validate(const std::string& source) const {
   if (intrinsics.height <= 0) Bad(source, "intrinsics.height", "must be > 0 (got " + Str(intrinsics.height) + ")");
   RequirePositive(source, "intrinsics.fx", intrinsics.fx);
   RequirePositive(source, "intrinsics.fy", intrinsics.fy);
+  RequireTopic(source, "base_frame", base_frame);
+  RequireTopic(source, "camera_frame", camera_frame);
+  if (base_frame == camera_frame) Bad(source, "camera_frame", "must differ from base_frame");
+  RequirePositive(source, "tf_timeout_s", tf_timeout_s);
+  if (!markers_topic.empty()) RequireTopic(source, "markers_topic", markers_topic);
   if (!camera_position_m.allFinite()) Bad(source, "camera_position_m", "must be finite");
   const double qn = camera_quaternion_wxyz.norm();
   if (!std::isfinite(qn) || std::abs(qn - 1.0) > 1e-3)
@@ -217,6 +222,21 @@ RosBackendConfig RosBackendConfigFromJson(const nlohmann::json& json, const std:
     k.Optional("cy", &c.intrinsics.cy);
     k.RejectUnknownKeys();
   }
+  if (r.Has("camera_pose_source")) {
+    std::string s;
+    r.Optional("camera_pose_source", &s);
+    if (s == "tf") {
+      c.camera_pose_source = RosCameraPoseSource::kTf;
+    } else if (s == "config") {
+      c.camera_pose_source = RosCameraPoseSource::kConfig;
+    } else {
+      r.Fail("camera_pose_source", "must be \"tf\" or \"config\" (got \"" + s + "\")");
+    }
+  }
+  r.Optional("base_frame", &c.base_frame);
+  r.Optional("camera_frame", &c.camera_frame);
+  r.Optional("tf_timeout_s", &c.tf_timeout_s);
+  r.Optional("markers_topic", &c.markers_topic);
   r.Optional("camera_position_m", &c.camera_position_m);
   r.Optional("camera_quaternion_wxyz", &c.camera_quaternion_wxyz);
   r.Optional("sense_timeout_s", &c.sense_timeout_s);
@@ -269,6 +289,11 @@ nlohmann::json RosBackendConfigToJson(const RosBackendConfig& c) {
   j["camera_info_topic"] = c.camera_info_topic;
   j["intrinsics"] = {{"width", c.intrinsics.width}, {"height", c.intrinsics.height}, {"fx", c.intrinsics.fx},
                      {"fy", c.intrinsics.fy},       {"cx", c.intrinsics.cx},         {"cy", c.intrinsics.cy}};
+  j["camera_pose_source"] = c.camera_pose_source == RosCameraPoseSource::kTf ? "tf" : "config";
+  j["base_frame"] = c.base_frame;
+  j["camera_frame"] = c.camera_frame;
+  j["tf_timeout_s"] = c.tf_timeout_s;
+  j["markers_topic"] = c.markers_topic;
   j["camera_position_m"] = ToJson(c.camera_position_m);
   j["camera_quaternion_wxyz"] = ToJson(c.camera_quaternion_wxyz);
   j["sense_timeout_s"] = c.sense_timeout_s;

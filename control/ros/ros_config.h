@@ -28,8 +28,16 @@ enum class RosDepthSource {
   kImage,   ///< sensor_msgs/Image depth (32FC1 metres or 16UC1 millimetres) + sensor_msgs/CameraInfo
 };
 
-/// Everything `RosBackend` needs to know about the robot's ROS interface. All times are wall-clock
-/// seconds (the real robot runs in real time; so does `declutter sim-bridge`).
+/// Where `RosBackend::sense` takes the camera pose from.
+enum class RosCameraPoseSource {
+  kTf,      ///< tf2: the transform from the cloud's frame_id to base_frame
+  kConfig,  ///< the typed-in camera_position_m / camera_quaternion_wxyz (clouds must be in camera_frame)
+};
+
+/// Everything `RosBackend` needs to know about the robot's ROS interface. Times are seconds: a
+/// motion's timing, goal and gripper waits in ROS time (wall-clock on the robot; the simulated time
+/// of /clock when the master's /use_sim_time is set, e.g. `declutter sim-bridge --sim-time`), the
+/// watchdogs (joint_state_timeout_s, connect/sense/tf time-outs) always wall-clock.
 struct RosBackendConfig {
   // --- connection ---
   std::string master_uri;                  ///< ROS master URI; empty = $ROS_MASTER_URI
@@ -87,8 +95,21 @@ struct RosBackendConfig {
   /// Intrinsics of the point cloud's camera (points mode; image mode reads CameraInfo). Default:
   /// the Kinect depth defaults, which the simulator renders with.
   perception::CameraIntrinsics intrinsics;
+  /// Where the camera pose X_BC comes from: tf (the default: tf2 looks up the cloud's frame_id in
+  /// base_frame; JSON "tf") or the typed-in camera_position_m / camera_quaternion_wxyz (JSON "config").
+  RosCameraPoseSource camera_pose_source = RosCameraPoseSource::kTf;
+  std::string base_frame = "base_link";    ///< the tf frame of B (the robot description's root link)
+  /// The camera optical frame the clouds must be in: checked against the CameraInfo's frame_id at
+  /// start (before anything moves) and against every cloud's frame_id; with camera_pose_source "tf"
+  /// it is only the expected name (tf resolves whatever frame the driver names, once, at start).
+  std::string camera_frame = "camera_rgb_optical_frame";
+  double tf_timeout_s = 2.0;               ///< bound on waiting for the camera's transform in tf
+  /// Topic of the per-step visualization_msgs/MarkerArray (segments, grasps, pushes, the chosen
+  /// action; `declutter run --backend ros`); empty = none.
+  std::string markers_topic = "/declutter/markers";
   /// Calibrated camera optical frame C (x right, y down, z forward: the frame_id of the driver's
-  /// points) in the robot base frame B: position [m]. Default: models/world.json camera mount.
+  /// points) in the robot base frame B: position [m]. Default: models/world.json camera mount. Used
+  /// only with camera_pose_source "config".
   Eigen::Vector3d camera_position_m{0.65, 0.0, 1.10};
   /// Orientation of C in B as a unit quaternion (w, x, y, z). Default: looking straight down with
   /// +x of B up in the image (models/world.json).

@@ -95,6 +95,9 @@ class TestDriver {
     gripper_.assign(config.gripper_joint_names.size(), config.gripper_open_positions[0]);
     nh_.setCallbackQueue(&queue_);
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>(config.joint_states_topic, 50);
+    // Like a camera driver: CameraInfo names the cloud's frame (RosBackend checks it at start).
+    start_info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>(config.camera_info_topic, 1, /*latch=*/true);
+    start_info_pub_.publish(control::CameraInfoMsg(perception::CameraIntrinsics(), config.camera_frame, ros::Time::now()));
     arm_sub_ = nh_.subscribe<trajectory_msgs::JointTrajectory>(config.arm_command_topic, 10, &TestDriver::OnArm, this);
     grip_sub_ = nh_.subscribe<trajectory_msgs::JointTrajectory>(config.gripper_command_topic, 10, &TestDriver::OnGripper,
                                                                 this);
@@ -209,7 +212,7 @@ class TestDriver {
           last_image = now;
           const auto& k = image_frame_.intrinsics;
           image.header.stamp = info.header.stamp = ros::Time::now();
-          image.header.frame_id = info.header.frame_id = "camera_depth_optical_frame";
+          image.header.frame_id = info.header.frame_id = config_.camera_frame;
           image.width = info.width = k.width;
           image.height = info.height = k.height;
           image.encoding = "32FC1";
@@ -233,7 +236,7 @@ class TestDriver {
   ros::NodeHandle nh_;
   ros::CallbackQueue queue_;
   std::unique_ptr<ros::AsyncSpinner> spinner_;
-  ros::Publisher joint_pub_, cloud_pub_, image_pub_, info_pub_;
+  ros::Publisher joint_pub_, cloud_pub_, image_pub_, info_pub_, start_info_pub_;
   ros::Subscriber arm_sub_, grip_sub_;
   std::mutex mu_;
   control::JointVector q_;
@@ -286,6 +289,8 @@ inline control::RosBackendConfig TestConfig() {
   c.joint_state_timeout_s = 0.3;
   c.goal_time_tolerance_s = 1.0;
   c.sense_timeout_s = 3.0;
+  // The test driver publishes no tf and no CameraInfo: the typed-in pose (tests of tf use the bridge).
+  c.camera_pose_source = control::RosCameraPoseSource::kConfig;
   return c;
 }
 
