@@ -25,6 +25,7 @@
 #include "tools/sim_episode.h"
 #ifdef DECLUTTER_WITH_ROS
 #include "control/ros/ros_backend.h"
+#include "control/ros/markers.h"
 #endif
 
 namespace declutter::tools {
@@ -185,7 +186,13 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const Episo
     control::RosBackend backend(ros);
     const control::Kinematics kinematics;
     control::Executor executor(&backend, nullptr, &kinematics, DefaultWorldSpec(), spec.config);
-    executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) { writer.OnStep(r, a); };
+    std::unique_ptr<control::StepMarkerPublisher> markers;
+    if (!ros.markers_topic.empty())
+      markers = std::make_unique<control::StepMarkerPublisher>(ros.markers_topic, ros.base_frame);
+    executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) {
+      if (markers) markers->OnStep(a);  // before the record is written: RViz sees the step as it ends
+      writer.OnStep(r, a);
+    };
     const control::EpisodeOutcome outcome = executor.Run(record);
     writer.Finish(*record);
     return outcome;

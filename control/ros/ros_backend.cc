@@ -261,7 +261,8 @@ struct RosBackend::Impl {
       }
       // On simulated time the measurement's own stamp says when it was taken (the simulation may
       // run ahead of this process by many steps); on the robot, its arrival.
-      const double t_s = sim_time ? (stamp - start_ros).toSec() : SecondsSince(start);
+      // (Measurements taken before the command went out are compared with its first sample.)
+      const double t_s = sim_time ? std::max(0.0, (stamp - start_ros).toSec()) : SecondsSince(start);
       if (age_s > c.joint_state_timeout_s) {
         SendHold(q_meas);
         return finish(false, "stopped: joint states stopped arriving on " + c.joint_states_topic + " (none for " +

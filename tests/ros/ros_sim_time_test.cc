@@ -1,0 +1,162 @@
+// Issue 22: episodes through `declutter run --backend ros` against `declutter sim-bridge --sim-time`:
+// the per-step RViz markers, and the same actions at 2x and 0.5x real time. The real CLI in child
+// processes over this test process's rosmaster; the checks read the recorded episode.json.
+
+#include <catch2/catch.hpp>
+
+#include <rosgraph_msgs/Clock.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "../tools/declutter_cli.h"
+#include "common/json_reader.h"
+#include "common/paths.h"
+#include "ros_test_util.h"
+
+using namespace declutter;
+
+namespace {
+
+constexpr const char* kScene = "scenes/regression/separated.json";
+constexpr const char* kSeed = "3";
+// Faster motions than the defaults (as tests/ros/ros_episode_test.cc).
+constexpr const char* kExecutorConfig =
+    R"({"motion": {"joint_velocity_rad_per_s": 1.8, "joint_acceleration_rad_per_s2": 5.0,
+                   "cartesian_speed_m_per_s": 0.15, "lift_speed_m_per_s": 0.3}})";
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+std::vector<std::string> Actions(const nlohmann::json& episode) {
+  std::vector<std::string> actions;
+  for (const auto& step : episode.at("steps"))
+    if (step.contains("action")) actions.push_back(step.at("action").get<std::string>());
+  return actions;
+}
+
+/// Waits (at most `timeout_s`) until a message arrives on /clock: the bridge has set /use_sim_time
+/// by then, so a node started afterwards runs on simulated time.
+bool WaitForClock(double timeout_s) {
+  ros::NodeHandle nh;
+  ros::CallbackQueue queue;
+  nh.setCallbackQueue(&queue);
+  std::atomic<bool> got{false};
+  ros::Subscriber sub = nh.subscribe<rosgraph_msgs::Clock>(
+      "/clock", 1, boost::function<void(const rosgraph_msgs::ClockConstPtr&)>([&](const rosgraph_msgs::ClockConstPtr&) { got = true; }));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!got && std::chrono::steady_clock::now() < deadline) queue.callAvailable(ros::WallDuration(0.05));
+  return got;
+}
+
+/// One episode of kScene over ROS with the bridge on simulated time at `factor`; returns the record.
+nlohmann::json SimTimeEpisode(double factor, const std::string& name, std::string* output = nullptr) {
+  const test::TestMaster& master = test::TestMaster::Get();
+  const std::string dir = master.dir();
+  const std::string executor_config = dir + "/executor.json";
+  WriteTextFile(executor_config, kExecutorConfig);
+  const std::string robot_config = dir + "/robot.json";
+  WriteTextFile(robot_config, nlohmann::json{{"master_uri", master.uri()}, {"connect_timeout_s", 30.0}}.dump());
+  std::ostringstream f;
+  f << factor;
+  const std::string out = dir + "/" + name;
+  testing::CliRun run;
+  {
+    test::BridgeProcess bridge(DataPath(kScene), {"--seed", kSeed, "--cloud-rate-hz", "0", "--sim-time",
+                                                  "--real-time-factor", f.str()});
+    REQUIRE(WaitForClock(30.0));
+    run = testing::Declutter("run --backend ros --config " + Quote(robot_config) + " --executor-config " +
+                             Quote(executor_config) + " --out " + Quote(out));
+  }
+  INFO(run.output);
+  INFO("bridge log: " << testing::Slurp(dir + "/sim_bridge.log"));
+  CHECK(run.exit_code == 0);
+  if (output) *output = run.output;
+  return LoadJsonFile(out + "/episode.json");
+}
+
+}  // namespace
+
+TEST_CASE("declutter run --backend ros publishes a MarkerArray per step with the step's segment, grasp and push ids "
+          "and the chosen action") {
+  test::TestMaster::Get();
+  const control::RosBackendConfig defaults;
+  std::mutex mu;
+  std::vector<visualization_msgs::MarkerArray> arrays;
+  ros::NodeHandle nh;
+  ros::CallbackQueue queue;
+  nh.setCallbackQueue(&queue);
+  ros::Subscriber sub = nh.subscribe<visualization_msgs::MarkerArray>(
+      defaults.markers_topic, 100,
+      boost::function<void(const visualization_msgs::MarkerArrayConstPtr&)>([&](const visualization_msgs::MarkerArrayConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mu);
+        arrays.push_back(*m);
+      }));
+  ros::AsyncSpinner spinner(1, &queue);
+  spinner.start();
+  const nlohmann::json e = SimTimeEpisode(0.0, "episode_markers");  // as fast as the simulation allows
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  spinner.stop();
+  REQUIRE(e.at("outcome") == "cleared");
+  // One array per step that had a symbolic state (every step but the last, which saw a clear table).
+  std::vector<nlohmann::json> steps;
+  for (const auto& s : e.at("steps"))
+    if (s.contains("action")) steps.push_back(s);
+  REQUIRE(steps.size() == 3);
+  std::lock_guard<std::mutex> lock(mu);
+  REQUIRE(arrays.size() == steps.size());
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    INFO("step " << i);
+    const auto& markers = arrays[i].markers;
+    REQUIRE(!markers.empty());
+    CHECK(markers[0].action == visualization_msgs::Marker::DELETEALL);
+    std::set<int> expected;
+    for (const auto& o : steps[i].at("objects")) expected.insert(o.at("id").get<int>());
+    std::map<std::string, std::set<int>> ids;
+    std::string chosen;
+    for (const auto& m : markers) {
+      if (m.action != visualization_msgs::Marker::ADD) continue;
+      CHECK(m.header.frame_id == defaults.base_frame);
+      ids[m.ns].insert(m.id);
+      if (m.ns == "chosen" && m.id == 0) chosen = m.text;
+    }
+    CHECK(ids["segments"] == expected);
+    CHECK(ids["labels"] == expected);
+    CHECK(ids["grasps"] == expected);
+    std::set<int> pushes;
+    for (int id : expected)
+      for (int k = 0; k < 4; ++k) pushes.insert(4 * id + k);
+    CHECK(ids["pushes"] == pushes);
+    CHECK(ids["push_lengths"] == pushes);
+    CHECK(chosen == steps[i].at("action").get<std::string>());
+    CHECK(ids["chosen"] == std::set<int>{0, 1});
+  }
+}
+
+TEST_CASE("On simulated time at 2x and at 0.5x real time the episode takes the same actions") {
+  const nlohmann::json fast = SimTimeEpisode(2.0, "episode_rtf2");
+  const nlohmann::json slow = SimTimeEpisode(0.5, "episode_rtf05");
+  CHECK(fast.at("outcome") == "cleared");
+  CHECK(Actions(fast).size() == 3);
+  CHECK(Actions(slow) == Actions(fast));
+  CHECK(slow.at("outcome") == fast.at("outcome"));
+  const auto& sa = fast.at("steps");
+  const auto& sb = slow.at("steps");
+  REQUIRE(sa.size() == sb.size());
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    INFO("step " << i);
+    CHECK(sb[i].value("plan", nlohmann::json()) == sa[i].value("plan", nlohmann::json()));
+    REQUIRE(sb[i].at("objects").size() == sa[i].at("objects").size());
+    for (std::size_t k = 0; k < sa[i].at("objects").size(); ++k)
+      CHECK(sb[i]["objects"][k].at("id") == sa[i]["objects"][k].at("id"));
+    if (!sa[i].contains("execution")) continue;
+    // The motions ran on simulated time: the backend's durations are the same simulated seconds,
+    // while the wall-clock time the executor measured differs by the factors' ratio, 4.
+    CHECK(sb[i]["execution"].at("completed") == true);
+    const double sim_a = sa[i]["execution"].at("duration_s").get<double>();
+    const double sim_b = sb[i]["execution"].at("duration_s").get<double>();
+    CHECK(sim_b == Approx(sim_a).epsilon(0.05));
+    CHECK(sb[i].at("execution_s").get<double>() / sa[i].at("execution_s").get<double>() == Approx(4.0).epsilon(0.25));
+  }
+}
