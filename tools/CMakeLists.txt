@@ -30,9 +30,11 @@ declutter_program(core
           "${_t}/bench_perception.cc" "${_t}/bench_predicates.cc" "${_t}/bench_render.cc" "${_t}/bench_sim.cc"
           ${_episode_support}
   LIBS declutter_sim declutter_control declutter_planning declutter_pddl declutter_perception declutter_common)
-# ROS 1 only here: `declutter sim-bridge`, `bench ros` and `run --backend ros` (without ROS they exit 6).
+# ROS 1 only here: `declutter sim-bridge`, `bench ros`, `run --backend ros` and `perceive` / `predicates --bag`
+# (without ROS they exit 6).
 declutter_program(ros
-  SOURCES "${_t}/cmd_run.cc" "${_t}/cmd_sim_bridge.cc" "${_t}/bench_ros.cc" ${_episode_support}
+  SOURCES "${_t}/cmd_run.cc" "${_t}/cmd_sim_bridge.cc" "${_t}/bench_ros.cc" "${_t}/cmd_perceive.cc"
+          "${_t}/cmd_predicates.cc" ${_episode_support}
   LIBS declutter_sim declutter_control declutter_planning declutter_pddl declutter_perception declutter_common)
 
 add_executable(declutter "${_t}/main.cc")

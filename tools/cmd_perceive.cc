@@ -19,12 +19,17 @@
 #include "sim/scene_io.h"
 #include "tools/cli.h"
 #include "tools/perception_run.h"
+#ifdef DECLUTTER_WITH_ROS
+#include "control/ros/bag.h"
+#endif
 
 namespace declutter::tools {
 namespace {
 
 constexpr const char* kHelp =
     "usage: declutter perceive SCENE --out DIR [--seed S] [--config FILE] [--no-noise]\n"
+    "       declutter perceive --bag FILE.bag --out DIR [--frame K] [--config FILE] [--topic T]\n"
+    "                          [--camera-info-topic T] [--base-frame F]\n"
     "\n"
     "Renders the synthetic Kinect frame of a scene (arm at home), segments it with the tabletop\n"
     "pipeline (RANSAC table plane, table outline, prism, VCCS supervoxels + LCCP, thesis §4.1) and\n"
@@ -48,15 +53,87 @@ constexpr const char* kHelp =
     "  labels_truth.png          the ground-truth object-id image\n"
     "  object_K.pcd              the points of object K in the robot base frame (binary PCD)\n"
     "\n"
+    "with --bag (a bag recorded by `declutter run --backend ros --bag FILE.bag`; needs ROS): segments\n"
+    "each frame the executor perceived (on --topic, default /declutter/sensed/points, with the\n"
+    "intrinsics on --camera-info-topic, default /declutter/sensed/camera_info), placed with the bag's\n"
+    "/tf_static and /tf in --base-frame (default base_link), or only frame --frame K (0 = the first);\n"
+    "writes DIR/frames.json and per frame DIR/frame_K/ with report.json, segmentation_camera.png,\n"
+    "segmentation_top.png and object_K.pcd (no ground truth, so no evaluation).\n"
+    "\n"
     "exit codes: 0 done (also when the pipeline reports a status other than ok: see report.json),\n"
     "            2 bad scene, config or arguments, 1 internal error\n"
     "\n"
     "examples:\n"
     "  declutter perceive scenes/adjacent_pair.json --out /tmp/perceive\n"
-    "  declutter perceive scenes/adjacent_pair.json --seed 3 --config my_seg.json --out /tmp/p3\n";
+    "  declutter perceive scenes/adjacent_pair.json --seed 3 --config my_seg.json --out /tmp/p3\n"
+    "  declutter perceive --bag episode.bag --out /tmp/bag_frames\n";
+
+/// `perceive --bag`: segment every frame of a recorded bag (or --frame K) offline.
+int PerceiveBag(const Args& args) {
+  const std::string bag = args.Str("bag", "");
+  const std::string out = args.RequiredStr("out");
+  if (args.Has("seed") || args.Has("no-noise"))
+    throw BadInput("perceive: --seed and --no-noise shape a rendered frame; a bag's frames are recorded");
+  const perception::SegmentationConfig config =
+      args.Has("config") ? perception::LoadSegmentationConfig(args.Str("config", "")) : perception::SegmentationConfig{};
+#ifdef DECLUTTER_WITH_ROS
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw BadInput("perceive: --out " + out + ": cannot create the folder (" + ec.message() + ")");
+  const std::string scratch = out + "/bag_messages";
+  const std::vector<perception::DepthFrame> frames =
+      control::ReadBagFrames(bag, scratch, args.Str("topic", control::kSensedPointsTopic),
+                             args.Str("camera-info-topic", control::kSensedCameraInfoTopic), args.Str("base-frame", "base_link"));
+  std::filesystem::remove_all(scratch, ec);
+  const long only = args.Has("frame") ? args.IntInRange("frame", 0, 0, static_cast<long>(frames.size()) - 1) : -1;
+  nlohmann::json index = nlohmann::json::array();
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    if (only >= 0 && static_cast<long>(k) != only) continue;
+    const perception::SegmentationResult r = perception::SegmentTabletop(frames[k], config);
+    const std::string dir = out + "/frame_" + std::to_string(k);
+    std::filesystem::create_directories(dir);
+    WritePngRgb(dir + "/segmentation_camera.png", perception::DrawCameraView(frames[k], r));
+    WritePngRgb(dir + "/segmentation_top.png", perception::DrawTopView(r));
+    for (std::size_t i = 0; i < r.scene.objects.size(); ++i) {
+      pcl::PointCloud<pcl::PointXYZ> cloud;
+      for (const auto& p : r.scene.objects[i].points_B)
+        cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+      perception::WritePcd(dir + "/object_" + std::to_string(i) + ".pcd", cloud);
+    }
+    const nlohmann::json report = {{"bag", bag},
+                                   {"frame", k},
+                                   {"timestamp_s", frames[k].timestamp_s},
+                                   {"camera_frame", frames[k].metadata.value("camera_frame", "")},
+                                   {"build", BuildRevision()},
+                                   {"config", perception::ToJson(config)},
+                                   {"segmentation", perception::ToJson(r)}};
+    WriteTextFile(dir + "/report.json", report.dump(2) + "\n");
+    std::printf("frame %zu (t = %.3f s): status %s, %zu objects", k, frames[k].timestamp_s, perception::ToString(r.status),
+                r.scene.objects.size());
+    for (const auto& o : r.scene.objects) std::printf(" [%zu points]", o.points_B.size());
+    std::printf("\n");
+    index.push_back({{"frame", k}, {"dir", dir}, {"status", perception::ToString(r.status)}, {"objects", r.scene.objects.size()}});
+  }
+  WriteTextFile(out + "/frames.json", index.dump(2) + "\n");
+  std::printf("%s: %zu frames; wrote %s/frames.json and %s/frame_K/ (report.json, segmentation images, PCD files)\n",
+              bag.c_str(), frames.size(), out.c_str(), out.c_str());
+  return static_cast<int>(ExitCode::kOk);
+#else
+  (void)config;
+  std::fprintf(stderr, "perceive: --bag needs a build with ROS (tools/setup.sh installs it)\n");
+  return static_cast<int>(ExitCode::kUnavailable);
+#endif
+}
 
 int RunPerceive(const std::vector<std::string>& tokens) {
-  Args args(tokens, {{"out"}, {"seed"}, {"config"}, {"no-noise", false}}, "perceive");
+  Args args(tokens, {{"out"}, {"seed"}, {"config"}, {"no-noise", false}, {"bag"}, {"frame"}, {"topic"},
+                     {"camera-info-topic"}, {"base-frame"}}, "perceive");
+  if (args.Has("bag")) {
+    args.RequirePositional(0, "no scene file with --bag");
+    return PerceiveBag(args);
+  }
+  for (const char* o : {"frame", "topic", "camera-info-topic", "base-frame"})
+    if (args.Has(o)) throw BadInput(std::string("perceive: --") + o + " reads a bag: give --bag FILE with it");
   args.RequirePositional(1, "a scene file");
   const std::string scene_path = args.positional()[0];
   const std::string out = args.RequiredStr("out");

@@ -20,6 +20,9 @@
 #include "sim/scene_io.h"
 #include "tools/cli.h"
 #include "tools/perception_run.h"
+#ifdef DECLUTTER_WITH_ROS
+#include "control/ros/bag.h"
+#endif
 
 namespace declutter::tools {
 namespace {
@@ -27,6 +30,8 @@ namespace {
 constexpr const char* kHelp =
     "usage: declutter predicates SCENE [--ground-truth] --out DIR [--config FILE] [--view-px N]\n"
     "                            [--seed N] [--no-noise] [--seg-config FILE] [--true-ids]\n"
+    "       declutter predicates --bag FILE.bag [--frame K] [--base-frame F] --out DIR [--config FILE]\n"
+    "                            [--seg-config FILE] [--view-px N]\n"
     "\n"
     "Computes the symbolic state of a scene file (thesis §3.3): the facts on, block_grasp and\n"
     "block_dir with the check behind each, the push lengths and costs, and prints them.\n"
@@ -37,6 +42,9 @@ constexpr const char* kHelp =
     "  --ground-truth   build the tabletop scene from the scene's true shapes and poses\n"
     "                   (sim/ground_truth.h). Without it: render the scene's synthetic Kinect frame\n"
     "                   (arm at home) and segment it (perception/tabletop.h), as `declutter perceive`.\n"
+    "  --bag FILE.bag   instead of a scene: frame --frame K (default 0) of a bag recorded by\n"
+    "                   `declutter run --backend ros --bag` (needs ROS; see `declutter perceive --help`),\n"
+    "                   segmented as the executor did; objects are named by the segmentation's ids\n"
     "  --seed N         Kinect noise seed (depth path; default 0)\n"
     "  --no-noise       render without the Kinect noise model (depth path)\n"
     "  --seg-config F   segmentation parameters (JSON, perception SegmentationConfig; depth path)\n"
@@ -64,9 +72,19 @@ constexpr const char* kHelp =
 int RunPredicates(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"ground-truth", false}, {"out", true}, {"config", true}, {"view-px", true}, {"seed", true},
-             {"no-noise", false}, {"seg-config", true}, {"true-ids", false}},
+             {"no-noise", false}, {"seg-config", true}, {"true-ids", false}, {"bag", true}, {"frame", true},
+             {"base-frame", true}},
             "predicates");
-  args.RequirePositional(1, "one scene file");
+  const bool from_bag = args.Has("bag");
+  if (from_bag) {
+    args.RequirePositional(0, "no scene file with --bag");
+    for (const char* o : {"ground-truth", "seed", "no-noise", "true-ids"})
+      if (args.Has(o)) throw BadInput(std::string("predicates: --") + o + " is for a scene file, not for --bag");
+  } else {
+    args.RequirePositional(1, "one scene file");
+    for (const char* o : {"frame", "base-frame"})
+      if (args.Has(o)) throw BadInput(std::string("predicates: --") + o + " reads a bag: give --bag FILE with it");
+  }
   const std::string out = args.RequiredStr("out");
   const int view_px = static_cast<int>(args.IntInRange("view-px", 800, 100, 4000));
   planning::PredicateConfig config;
@@ -74,9 +92,36 @@ int RunPredicates(const std::vector<std::string>& tokens) {
     const std::string path = args.Str("config", "");
     config = planning::PredicateConfigFromJson(LoadJsonFile(path), path);
   }
-  const sim::Scene scene = sim::LoadScene(args.positional()[0]);
+  const sim::Scene scene = from_bag ? sim::Scene() : sim::LoadScene(args.positional()[0]);
   perception::TabletopScene tabletop;
-  if (args.Has("ground-truth")) {
+  if (from_bag) {
+#ifdef DECLUTTER_WITH_ROS
+    const std::string bag = args.Str("bag", "");
+    std::filesystem::create_directories(out);
+    const std::string scratch = out + "/bag_messages";
+    const std::vector<perception::DepthFrame> frames =
+        control::ReadBagFrames(bag, scratch, control::kSensedPointsTopic, control::kSensedCameraInfoTopic,
+                               args.Str("base-frame", "base_link"));
+    std::error_code ec;
+    std::filesystem::remove_all(scratch, ec);
+    const long k = args.IntInRange("frame", 0, 0, static_cast<long>(frames.size()) - 1);
+    const perception::SegmentationConfig seg = args.Has("seg-config")
+                                                   ? perception::LoadSegmentationConfig(args.Str("seg-config", ""))
+                                                   : perception::SegmentationConfig{};
+    const perception::SegmentationResult r = perception::SegmentTabletop(frames[k], seg);
+    if (r.status != perception::PerceptionStatus::kOk) {
+      std::fprintf(stderr, "declutter predicates: perception failed on frame %ld of %s: %s: %s\n", k, bag.c_str(),
+                   perception::ToString(r.status), r.message.c_str());
+      return static_cast<int>(ExitCode::kInternalError);
+    }
+    tabletop = r.scene;
+    std::printf("perception: frame %ld of %s (%zu frames): %zu objects\n", k, bag.c_str(), frames.size(),
+                tabletop.objects.size());
+#else
+    std::fprintf(stderr, "predicates: --bag needs a build with ROS (tools/setup.sh installs it)\n");
+    return static_cast<int>(ExitCode::kUnavailable);
+#endif
+  } else if (args.Has("ground-truth")) {
     tabletop = sim::GroundTruthTabletopScene(scene);
   } else {
     sim::KinectConfig kinect;

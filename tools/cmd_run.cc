@@ -26,6 +26,8 @@
 #ifdef DECLUTTER_WITH_ROS
 #include "control/ros/ros_backend.h"
 #include "control/ros/markers.h"
+#include "control/ros/bag.h"
+#include "control/ros/ros_node.h"
 #endif
 
 namespace declutter::tools {
@@ -81,7 +83,10 @@ constexpr const char* kRunHelp =
     "                        README \"Running on the real robot\"); no ground truth, so no removal\n"
     "                        metrics; --scene, --random, --seed and --noise belong to the simulator\n"
     "                        (give them to `declutter sim-bridge`)\n"
-    "  --ros-config FILE     with --backend ros: the same as --config\n\n"
+    "  --ros-config FILE     with --backend ros: the same as --config\n"
+    "  --bag FILE.bag        with --backend ros: record the episode's inputs with rosbag (the frames\n"
+    "                        perceived, joint states, arm and gripper commands, CameraInfo, /tf,\n"
+    "                        /tf_static, the markers); `declutter perceive --bag` reads its frames again\n\n"
     "fallback ladder: where the predicates as configured leave no plan (a dense cluster), each step\n"
     "plans again with looser tolerances before it gives up: rung 1 lets a grasp pass a neighbour\n"
     "without clearance and a push drive 1.5 cm deeper into one than it already is, rung 2 3 cm\n"
@@ -172,7 +177,7 @@ control::EpisodeOutcome RunEpisode(const EpisodeSpec& spec, const EpisodeOutputO
 }
 
 // The same loop on a robot behind ROS (RosBackend): no ground truth, so no removal metrics.
-control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const EpisodeSpec& spec,
+control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const std::string& bag_path, const EpisodeSpec& spec,
                                       const EpisodeOutputOptions& output, const std::string& command_line,
                                       control::EpisodeRecord* record) {
 #ifdef DECLUTTER_WITH_ROS
@@ -186,6 +191,15 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const Episo
     control::RosBackend backend(ros);
     const control::Kinematics kinematics;
     control::Executor executor(&backend, nullptr, &kinematics, DefaultWorldSpec(), spec.config);
+    std::unique_ptr<control::BagRecorder> bag;
+    if (!bag_path.empty()) {
+      std::vector<std::string> topics = {control::kSensedPointsTopic, control::kSensedCameraInfoTopic,
+                                         ros.joint_states_topic, ros.arm_command_topic, ros.gripper_command_topic,
+                                         ros.camera_info_topic, "/tf", "/tf_static"};
+      if (!ros.markers_topic.empty()) topics.push_back(ros.markers_topic);
+      bag = std::make_unique<control::BagRecorder>(bag_path, topics, control::RosMasterUri(), ros.connect_timeout_s);
+      record->header["bag"] = bag_path;
+    }
     std::unique_ptr<control::StepMarkerPublisher> markers;
     if (!ros.markers_topic.empty())
       markers = std::make_unique<control::StepMarkerPublisher>(ros.markers_topic, ros.base_frame);
@@ -194,6 +208,7 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const Episo
       writer.OnStep(r, a);
     };
     const control::EpisodeOutcome outcome = executor.Run(record);
+    if (bag) bag->Stop();
     writer.Finish(*record);
     return outcome;
   } catch (const BadInput&) {
@@ -208,7 +223,7 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const Episo
     return control::EpisodeOutcome::kBackendFailure;
   }
 #else
-  (void)ros_config, (void)spec, (void)output, (void)command_line, (void)record;
+  (void)ros_config, (void)bag_path, (void)spec, (void)output, (void)command_line, (void)record;
   throw Error("declutter run --backend ros: built without ROS");  // RunRun checks first
 #endif
 }
@@ -226,7 +241,7 @@ int RunRun(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
              {"config"}, {"executor-config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"},
-             {"ros-config"}, {"too-wide"}, {"object-set"}, {"fast-downward"}, {"quiet", false}},
+             {"ros-config"}, {"too-wide"}, {"object-set"}, {"fast-downward"}, {"quiet", false}, {"bag"}},
             "run");
   args.RequirePositional(0, "no positional arguments");
   const std::string backend = args.Choice("backend", "sim", {"sim", "ros"});
@@ -258,6 +273,7 @@ int RunRun(const std::vector<std::string>& tokens) {
     executor_config = args.Str("executor-config", "");
   } else {
     if (args.Has("ros-config")) throw BadInput("declutter run: --ros-config needs --backend ros");
+    if (args.Has("bag")) throw BadInput("declutter run: --bag records a robot's episode over ROS: it needs --backend ros");
     if (args.Has("config") && args.Has("executor-config"))
       throw BadInput("declutter run: with --backend sim --executor-config is another name for --config: give one of them");
     executor_config = args.Has("config") ? args.Str("config", "") : args.Str("executor-config", "");
@@ -312,7 +328,7 @@ int RunRun(const std::vector<std::string>& tokens) {
   control::EpisodeRecord record;
   control::EpisodeOutcome outcome;
   if (backend == "ros") {
-    outcome = RunRosEpisode(ros_config, spec, output, command_line, &record);
+    outcome = RunRosEpisode(ros_config, args.Str("bag", ""), spec, output, command_line, &record);
   } else {
     outcome = RunEpisode(spec, output, command_line, &record, quiet);
   }

@@ -7,7 +7,7 @@
 //   declutter-scene  scene, info                                       (MuJoCo physics, no renderer)
 //   declutter-core   run, replay, batch, merge, report, perceive, predicates, render, the other benches
 //                    (MuJoCo, the off-screen renderer, PCL without its VTK parts, FCL)
-//   declutter-ros    sim-bridge, bench ros, run --backend ros          (ROS 1)
+//   declutter-ros    sim-bridge, bench ros, run --backend ros, perceive/predicates --bag   (ROS 1)
 //
 // The table below must name every command and bench area of those programs with the summary they
 // register; tests/tools/cli_dispatch_test.cc checks it against each program's `--commands`.
@@ -130,6 +130,11 @@ std::string ProgramFor(const std::vector<std::string>& args) {
     // `run --backend ros` drives a robot over ROS: only declutter-ros links it.
     for (std::size_t i = 1; i < args.size(); ++i)
       if (args[i] == "--backend=ros" || (args[i] == "--backend" && i + 1 < args.size() && args[i + 1] == "ros")) program = "ros";
+  }
+  if (name == "perceive" || name == "predicates") {
+    // `--bag FILE` reads a rosbag: only declutter-ros links ROS.
+    for (std::size_t i = 1; i < args.size(); ++i)
+      if (args[i] == "--bag" || args[i].rfind("--bag=", 0) == 0) program = "ros";
   }
   return ExeDir() + "/libexec/declutter-" + program;
 }

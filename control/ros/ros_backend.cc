@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "common/error.h"
+#include "control/ros/bag.h"
 #include "control/ros/ros_messages.h"
 #include "control/ros/ros_node.h"
 #include "control/ros/trajectory_checks.h"
@@ -39,6 +40,7 @@ struct RosBackend::Impl {
   ros::CallbackQueue queue;
   std::unique_ptr<ros::AsyncSpinner> spinner;
   ros::Publisher arm_pub, gripper_pub;
+  ros::Publisher sensed_pub, sensed_info_pub;  // the frames perceived, for rosbag (control/ros/bag.h)
   ros::Subscriber joint_sub;
 
   std::mutex mu;
@@ -308,6 +310,8 @@ RosBackend::RosBackend(RosBackendConfig config) : impl_(std::make_unique<Impl>()
   m.nh->setCallbackQueue(&m.queue);
   m.arm_pub = m.nh->advertise<trajectory_msgs::JointTrajectory>(m.c.arm_command_topic, 10);
   m.gripper_pub = m.nh->advertise<trajectory_msgs::JointTrajectory>(m.c.gripper_command_topic, 10);
+  m.sensed_pub = m.nh->advertise<sensor_msgs::PointCloud2>(kSensedPointsTopic, 2);
+  m.sensed_info_pub = m.nh->advertise<sensor_msgs::CameraInfo>(kSensedCameraInfoTopic, 2);
   m.joint_sub = m.nh->subscribe<sensor_msgs::JointState>(m.c.joint_states_topic, 50, &Impl::OnJointState, &m,
                                                          ros::TransportHints().tcpNoDelay());
   m.spinner = std::make_unique<ros::AsyncSpinner>(1, &m.queue);
@@ -508,6 +512,17 @@ perception::DepthFrame RosBackend::sense() {
   perception::DepthFrame frame = points ? DepthFrameFromCloud(*cloud, m.c.intrinsics, X_BC)
                                         : DepthFrameFromImage(*image, *info, X_BC);
   frame.metadata["camera_frame"] = frame_id;
+  // What was perceived, for a recorder (nothing is serialized while nobody subscribes).
+  if (m.sensed_pub.getNumSubscribers() > 0) {
+    m.sensed_info_pub.publish(CameraInfoMsg(frame.intrinsics, frame_id, stamp));
+    if (points) {
+      m.sensed_pub.publish(cloud);
+    } else {
+      sensor_msgs::PointCloud2 c = CloudFromDepthFrame(frame, frame_id);
+      c.header.stamp = stamp;
+      m.sensed_pub.publish(c);
+    }
+  }
   frame.metadata["camera_pose_source"] = m.c.camera_pose_source == RosCameraPoseSource::kTf ? "tf" : "config";
   frame.metadata["backend"] = "ros";
   return frame;

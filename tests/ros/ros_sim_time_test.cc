@@ -51,7 +51,8 @@ bool WaitForClock(double timeout_s) {
 }
 
 /// One episode of kScene over ROS with the bridge on simulated time at `factor`; returns the record.
-nlohmann::json SimTimeEpisode(double factor, const std::string& name, std::string* output = nullptr) {
+nlohmann::json SimTimeEpisode(double factor, const std::string& name, std::string* output = nullptr,
+                              const std::string& extra = "") {
   const test::TestMaster& master = test::TestMaster::Get();
   const std::string dir = master.dir();
   const std::string executor_config = dir + "/executor.json";
@@ -67,7 +68,7 @@ nlohmann::json SimTimeEpisode(double factor, const std::string& name, std::strin
                                                   "--real-time-factor", f.str()});
     REQUIRE(WaitForClock(30.0));
     run = testing::Declutter("run --backend ros --config " + Quote(robot_config) + " --executor-config " +
-                             Quote(executor_config) + " --out " + Quote(out));
+                             Quote(executor_config) + " --out " + Quote(out) + extra);
   }
   INFO(run.output);
   INFO("bridge log: " << testing::Slurp(dir + "/sim_bridge.log"));
@@ -159,4 +160,44 @@ TEST_CASE("On simulated time at 2x and at 0.5x real time the episode takes the s
     CHECK(sim_b == Approx(sim_a).epsilon(0.05));
     CHECK(sb[i].at("execution_s").get<double>() / sa[i].at("execution_s").get<double>() == Approx(4.0).epsilon(0.25));
   }
+}
+
+TEST_CASE("A bag recorded during an episode re-perceives offline to the same segmentation") {
+  const std::string dir = test::TestMaster::Get().dir();
+  const std::string bag = dir + "/episode.bag";
+  const nlohmann::json e = SimTimeEpisode(0.0, "episode_bag", nullptr, " --bag " + Quote(bag));
+  REQUIRE(e.at("outcome") == "cleared");
+  CHECK(e.value("bag", "") == bag);
+  // Offline: `declutter perceive --bag` segments every frame the executor perceived.
+  const std::string out = dir + "/bag_perceive";
+  const testing::CliRun p = testing::Declutter("perceive --bag " + Quote(bag) + " --out " + Quote(out));
+  INFO(p.output);
+  REQUIRE(p.exit_code == 0);
+  const auto& steps = e.at("steps");
+  const nlohmann::json frames = LoadJsonFile(out + "/frames.json");
+  REQUIRE(frames.size() == steps.size());  // one frame per step (the last saw the clear table)
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    INFO("step " << k);
+    const nlohmann::json r = LoadJsonFile(out + "/frame_" + std::to_string(k) + "/report.json");
+    const auto& seg = r.at("segmentation").at("objects");
+    const auto& live = steps[k].at("objects");
+    REQUIRE(seg.size() == live.size());
+    // The tracker renames objects; match by centroid: the same points, the same centroid.
+    for (const auto& o : live) {
+      double best = 1e9;
+      int points = -1;
+      for (const auto& s : seg) {
+        double d2 = 0.0;
+        for (int c = 0; c < 3; ++c) d2 += std::pow(s["centroid_m"][c].get<double>() - o["centroid_m"][c].get<double>(), 2);
+        if (std::sqrt(d2) < best) best = std::sqrt(d2), points = s.at("num_points").get<int>();
+      }
+      CHECK(best < 1e-9);
+      CHECK(points == o.at("points").get<int>());
+    }
+  }
+  // predicates reads the same frames.
+  const testing::CliRun q = testing::Declutter("predicates --bag " + Quote(bag) + " --frame 0 --out " + Quote(dir + "/bag_pred"));
+  INFO(q.output);
+  CHECK(q.exit_code == 0);
+  CHECK_THAT(q.output, Catch::Contains("perception: frame 0 of") && Catch::Contains("3 objects"));
 }

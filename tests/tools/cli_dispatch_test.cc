@@ -58,9 +58,13 @@ TEST_CASE("the dispatcher routes every command and bench area to the program tha
       const std::string name = rest.substr(1, rest.find('\t') - 1), summary = rest.substr(rest.find('\t') + 1);
       INFO(program << ": " << kind << " " << name);
       const bool bench = kind == "bench";
-      if (!bench && (name == "run" || name == "replay") && std::string(program) == "ros") {
-        // declutter-ros holds cmd_run.cc for `run --backend ros`; everything else runs in declutter-core.
+      if (!bench && (name == "run" || name == "replay" || name == "perceive" || name == "predicates") &&
+          std::string(program) == "ros") {
+        // declutter-ros holds cmd_run.cc for `run --backend ros` and cmd_perceive.cc / cmd_predicates.cc for
+        // `--bag`; everything else runs in declutter-core.
         if (name == "run") CHECK(Declutter("--which run --backend ros").output == path + "\n");
+        if (name == "perceive" || name == "predicates")
+          CHECK(Declutter("--which " + name + " --bag x.bag --out d").output == path + "\n");
         continue;
       }
       const auto& table = bench ? benches : commands;
