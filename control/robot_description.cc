@@ -1,5 +1,6 @@
 #include "control/robot_description.h"
 
+#include <charconv>
 #include <fstream>
 #include <iomanip>
 #include <set>
@@ -11,10 +12,12 @@
 namespace declutter::control {
 namespace {
 
+/// The shortest text that reads back as exactly `v`.
 std::string Num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(17) << v;
-  return os.str();
+  if (v == 0.0) return "0";  // also -0
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 std::string Xyz(double x, double y, double z) { return Num(x) + " " + Num(y) + " " + Num(z); }
@@ -132,7 +135,7 @@ std::string RobotDescriptionUrdf(const GripperDimensions& g, const WorldSpec& wo
   x << FixedJoint("gripper_tcp_joint", "gripper_palm", "gripper_tcp", X_PG);
   // The Kinect's optical frame, fixed in the laboratory (a small box: the sensor's body, for RViz).
   x << BoxLink(o.camera_frame, {0, 0, -0.03}, {0.28, 0.07, 0.05}, 0.0, "0.1 0.1 0.1 1");
-  x << FixedJoint(o.camera_frame + "_joint", "base_link", o.camera_frame, CameraPoseFromMount(world.camera));
+  x << FixedJoint(o.camera_frame + "_joint", "base_link", o.camera_frame, o.camera_pose ? *o.camera_pose : CameraPoseFromMount(world.camera));
   urdf.insert(end, x.str());
   return urdf;
 }

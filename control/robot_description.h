@@ -12,11 +12,12 @@
 ///   positions in metres of slide (the MJCF's slides gripper_left / gripper_right);
 /// - `gripper_tcp`: the TCP, frame G (fixed, tcp_from_mount_m along the palm's z);
 /// - `camera_frame` (default camera_rgb_optical_frame, x right, y down, z forward) fixed on `base_link`
-///   at the world's camera mount (the MJCF's camera "kinect").
+///   at the world's camera mount (the MJCF's camera "kinect"), or at a calibrated `camera_pose`.
 /// The arm's joints are renamed to `arm_joint_names` (the names the robot's /joint_states use).
 
 #include <Eigen/Geometry>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,8 @@ struct RobotDescriptionOptions {
   std::string camera_frame = "camera_rgb_optical_frame";
   /// The URDF to extend; empty = models/wam.urdf under DataRoot().
   std::string wam_urdf_path;
+  /// The camera's calibrated pose X_BC (optical frame in base_link); unset = the world's camera mount.
+  std::optional<Eigen::Isometry3d> camera_pose;
 };
 
 /// The camera's optical frame C in B (x right, y down, z forward) for a camera mount of models/world.json:

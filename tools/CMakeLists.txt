@@ -34,7 +34,7 @@ declutter_program(core
 # (without ROS they exit 6).
 declutter_program(ros
   SOURCES "${_t}/cmd_run.cc" "${_t}/cmd_sim_bridge.cc" "${_t}/bench_ros.cc" "${_t}/cmd_perceive.cc"
-          "${_t}/cmd_predicates.cc" ${_episode_support}
+          "${_t}/cmd_predicates.cc" "${_t}/cmd_robot_description.cc" ${_episode_support}
   LIBS declutter_sim declutter_control declutter_planning declutter_pddl declutter_perception declutter_common)
 
 add_executable(declutter "${_t}/main.cc")

@@ -157,6 +157,22 @@ bool RegisterBench(Bench bench) {
 const std::map<std::string, Command>& Commands() { return CommandRegistry(); }
 const std::map<std::string, Bench>& Benches() { return BenchRegistry(); }
 
+std::vector<std::string> TakeRosArguments(std::vector<std::string>* tokens) {
+  std::vector<std::string> ros, rest;
+  for (const std::string& t : *tokens) {
+    const std::size_t at = t.find(":=");
+    if (at == std::string::npos || t.rfind("--", 0) == 0) {
+      rest.push_back(t);
+      continue;
+    }
+    if (at == 0 || at + 2 == t.size())
+      throw BadInput("ROS argument '" + t + "': expected NAME:=VALUE (e.g. __name:=other, /joint_states:=/wam/joint_states)");
+    ros.push_back(t);
+  }
+  *tokens = rest;
+  return ros;
+}
+
 bool WantsHelp(const std::vector<std::string>& args) {
   for (const auto& a : args)
     if (a == "--help" || a == "-h") return true;

@@ -90,6 +90,11 @@ const std::map<std::string, Command>& Commands();
 /// All registered benchmark areas, by name.
 const std::map<std::string, Bench>& Benches();
 
+/// Removes ROS remapping arguments (`name:=value`: `__name:=other`, `/joint_states:=/wam/joint_states`,
+/// `__log:=...` as roslaunch passes them) from `tokens` and returns them, for the commands that run a
+/// ROS node (sim-bridge, run --backend ros). Throws BadInput for one with an empty side.
+std::vector<std::string> TakeRosArguments(std::vector<std::string>* tokens);
+
 /// True if `args` asks for help (`--help` or `-h`).
 bool WantsHelp(const std::vector<std::string>& args);
 

@@ -237,7 +237,9 @@ nlohmann::json MergeOptions(nlohmann::json config, const Args& args) {
   return config;
 }
 
-int RunRun(const std::vector<std::string>& tokens) {
+int RunRun(const std::vector<std::string>& all_tokens) {
+  std::vector<std::string> tokens = all_tokens;
+  const std::vector<std::string> ros_args = TakeRosArguments(&tokens);
   Args args(tokens,
             {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
              {"config"}, {"executor-config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"},
@@ -250,6 +252,11 @@ int RunRun(const std::vector<std::string>& tokens) {
     std::fprintf(stderr, "declutter run: --backend ros needs a build with ROS (tools/setup.sh installs it)\n");
     return static_cast<int>(ExitCode::kUnavailable);
   }
+#endif
+  if (!ros_args.empty() && backend != "ros")
+    throw BadInput("declutter run: '" + ros_args[0] + "' is a ROS argument: it needs --backend ros");
+#ifdef DECLUTTER_WITH_ROS
+  control::SetRosArguments(ros_args);  // remappings and __name for the node RosBackend starts
 #endif
   if (backend == "sim" && args.Has("scene") == args.Has("random"))
     throw BadInput("declutter run: give exactly one of --scene FILE and --random N (see 'declutter run --help')");

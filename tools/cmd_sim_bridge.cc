@@ -17,6 +17,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdarg>
 #include <cmath>
 #include <optional>
 #include <thread>
@@ -118,6 +119,25 @@ const std::vector<OptionSpec> kOptions = {{"scene"},  {"random"}, {"seed"},     
 
 #ifdef DECLUTTER_WITH_ROS
 
+/// A line on the console and on /rosout (rosconsole): warnings as ROS_WARN, the rest as ROS_INFO.
+void Note(const char* format, ...) __attribute__((format(printf, 1, 2)));
+void Note(const char* format, ...) {
+  char buf[2048];
+  va_list ap;
+  va_start(ap, format);
+  std::vsnprintf(buf, sizeof buf, format, ap);
+  va_end(ap);
+  std::string text(buf);
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  const bool warn = text.find("warning") != std::string::npos || text.find("unstable") != std::string::npos ||
+                    text.find("rejected") != std::string::npos;
+  if (warn) {
+    ROS_WARN("%s", text.c_str());
+  } else {
+    ROS_INFO("%s", text.c_str());
+  }
+}
+
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
 
@@ -205,7 +225,7 @@ class Bridge {
     const double dp = (X_BC.translation() - c.X_BC().translation()).norm();
     const double da = Eigen::AngleAxisd(X_BC.linear().transpose() * c.X_BC().linear()).angle();
     if (dp > 1e-3 || da > 1e-3)
-      std::fprintf(stderr,
+      Note(
                    "sim-bridge: warning: the config's camera pose differs from the simulated camera's by %.4f m, "
                    "%.4f rad: RosBackend will misplace what it sees\n",
                    dp, da);
@@ -225,7 +245,7 @@ class Bridge {
     std::int64_t steps = 0;
     auto last_cloud = wall0 - std::chrono::seconds(10);
     auto last_master_check = wall0;
-    std::fprintf(stderr, "sim-bridge: running (arm on %s, gripper on %s, joint states on %s, cloud on %s)\n",
+    Note( "sim-bridge: running (arm on %s, gripper on %s, joint states on %s, cloud on %s)\n",
                  c_.arm_command_topic.c_str(), c_.gripper_command_topic.c_str(), c_.joint_states_topic.c_str(),
                  c_.points_topic.c_str());
     // Bounded by the signal flag, --duration-s and the master check.
@@ -238,7 +258,7 @@ class Bridge {
         // Like the real drivers, keep going without the master: established connections still work.
         const bool alive = control::RosMasterAlive();
         if (alive != master_alive_)
-          std::fprintf(stderr, alive ? "sim-bridge: the ROS master is back\n"
+          Note( alive ? "sim-bridge: the ROS master is back\n"
                                      : "sim-bridge: warning: the ROS master went away; still publishing\n");
         master_alive_ = alive;
       }
@@ -255,7 +275,7 @@ class Bridge {
         PublishJoints(Stamp());
         if (steps % kTfEverySteps == 0) PublishTf(Stamp());
         if (world_.status() != sim::SimStatus::kOk) {
-          std::fprintf(stderr, "sim-bridge: the simulation became unstable: %s\n", world_.status_message().c_str());
+          Note( "sim-bridge: the simulation became unstable: %s\n", world_.status_message().c_str());
           return static_cast<int>(ExitCode::kBackendFailure);
         }
       }
@@ -271,7 +291,7 @@ class Bridge {
                                     std::chrono::duration<double>((steps + 1) * kStepS));
       std::this_thread::sleep_until(next);
     }
-    std::fprintf(stderr, "sim-bridge: stopped after %.1f s of simulated time (%lld steps slipped)\n",
+    Note( "sim-bridge: stopped after %.1f s of simulated time (%lld steps slipped)\n",
                  world_.time_s() - sim0, static_cast<long long>(slipped_steps_));
     return static_cast<int>(ExitCode::kOk);
   }
@@ -282,7 +302,7 @@ class Bridge {
     std::int64_t steps = 0;
     double last_cloud_s = -1e9;
     auto last_master_check = wall0;
-    std::fprintf(stderr, "sim-bridge: running on simulated time (/clock) at real-time factor %g%s\n",
+    Note( "sim-bridge: running on simulated time (/clock) at real-time factor %g%s\n",
                  o_.real_time_factor, o_.real_time_factor == 0.0 ? " (as fast as possible)" : "");
     // Bounded by the signal flag, --duration-s (wall-clock) and the master check.
     while (!g_stop) {
@@ -292,7 +312,7 @@ class Bridge {
         last_master_check = now;
         const bool alive = control::RosMasterAlive();
         if (alive != master_alive_)
-          std::fprintf(stderr, alive ? "sim-bridge: the ROS master is back\n"
+          Note( alive ? "sim-bridge: the ROS master is back\n"
                                      : "sim-bridge: warning: the ROS master went away; still publishing\n");
         master_alive_ = alive;
       }
@@ -303,7 +323,7 @@ class Bridge {
       PublishJoints(Stamp());
       if (steps % kTfEverySteps == 0) PublishTf(Stamp());
       if (world_.status() != sim::SimStatus::kOk) {
-        std::fprintf(stderr, "sim-bridge: the simulation became unstable: %s\n", world_.status_message().c_str());
+        Note( "sim-bridge: the simulation became unstable: %s\n", world_.status_message().c_str());
         return static_cast<int>(ExitCode::kBackendFailure);
       }
       const double t = world_.time_s();
@@ -317,7 +337,7 @@ class Bridge {
         std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                   std::chrono::duration<double>(steps * kStepS / o_.real_time_factor)));
     }
-    std::fprintf(stderr, "sim-bridge: stopped after %.1f s of simulated time\n", world_.time_s() - sim0_);
+    Note( "sim-bridge: stopped after %.1f s of simulated time\n", world_.time_s() - sim0_);
     return static_cast<int>(ExitCode::kOk);
   }
 
@@ -415,7 +435,7 @@ class Bridge {
     try {
       t = control::FromTrajectoryMsg(*msg, c_.joint_names, "arm command on " + c_.arm_command_topic);
     } catch (const BadInput& e) {
-      std::fprintf(stderr, "sim-bridge: rejected command: %s\n", e.what());
+      Note( "sim-bridge: rejected command: %s\n", e.what());
       return;
     }
     if (t.time_s[0] > 0.0) {  // reach the first point from where the arm is
@@ -435,7 +455,7 @@ class Bridge {
       std::size_t k = 0;
       while (k < msg->joint_names.size() && msg->joint_names[k] != c_.gripper_joint_names[i]) ++k;
       if (k >= msg->joint_names.size() || k >= p.positions.size()) {
-        std::fprintf(stderr, "sim-bridge: rejected gripper command without joint %s\n", c_.gripper_joint_names[i].c_str());
+        Note( "sim-bridge: rejected gripper command without joint %s\n", c_.gripper_joint_names[i].c_str());
         return;
       }
       sum += p.positions[k];
@@ -468,7 +488,9 @@ class Bridge {
   std::atomic<bool> new_subscriber_{false};
 };
 
-int RunSimBridge(const std::vector<std::string>& tokens) {
+int RunSimBridge(const std::vector<std::string>& all_tokens) {
+  std::vector<std::string> tokens = all_tokens;
+  const std::vector<std::string> ros_args = TakeRosArguments(&tokens);
   Args args(tokens, kOptions, "sim-bridge");
   args.RequirePositional(0, "no positional arguments");
   if (args.Has("scene") == args.Has("random"))
@@ -512,6 +534,7 @@ int RunSimBridge(const std::vector<std::string>& tokens) {
   kinect.labels = false;  // a real Kinect has no ground truth (the labels pass does not touch the noise)
   kinect.noise.enabled = noise && !args.Has("no-noise");
 
+  control::SetRosArguments(ros_args);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   try {

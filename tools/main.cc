@@ -7,7 +7,8 @@
 //   declutter-scene  scene, info                                       (MuJoCo physics, no renderer)
 //   declutter-core   run, replay, batch, merge, report, perceive, predicates, render, the other benches
 //                    (MuJoCo, the off-screen renderer, PCL without its VTK parts, FCL)
-//   declutter-ros    sim-bridge, bench ros, run --backend ros, perceive/predicates --bag   (ROS 1)
+//   declutter-ros    sim-bridge, robot-description, bench ros, run --backend ros,
+//                    perceive/predicates --bag                         (ROS 1)
 //
 // The table below must name every command and bench area of those programs with the summary they
 // register; tests/tools/cli_dispatch_test.cc checks it against each program's `--commands`.
@@ -47,6 +48,7 @@ const std::vector<Route>& Commands() {
       {"replay", "core", "re-run a recorded episode and check it reproduces"},
       {"report", "core", "write a static HTML report of an episode or a batch"},
       {"run", "core", "run one clearing episode in the simulator and record it"},
+      {"robot-description", "ros", "print the WAM + gripper + camera URDF for robot_state_publisher and RViz"},
       {"scene", "scene", "generate a random clutter scene, or check a scene file"},
       {"sim-bridge", "ros", "run the simulated world as a ROS node behaving like the real robot's drivers"},
       {"validate", "plan", "check a plan against a PDDL domain and problem"},
@@ -83,7 +85,7 @@ void PrintTopHelp() {
       "(a Barrett WAM with a two-finger gripper, a Kinect looking down, MuJoCo physics).\n\n"
       "usage: declutter <command> [options]    (declutter <command> --help for details)\n\n"
       "commands:\n");
-  for (const Route& r : Commands()) std::printf("  %-12s %s\n", r.name, r.summary);
+  for (const Route& r : Commands()) std::printf("  %-17s %s\n", r.name, r.summary);
   std::printf(
       "\nexit codes: 0 ok, 1 internal error, 2 bad input, 3 no plan / not cleared, 4 time-out,\n"
       "            5 backend failure, 6 optional tool unavailable, 7 mismatch (validate, replay)\n"

@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -22,19 +23,33 @@ namespace declutter::control {
 namespace {
 std::mutex g_mutex;
 std::string g_master_uri;
+std::map<std::string, std::string> g_arguments;  // SetRosArguments
 }  // namespace
+
+void SetRosArguments(const std::vector<std::string>& args) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  for (const std::string& a : args) {
+    const std::size_t at = a.find(":=");
+    if (at == std::string::npos || at == 0 || at + 2 == a.size())
+      throw BadInput("ROS argument '" + a + "': expected NAME:=VALUE");
+    g_arguments[a.substr(0, at)] = a.substr(at + 2);
+  }
+}
 
 void EnsureRosNode(const std::string& master_uri, const std::string& node_name, double timeout_s) {
   std::lock_guard<std::mutex> lock(g_mutex);
   std::string uri = master_uri;
+  if (const auto it = g_arguments.find("__master"); it != g_arguments.end()) uri = it->second;
   if (uri.empty()) {
     const char* env = std::getenv("ROS_MASTER_URI");
     uri = env ? env : "";
   }
   if (uri.empty()) throw BadInput("no ROS master: set ROS_MASTER_URI or the configuration's master_uri");
   if (!ros::isInitialized()) {
-    ros::M_string remappings{{"__master", uri}};
-    ros::init(remappings, node_name, ros::init_options::NoSigintHandler | ros::init_options::NoRosout);
+    ros::M_string remappings(g_arguments.begin(), g_arguments.end());
+    remappings["__master"] = uri;
+    // __name in the remappings overrides node_name (roscpp); /rosout gets this node's log messages.
+    ros::init(remappings, node_name, ros::init_options::NoSigintHandler);
     g_master_uri = uri;
   } else if (uri != g_master_uri) {
     throw Error("this process's ROS node already uses the master " + g_master_uri + ", not " + uri);

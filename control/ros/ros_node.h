@@ -16,6 +16,12 @@ namespace declutter::control {
 /// forever when the master goes away. Throws BadInput if no master URI is known; Error if the node
 /// was already initialised for another master, or the master does not answer in time.
 void EnsureRosNode(const std::string& master_uri, const std::string& node_name, double timeout_s);
+/// ROS command-line arguments for this process's node, given before EnsureRosNode: remappings
+/// (`from:=to`) and the special keys roscpp knows (`__name:=`, `__ns:=`, `__log:=`, `__ip:=`,
+/// `__hostname:=`, `__master:=`). `__name` overrides EnsureRosNode's node name, `__master` its master
+/// URI. Throws BadInput for an argument without ":=".
+void SetRosArguments(const std::vector<std::string>& args);
+
 /// True if the ROS master answers now (one XML-RPC call; false at once when it is gone).
 bool RosMasterAlive();
 /// The master URI this process's node uses ("" before EnsureRosNode).

@@ -1,0 +1,122 @@
+// Issue 22: declutter as a ROS package: ROS remapping arguments and /rosout for its nodes, and
+// `roslaunch declutter sim.launch` (bridge, robot_state_publisher, executor) running an episode.
+
+#include <catch2/catch.hpp>
+
+#include <rosgraph_msgs/Log.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <atomic>
+#include <filesystem>
+#include <set>
+
+#include "../tools/declutter_cli.h"
+#include "common/json_reader.h"
+#include "common/paths.h"
+#include "control/ros/ros_backend.h"
+#include "ros_test_util.h"
+
+using namespace declutter;
+
+namespace {
+
+/// Messages of type M on `topic`, collected on their own queue and spinner.
+template <class M>
+class Collector {
+ public:
+  explicit Collector(const std::string& topic) {
+    nh_.setCallbackQueue(&queue_);
+    sub_ = nh_.subscribe<M>(topic, 1000, boost::function<void(const boost::shared_ptr<const M>&)>(
+                                             [this](const boost::shared_ptr<const M>& m) {
+                                               std::lock_guard<std::mutex> lock(mu_);
+                                               msgs_.push_back(*m);
+                                             }));
+    spinner_.start();
+  }
+  ~Collector() { spinner_.stop(); }
+  std::vector<M> msgs() {
+    std::lock_guard<std::mutex> lock(mu_);
+    return msgs_;
+  }
+
+ private:
+  ros::NodeHandle nh_;
+  ros::CallbackQueue queue_;
+  ros::AsyncSpinner spinner_{1, &queue_};
+  ros::Subscriber sub_;
+  std::mutex mu_;
+  std::vector<M> msgs_;
+};
+
+}  // namespace
+
+TEST_CASE("sim-bridge takes ROS remapping arguments (__name, topics) and logs to /rosout") {
+  test::TestMaster::Get();
+  Collector<rosgraph_msgs::Log> rosout("/rosout");
+  control::RosBackendConfig c = test::TestConfig();
+  c.connect_timeout_s = 30.0;
+  c.joint_states_topic = "/wam/joint_states";
+  test::BridgeProcess bridge(DataPath("scenes/isolated_box.json"),
+                             {"--seed", "3", "__name:=other_bridge", "/joint_states:=/wam/joint_states"});
+  // The joint states come on the remapped topic (RosBackend waits for them), and the node has the new name.
+  control::RosBackend backend(c);
+  CHECK((backend.joints() - c.home_q()).cwiseAbs().maxCoeff() < 0.05);
+  ros::V_string nodes;
+  REQUIRE(ros::master::getNodes(nodes));
+  CHECK(std::count(nodes.begin(), nodes.end(), "/other_bridge") == 1);
+  CHECK(std::count(nodes.begin(), nodes.end(), "/declutter_sim_bridge") == 0);
+  // Its log lines reach /rosout under its name.
+  bool logged = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!logged && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& m : rosout.msgs())
+      if (m.name == "/other_bridge" && m.msg.find("sim-bridge: running") != std::string::npos) logged = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  CHECK(logged);
+  // A malformed one is bad input.
+  const testing::CliRun bad = testing::Declutter("sim-bridge --scene " + DataPath("scenes/isolated_box.json") + " :=x");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Catch::Contains("expected NAME:=VALUE"));
+}
+
+TEST_CASE("roslaunch declutter sim.launch starts the bridge, robot_state_publisher and the executor, which clears "
+          "the table") {
+  const test::TestMaster& master = test::TestMaster::Get();
+  const std::string roslaunch = control::FindOnPath("roslaunch");
+  if (roslaunch.empty()) {
+    WARN("roslaunch is not installed (Debian's python3-roslaunch): skipped");
+    return;
+  }
+  const std::string dir = master.dir();
+  const std::string source = std::filesystem::path(DataPath("package.xml")).parent_path().string();
+  ::setenv("ROS_PACKAGE_PATH", source.c_str(), 1);
+  const std::string executor_config = dir + "/launch_executor.json";
+  WriteTextFile(executor_config, R"({"motion": {"joint_velocity_rad_per_s": 1.8, "joint_acceleration_rad_per_s2": 5.0,
+                                                "cartesian_speed_m_per_s": 0.15, "lift_speed_m_per_s": 0.3}})");
+  const std::string out = dir + "/episode_launch";
+  Collector<tf2_msgs::TFMessage> tf("/tf");
+  const pid_t pid = control::SpawnProcess(
+      {roslaunch, "declutter", "sim.launch", "declutter:=" + std::string(DECLUTTER_BINARY_DIR) + "/declutter",
+       "scene:=" + DataPath("scenes/regression/separated.json"), "seed:=3", "real_time_factor:=0",
+       "executor_config:=" + executor_config, "out:=" + out},
+      dir + "/roslaunch.log");
+  // The executor is required: the launch ends with its episode (bounded: SIGKILL after 150 s).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(150);
+  while (::waitpid(pid, nullptr, WNOHANG) != pid && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ::kill(pid, SIGINT);
+  control::ReapProcess(pid, 20.0);
+  ros::param::del("/use_sim_time");
+  INFO("roslaunch log: " << testing::Slurp(dir + "/roslaunch.log"));
+  REQUIRE(std::filesystem::exists(out + "/episode.json"));
+  const nlohmann::json e = LoadJsonFile(out + "/episode.json");
+  CHECK(e.at("outcome") == "cleared");
+  // /tf came from robot_state_publisher (the launch runs the bridge with --tf off): the moving joints'
+  // links, named as in the robot description.
+  std::set<std::string> children;
+  for (const auto& m : tf.msgs())
+    for (const auto& t : m.transforms) children.insert(t.child_frame_id);
+  CHECK(children.count("wrist_palm_link"));
+  CHECK(children.count("gripper_finger_left"));
+}
