@@ -80,11 +80,16 @@ constexpr const char* kHelp =
     "`declutter sim-bridge --scene F --seed S --cloud-rate-hz 0` takes the actions of\n"
     "`declutter run --scene F --seed S` (tests/ros/ros_episode_test.cc checks it). What differs is\n"
     "time: the bridge runs in real time and the world also moves while the robot's side thinks.\n"
-    "\nSimulated time runs in real time: each 2 ms of wall-clock time advances the world by one 2 ms step,\n"
-    "because the real drivers do and RosBackend's time-outs are wall-clock. Rendering a cloud takes tens\n"
+    "\nWithout --sim-time, simulated time runs in real time: each 2 ms of wall-clock time advances the world\n"
+    "by one 2 ms step, as the real drivers do. Rendering a cloud takes tens\n"
     "of milliseconds; the physics catches up afterwards (at most 50 steps at once; beyond that the\n"
     "simulation slips behind the wall clock instead of running ahead). Messages are stamped with the\n"
-    "wall-clock ROS time that corresponds to their simulated time; clouds with the time of capture.\n\n"
+    "wall-clock ROS time that corresponds to their simulated time; clouds with the time of capture.\n"
+    "With --sim-time everything is stamped with the simulated time and RosBackend (which follows\n"
+    "/use_sim_time: start the bridge first, or set the parameter yourself) times its motions on it, so\n"
+    "an episode takes the same actions at any real-time factor (tests/ros/ros_sim_time_test.cc).\n"
+    "ROS remapping arguments work as for any ROS node: __name:=NAME renames the node, /from:=/to moves a\n"
+    "topic; its log lines also go to /rosout.\n\n"
     "options:\n"
     "  --scene FILE         scene file, e.g. scenes/regression/separated.json\n"
     "  --random N           ... or a random settled scene of N objects (1..20), generated with --seed\n"
@@ -110,7 +115,9 @@ constexpr const char* kHelp =
     "  # the episode of `declutter run --scene scenes/regression/separated.json --seed 3`, over ROS:\n"
     "  declutter sim-bridge --scene scenes/regression/separated.json --seed 3 --cloud-rate-hz 0 \\\n"
     "      --config robot.json &\n"
-    "  declutter run --backend ros --config robot.json\n";
+    "  declutter run --backend ros --config robot.json\n"
+    "  # twice as fast as real time, on /clock:\n"
+    "  declutter sim-bridge --scene scenes/regression/separated.json --sim-time --real-time-factor 2 &\n";
 
 // The options (with and without ROS: the same parsing, so bad arguments are exit code 2 either way).
 const std::vector<OptionSpec> kOptions = {{"scene"},  {"random"}, {"seed"},          {"noise"},     {"no-noise", false},

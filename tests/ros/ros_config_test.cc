@@ -61,10 +61,14 @@ TEST_CASE("RosBackendConfig round-trips through JSON") {
   c.goal_tolerance_rad = 0.01;
   c.depth_source = control::RosDepthSource::kImage;
   c.intrinsics.fx = 525.0;
+  c.camera_pose_source = control::RosCameraPoseSource::kConfig;
+  c.camera_frame = "kinect_rgb_optical_frame";
   const RosBackendConfig d = control::RosBackendConfigFromJson(control::RosBackendConfigToJson(c), "roundtrip");
   CHECK(control::RosBackendConfigToJson(d) == control::RosBackendConfigToJson(c));
   CHECK(d.arm_command_topic == "/wam/arm_controller/command");
   CHECK(d.depth_source == control::RosDepthSource::kImage);
+  CHECK(d.camera_pose_source == control::RosCameraPoseSource::kConfig);
+  CHECK(d.camera_frame == "kinect_rgb_optical_frame");
 }
 
 TEST_CASE("Malformed RosBackend configurations are rejected with the field named") {
@@ -85,6 +89,12 @@ TEST_CASE("Malformed RosBackend configurations are rejected with the field named
   CHECK_THAT(RejectionOf(R"({"joint_state_timout_s": 1})"), Catch::Contains("joint_state_timout_s"));
   CHECK_THAT(RejectionOf(R"({"master_uri": "127.0.0.1:11311"})"), Catch::Contains("$.master_uri"));
   CHECK_THAT(RejectionOf(R"([1, 2])"), Catch::Contains("test.json"));
+  CHECK_THAT(RejectionOf(R"({"camera_pose_source": "guess"})"), Catch::Contains("$.camera_pose_source"));
+  CHECK_THAT(RejectionOf(R"({"camera_frame": "base_link"})"), Catch::Contains("$.camera_frame: must differ"));
+  CHECK_THAT(RejectionOf(R"({"base_frame": ""})"), Catch::Contains("$.base_frame"));
+  CHECK_THAT(RejectionOf(R"({"tf_timeout_s": 0})"), Catch::Contains("$.tf_timeout_s"));
+  CHECK_THAT(RejectionOf(R"({"markers_topic": "/my markers"})"), Catch::Contains("$.markers_topic"));
+  CHECK(RejectionOf(R"({"markers_topic": "", "camera_pose_source": "config"})").empty());
   CHECK(RejectionOf(R"({"goal_tolerance_rad": 0.01, "_comment": "fine"})").empty());
 }
 
@@ -103,7 +113,29 @@ TEST_CASE("declutter run --backend ros rejects a malformed robot configuration n
   const testing::CliRun none = testing::Declutter("run --backend ros");
   CHECK(none.exit_code == 2);
   CHECK_THAT(none.output, Catch::Contains("--config FILE"));
+  const testing::CliRun bag_sim = testing::Declutter("run --scene x.json --bag e.bag");
+  CHECK(bag_sim.exit_code == 2);
+  CHECK_THAT(bag_sim.output, Catch::Contains("--bag") && Catch::Contains("--backend ros"));
+  const testing::CliRun ros_arg_sim = testing::Declutter("run --scene x.json __name:=other");
+  CHECK(ros_arg_sim.exit_code == 2);
+  CHECK_THAT(ros_arg_sim.output, Catch::Contains("ROS argument"));
   const testing::CliRun seeded = testing::Declutter("run --backend ros --config " + path + " --seed 3");
   CHECK(seeded.exit_code == 2);
   CHECK_THAT(seeded.output, Catch::Contains("sim-bridge"));
+}
+
+TEST_CASE("perceive and predicates --bag refuse a missing or foreign bag and bag options without --bag") {
+  const testing::CliRun missing = testing::Declutter("perceive --bag /nonexistent/e.bag --out " + testing::Tmp("pb"));
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Catch::Contains("/nonexistent/e.bag: no such bag file"));
+  const std::string not_a_bag = testing::Tmp("not_a.bag");
+  WriteTextFile(not_a_bag, "this is text, not a bag\n");
+  const testing::CliRun foreign = testing::Declutter("predicates --bag " + not_a_bag + " --out " + testing::Tmp("pp"));
+  CHECK(foreign.exit_code == 2);
+  CHECK_THAT(foreign.output, Catch::Contains("rosbag cannot read it"));
+  const testing::CliRun frame = testing::Declutter("perceive scenes/isolated_box.json --frame 2 --out " + testing::Tmp("pf"));
+  CHECK(frame.exit_code == 2);
+  CHECK_THAT(frame.output, Catch::Contains("--frame reads a bag"));
+  const testing::CliRun both = testing::Declutter("perceive scenes/isolated_box.json --bag x.bag --out " + testing::Tmp("pf"));
+  CHECK(both.exit_code == 2);
 }
