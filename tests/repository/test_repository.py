@@ -132,3 +132,29 @@ def test_a_clean_tree_passes(tmp_path):
 
 if __name__ == "__main__":
     raise SystemExit(pytest.main([__file__, "-q"]))
+
+
+def test_the_ros_package_files_are_well_formed():
+    """package.xml and the launch files parse; every $(find declutter)/PATH they name exists; the RViz
+    configuration is YAML and shows the topics RosBackend publishes by default."""
+    import json
+    import xml.dom.minidom
+
+    manifest = xml.dom.minidom.parse(str(ROOT / "package.xml"))
+    assert manifest.getElementsByTagName("name")[0].firstChild.data == "declutter"
+    launches = sorted((ROOT / "launch").glob("*.launch"))
+    assert {p.name for p in launches} >= {"sim.launch", "robot.launch", "executor.launch"}
+    for path in launches:
+        text = path.read_text()
+        xml.dom.minidom.parseString(text)  # raises on malformed XML (e.g. "--" inside a comment)
+        for rel in re.findall(r"\$\(find declutter\)/([^\s\"')]+)", text):
+            if rel.startswith("build/"):
+                continue  # the build output, not part of the repository
+            assert (ROOT / rel).exists(), f"{path.name} names $(find declutter)/{rel}, which does not exist"
+    yaml = pytest.importorskip("yaml")
+    rviz = yaml.safe_load((ROOT / "launch" / "declutter.rviz").read_text())
+    displays = {d["Class"]: d for d in rviz["Visualization Manager"]["Displays"]}
+    defaults = json.loads((ROOT / "control" / "ros" / "wam_ros.json").read_text())
+    assert displays["rviz/MarkerArray"]["Marker Topic"] == defaults["markers_topic"]
+    assert displays["rviz/PointCloud2"]["Topic"] == "/declutter/sensed/points"
+    assert rviz["Visualization Manager"]["Global Options"]["Fixed Frame"] == defaults["base_frame"]

@@ -52,7 +52,7 @@ bool WaitForClock(double timeout_s) {
 
 /// One episode of kScene over ROS with the bridge on simulated time at `factor`; returns the record.
 nlohmann::json SimTimeEpisode(double factor, const std::string& name, std::string* output = nullptr,
-                              const std::string& extra = "") {
+                              const std::string& extra = "", int expected_exit_code = 0) {
   const test::TestMaster& master = test::TestMaster::Get();
   const std::string dir = master.dir();
   const std::string executor_config = dir + "/executor.json";
@@ -72,7 +72,7 @@ nlohmann::json SimTimeEpisode(double factor, const std::string& name, std::strin
   }
   INFO(run.output);
   INFO("bridge log: " << testing::Slurp(dir + "/sim_bridge.log"));
-  CHECK(run.exit_code == 0);
+  CHECK(run.exit_code == expected_exit_code);
   if (output) *output = run.output;
   return LoadJsonFile(out + "/episode.json");
 }
@@ -136,10 +136,12 @@ TEST_CASE("declutter run --backend ros publishes a MarkerArray per step with the
 }
 
 TEST_CASE("On simulated time at 2x and at 0.5x real time the episode takes the same actions") {
-  const nlohmann::json fast = SimTimeEpisode(2.0, "episode_rtf2");
-  const nlohmann::json slow = SimTimeEpisode(0.5, "episode_rtf05");
-  CHECK(fast.at("outcome") == "cleared");
-  CHECK(Actions(fast).size() == 3);
+  // The first two of the episode's three grasps (the 0.5x run takes twice the simulated time in wall-clock
+  // time: the action budget keeps the test near 45 s); exit code 3: the action budget ended it.
+  const nlohmann::json fast = SimTimeEpisode(2.0, "episode_rtf2", nullptr, " --max-actions 2", 3);
+  const nlohmann::json slow = SimTimeEpisode(0.5, "episode_rtf05", nullptr, " --max-actions 2", 3);
+  CHECK(fast.at("outcome") == "action_budget");
+  CHECK(Actions(fast).size() == 2);
   CHECK(Actions(slow) == Actions(fast));
   CHECK(slow.at("outcome") == fast.at("outcome"));
   const auto& sa = fast.at("steps");
