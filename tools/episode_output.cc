@@ -182,6 +182,14 @@ void EpisodeWriter::VideoThread(const mjModel* model) {
 void EpisodeWriter::RenderJob(const VideoJob& job, RgbImage* view) {
   const auto t0 = Clock::now();
   const double W = video_width_, H = video_height_;
+  constexpr double kIw = 144, kIh = 108;
+  // The Kinect inset is one frame per step: scaled once here, then copied 1:1 into every frame.
+  RgbImage inset;
+  if (job.inset && job.inset->width > 0) {
+    Canvas ic = Canvas::Raster(static_cast<int>(kIw), static_cast<int>(kIh));
+    ic.Image(*job.inset, 0, 0, job.inset->width, job.inset->height, 0, 0, kIw, kIh);
+    inset = ic.ToRgbImage();
+  }
   for (const auto& s : job.samples) {
     if (video_sim_t0_s_ < 0) video_sim_t0_s_ = s.t_s;
     video_sim_t1_s_ = s.t_s;
@@ -191,11 +199,11 @@ void EpisodeWriter::RenderJob(const VideoJob& job, RgbImage* view) {
     video_stage_s_[0] += std::chrono::duration<double>(tc - tr).count();
     Canvas c = Canvas::Raster(static_cast<int>(W), static_cast<int>(H));
     c.Image(*view, 0, 0, view->width, view->height, 0, 0, W, H);
-    if (job.inset && job.inset->width > 0) {
-      const double iw = 144, ih = 108, ix = W - iw - 6, iy = 6;
+    if (inset.width > 0) {
+      const double ix = W - kIw - 6, iy = 6;
       const Color white = colors::kWhite;
-      c.Rect(ix - 2, iy - 2, iw + 4, ih + 4, &white, nullptr);
-      c.Image(*job.inset, 0, 0, job.inset->width, job.inset->height, ix, iy, iw, ih);
+      c.Rect(ix - 2, iy - 2, kIw + 4, kIh + 4, &white, nullptr);
+      c.Image(inset, 0, 0, inset.width, inset.height, ix, iy, kIw, kIh);
       c.Text(ix + 4, iy + 2, "Kinect", 11, colors::kWhite, TextAlign::kLeft, true);
     }
     const Color black = colors::kBlack;
