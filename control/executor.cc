@@ -565,6 +565,13 @@ bool Executor::Sense() {
     End(outcome);
     return false;
   }
+  // The action budget is checked after sensing, so that an action that cleared the table ends the
+  // episode as cleared, not as out of budget.
+  if (e.grasps + e.pushes >= e.budget) {
+    record->steps.push_back(sj);
+    End(EpisodeOutcome::kActionBudget);
+    return false;
+  }
   if (++e.layout_seen[LayoutSignature(e.scene)] > config_.max_state_repeats) {
     record->steps.push_back(sj);
     End(EpisodeOutcome::kRepeatedState);
@@ -826,7 +833,6 @@ void Executor::RecordStep() {
   e.record->steps.push_back(e.sj);
   UpdateMetrics();
   if (on_step) on_step(*e.record, e.artifacts);
-  if (e.grasps + e.pushes >= e.budget) End(EpisodeOutcome::kActionBudget);
 }
 
 bool Executor::Observe() {

@@ -206,9 +206,20 @@ TEST_CASE("Executor: stop rules — action budget, perceived-count budget, repea
     const Run run = RunEpisode(&robot, c);
     CHECK(run.outcome == EpisodeOutcome::kActionBudget);
     CHECK(run.record.executed.size() == 1);
-    CHECK(run.record.steps.size() == 1);
+    // The budget is checked on the next frame, which is recorded with what it saw.
+    REQUIRE(run.record.steps.size() == 2);
+    CHECK(run.record.steps[1]["objects"].size() == 1);
+    CHECK_FALSE(run.record.steps[1].contains("action"));
   }
   const std::vector<sim::SceneObject> one = {Box(0, 0.52, 0.0, kCube)};
+  SECTION("max_actions 1 and one object: the action that clears the table ends cleared") {
+    ScriptedRobot robot({{one, {}, {}}, {one, {0}, {}}});
+    ExecutorConfig c = GroundTruthConfig();
+    c.max_actions = 1;
+    const Run run = RunEpisode(&robot, c);
+    CHECK(run.outcome == EpisodeOutcome::kCleared);
+    CHECK(run.record.executed.size() == 1);
+  }
   SECTION("a grasp that never removes the box: the layout repeats") {
     ScriptedRobot robot({{one, {}, {}}});
     const Run run = RunEpisode(&robot, GroundTruthConfig());
