@@ -79,13 +79,26 @@ py::array View(std::vector<ssize_t> shape, const T* data, py::handle owner) {
   return a;
 }
 
-// A frame and what is derived from it: depth, RGB, labels, the point cloud in B.
+// A frame and what is derived from it: depth, RGB, labels, the point cloud in B. The cloud is
+// built on first use (under the GIL), so a step whose observer never reads it does not pay for it.
 struct Frame {
   perception::DepthFrame frame;
-  std::vector<double> cloud;  // N x 3, valid pixels in row-major order, frame B
-  std::vector<std::int32_t> cloud_pixels;
 
-  explicit Frame(perception::DepthFrame f) : frame(std::move(f)) {
+  explicit Frame(perception::DepthFrame f) : frame(std::move(f)) {}
+  const std::vector<double>& cloud() {
+    BuildCloud();
+    return cloud_;
+  }
+  const std::vector<std::int32_t>& cloud_pixels() {
+    BuildCloud();
+    return cloud_pixels_;
+  }
+  int width() const { return frame.intrinsics.width; }
+  int height() const { return frame.intrinsics.height; }
+
+ private:
+  void BuildCloud() {
+    if (cloud_built_) return;
     const auto& K = frame.intrinsics;
     for (int v = 0; v < K.height; ++v)
       for (int u = 0; u < K.width; ++u) {
@@ -93,12 +106,14 @@ struct Frame {
         if (!std::isfinite(z)) continue;
         const Eigen::Vector3d p_C((u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z);
         const Eigen::Vector3d p_B = frame.X_BC * p_C;
-        cloud.insert(cloud.end(), {p_B.x(), p_B.y(), p_B.z()});
-        cloud_pixels.push_back(v * K.width + u);
+        cloud_.insert(cloud_.end(), {p_B.x(), p_B.y(), p_B.z()});
+        cloud_pixels_.push_back(v * K.width + u);
       }
+    cloud_built_ = true;
   }
-  int width() const { return frame.intrinsics.width; }
-  int height() const { return frame.intrinsics.height; }
+  bool cloud_built_ = false;
+  std::vector<double> cloud_;  // N x 3, valid pixels in row-major order, frame B
+  std::vector<std::int32_t> cloud_pixels_;
 };
 
 py::array Matrix(const Eigen::Matrix3d& m) {
@@ -200,8 +215,8 @@ py::object FrameArray(const std::shared_ptr<Frame>& f, py::handle owner, const s
   if (which == "rgb") return f->frame.rgb.empty() ? py::object(py::none()) : View<std::uint8_t>({h, w, 3}, f->frame.rgb.data(), owner);
   if (which == "labels")
     return f->frame.labels.empty() ? py::object(py::none()) : View<std::int32_t>({h, w}, f->frame.labels.data(), owner);
-  if (which == "cloud") return View<double>({static_cast<ssize_t>(f->cloud.size() / 3), 3}, f->cloud.data(), owner);
-  return View<std::int32_t>({static_cast<ssize_t>(f->cloud_pixels.size())}, f->cloud_pixels.data(), owner);
+  if (which == "cloud") return View<double>({static_cast<ssize_t>(f->cloud().size() / 3), 3}, f->cloud().data(), owner);
+  return View<std::int32_t>({static_cast<ssize_t>(f->cloud_pixels().size())}, f->cloud_pixels().data(), owner);
 }
 
 // ---------------------------------------------------------------------------------------------
