@@ -203,7 +203,14 @@ std::string SceneToText(const Scene& scene, const WorldSpec& base) {
     j["mass_kg"] = Round(o.mass_kg, kNum);
     j["friction"] = Round(o.friction, kNum);
     j["rgba"] = Array({o.rgba[0], o.rgba[1], o.rgba[2], o.rgba[3]}, 4);
-    j["removable"] = IsRemovable(o, gripper);
+    // Decided on the object as written (sizes and orientation at their printed decimals), so that
+    // reading the file back derives the same value even for an object at the boundary.
+    SceneObject as_written = o;
+    for (int k = 0; k < 3; ++k) as_written.size_m[k] = Round(o.size_m[k], kNum);
+    as_written.radius_m = Round(o.radius_m, kNum);
+    as_written.height_m = Round(o.height_m, kNum);
+    as_written.orientation = Eigen::Quaterniond(Round(q.w(), kQuat), Round(q.x(), kQuat), Round(q.y(), kQuat), Round(q.z(), kQuat));
+    j["removable"] = IsRemovable(as_written, gripper);
     out << (i == 0 ? "\n" : ",\n") << "    " << j.dump();
   }
   out << (scene.objects.empty() ? "]" : "\n  ]");

@@ -116,6 +116,25 @@ TEST_CASE("Scene text is deterministic and round-trips", "[sim][scene]") {
   CHECK(a.find("\"table\"") == std::string::npos);
 }
 
+TEST_CASE("An object at the removable boundary round-trips with its removable flag", "[sim][scene]") {
+  // Narrow side 1e-8 m under the bound (opening - fit clearance), tilted about its long axis by
+  // 1.8e-7 rad: removable as computed, but the quaternion's 7 printed decimals tilt it by 2e-7 rad,
+  // which widens its shadow past the bound. The flag must be decided on the object as written.
+  const GripperDimensions g = DefaultGripperDimensions();
+  const double bound = g.opening_width_m - g.grasp_fit_clearance_m;
+  Scene s = Parse(kGood);
+  SceneObject& o = s.objects[0];
+  o.shape = ShapeType::kBox;
+  o.size_m = Eigen::Vector3d(0.15, bound - 1e-8, 0.06);
+  o.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.8e-7, Eigen::Vector3d::UnitX()));
+  REQUIRE(IsRemovable(o, g));
+  const std::string text = SceneToText(s);
+  Scene back;
+  REQUIRE_NOTHROW(back = SceneFromJson(ParseJson(text, "boundary.json"), "boundary.json", DefaultWorldSpec()));
+  const bool written = ParseJson(text, "boundary.json").at("objects").at(0).at("removable").get<bool>();
+  CHECK(written == IsRemovable(back.objects[0], g));
+}
+
 TEST_CASE("Table and bin pose overrides", "[sim][scene]") {
   const std::string text = R"({"objects": [
       {"id": 0, "shape": "box", "size_m": [0.06, 0.06, 0.06], "position_m": [1.40, 0.0, 0.13]}],
