@@ -15,13 +15,16 @@
 #include "common/rng.h"
 #include "common/stats.h"
 #include "control/executor.h"
+#include "sim/kinect.h"
+#include "sim/scene_generator.h"
 
 namespace declutter::tools {
 
 const std::vector<ForwardedOption>& RunOptionsForwarded() {
   static const std::vector<ForwardedOption> options = {
       {"planner"},      {"search"},          {"fast-downward"},      {"perception"},         {"push"},     {"max-actions"},
-      {"noise"},        {"config", true, true}, {"executor-config", true, true}, {"too-wide"}, {"object-set"},
+      {"noise"},        {"config", true, true}, {"executor-config", true, true}, {"kinect-config", true, true},
+      {"generator-config", true, true},      {"too-wide"}, {"object-set"},
       {"images", false, false, false},       {"video", false, false, false}};
   return options;
 }
@@ -45,8 +48,16 @@ nlohmann::json BatchConfig(const BatchOptions& options) {
     if (it != known.end() && it->file) {
       // The file's contents decide the episodes, not its path: validated here, before any episode.
       const nlohmann::json content = LoadJsonFile(value);
-      control::ExecutorConfig::FromJson(content, value);
-      files["executor_config"] = content;
+      if (name == "kinect-config") {
+        sim::LoadKinectConfig(JsonReader(content, value));
+        files["kinect_config"] = content;
+      } else if (name == "generator-config") {
+        sim::GeneratorConfig::FromJson(content, value);
+        files["generator_config"] = content;
+      } else {
+        control::ExecutorConfig::FromJson(content, value);
+        files["executor_config"] = content;
+      }
       continue;
     }
     run["--" + name] = takes_value ? nlohmann::json(value) : nlohmann::json(true);

@@ -43,7 +43,7 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options);
 struct ForwardedOption {
   std::string name;            ///< without dashes
   bool takes_value = true;
-  bool file = false;           ///< an executor config file: its contents go into the configuration
+  bool file = false;           ///< a config file (executor, Kinect, generator): its contents go into the configuration
   bool affects_results = true; ///< false: left out of the configuration hash (--images, --video)
 };
 const std::vector<ForwardedOption>& RunOptionsForwarded();

@@ -72,7 +72,13 @@ constexpr const char* kRunHelp =
     "                        simulation trace at 10 frames per simulated second, the action as a\n"
     "                        caption, the Kinect view inset (H.264; needs ffmpeg; --backend sim only)\n"
     "  --quiet               no per-step progress lines on stderr\n"
-    "  --noise off           clean depth instead of the Kinect noise model\n"
+    "  --noise off           clean depth instead of the Kinect noise model (overrides the Kinect\n"
+    "                        config's noise.enabled)\n"
+    "  --kinect-config FILE  the synthetic Kinect's configuration (intrinsics, renderer, noise model,\n"
+    "                        rgb, labels; the record's \"kinect\" has every field), used by replay too\n"
+    "  --generator-config FILE  with --random: the scene generator's configuration (the fields of\n"
+    "                        `declutter scene generate --config`), over the object set's defaults; N and\n"
+    "                        --too-wide override it\n"
     "  --backend B           sim (default) | ros: the same loop on a real robot (or on `declutter\n"
     "                        sim-bridge`) through RosBackend; needs --config FILE, the RosBackend\n"
     "                        configuration (topics, joint names, limits, tolerances, time-outs, home pose,\n"
@@ -219,7 +225,8 @@ int RunRun(const std::vector<std::string>& tokens) {
   Args args(tokens,
             {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
              {"config"}, {"executor-config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"},
-             {"ros-config"}, {"too-wide"}, {"object-set"}, {"fast-downward"}, {"quiet", false}},
+             {"ros-config"}, {"too-wide"}, {"object-set"}, {"fast-downward"}, {"quiet", false}, {"kinect-config"},
+             {"generator-config"}},
             "run");
   args.RequirePositional(0, "no positional arguments");
   const std::string backend = args.Choice("backend", "sim", {"sim", "ros"});
@@ -235,9 +242,12 @@ int RunRun(const std::vector<std::string>& tokens) {
     throw BadInput("declutter run: --too-wide shapes a --random scene; give --random N with it");
   if (args.Has("object-set") && !args.Has("random"))
     throw BadInput("declutter run: --object-set chooses the objects of a --random scene; give --random N with it");
-  if (backend == "ros" && (args.Has("scene") || args.Has("random") || args.Has("seed") || args.Has("noise")))
-    throw BadInput("declutter run: --backend ros runs on the robot's table; --scene, --random, --seed and --noise are "
-                   "for the simulator (give them to `declutter sim-bridge`)");
+  if (args.Has("generator-config") && !args.Has("random"))
+    throw BadInput("declutter run: --generator-config shapes a --random scene; give --random N with it");
+  if (backend == "ros" && (args.Has("scene") || args.Has("random") || args.Has("seed") || args.Has("noise") ||
+                           args.Has("kinect-config")))
+    throw BadInput("declutter run: --backend ros runs on the robot's table; --scene, --random, --seed, --noise and "
+                   "--kinect-config are for the simulator (give them to `declutter sim-bridge`)");
   // --config: the executor's config with the simulator, the robot's RosBackend config with ros
   // (issue 9's `declutter run --backend ros --config FILE`); --ros-config is its older name.
   std::string ros_config, executor_config;
@@ -257,7 +267,12 @@ int RunRun(const std::vector<std::string>& tokens) {
   }
   EpisodeSpec spec;
   spec.seed = args.Seed("seed", 0);
-  spec.noise = args.Choice("noise", "on", {"on", "off"}) == "on";
+  if (args.Has("kinect-config")) {
+    const std::string path = args.Str("kinect-config", "");
+    spec.kinect = sim::LoadKinectConfig(JsonReader(LoadJsonFile(path), path));
+  }
+  // --noise off wins over the Kinect config's noise.enabled; without it the config's value stands.
+  spec.noise = args.Has("noise") ? args.Choice("noise", "on", {"on", "off"}) == "on" : spec.kinect.noise.enabled;
   std::string name = "ros";
   if (backend == "ros") {
     // The real table: no scene file.
@@ -269,6 +284,10 @@ int RunRun(const std::vector<std::string>& tokens) {
     if (set == sim::ObjectSet::kThesis && args.Has("too-wide"))
       throw BadInput("declutter run: --too-wide shapes the default object set; the thesis set has its own objects");
     sim::GeneratorConfig gen = sim::GeneratorDefaults(set);
+    if (args.Has("generator-config")) {
+      const std::string path = args.Str("generator-config", "");
+      gen = sim::GeneratorConfig::FromJson(LoadJsonFile(path), path, gen);
+    }
     gen.num_objects = static_cast<int>(args.IntInRange("random", 6, 1, 20));
     gen.too_wide_fraction = args.Double("too-wide", gen.too_wide_fraction);
     if (!(gen.too_wide_fraction >= 0 && gen.too_wide_fraction <= 1))
@@ -338,6 +357,7 @@ int RunReplay(const std::vector<std::string>& tokens) {
   r.Required("seed", &spec.seed);
   r.Required("noise", &spec.noise);
   if (!r.Has("scene") || !r.Has("config")) r.Fail("scene", "the record has no scene or config: not an episode record");
+  if (r.Has("kinect")) spec.kinect = sim::LoadKinectConfig(r.Child("kinect"));
   spec.scene_json = recorded["scene"];
   spec.scene = sim::SceneFromJson(spec.scene_json, path + ": $.scene", DefaultWorldSpec());
   spec.config_json = recorded["config"];

@@ -16,6 +16,7 @@ void SetSceneFromRecordText(const sim::Scene& scene, EpisodeSpec* spec) {
 SimEpisode::SimEpisode(const EpisodeSpec& spec, const EpisodeOutputOptions& output, const std::string& command_line)
     : output_(output) {
   world_ = std::make_unique<sim::SimWorld>(spec.scene);
+  kinect_config_ = spec.kinect;
   kinect_config_.noise.enabled = spec.noise;
   kinect_ = std::make_unique<sim::SyntheticKinect>(world_->model(), kinect_config_, EpisodeKinectSeed(spec.seed));
   backend_ = std::make_unique<sim::SimBackend>(world_.get(), sim::SimBackendConfig{},

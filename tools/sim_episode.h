@@ -28,7 +28,8 @@ struct EpisodeSpec {
   sim::Scene scene;
   nlohmann::json scene_json;  ///< exactly what the record stores; `scene` is read from it
   std::uint64_t seed = 0;
-  bool noise = true;
+  bool noise = true;            ///< overrides kinect.noise.enabled
+  sim::KinectConfig kinect;     ///< the synthetic Kinect (`run --kinect-config`; the record's "kinect")
   control::ExecutorConfig config;
   nlohmann::json config_json = nlohmann::json::object();  ///< the config file's JSON merged with the options
 };

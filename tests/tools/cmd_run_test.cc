@@ -121,3 +121,51 @@ TEST_CASE("declutter run --object-set thesis makes a scene of the thesis' lab ob
   r = Declutter("run --random 4 --object-set thesis --too-wide 0.3");
   CHECK(r.exit_code == 2);
 }
+
+TEST_CASE("declutter run: --kinect-config and --generator-config reach the episode, its record and replay", "[tools]") {
+  const std::string kinect = Tmp("kinect_no_lateral.json"), generator = Tmp("generator_cylinders.json");
+  WriteTextFile(kinect, R"({"noise": {"lateral_noise": false, "axial_noise": false}})");
+  WriteTextFile(generator, R"({"cylinder_fraction": 1.0})");
+  const std::string out = Tmp("configs_episode");
+  std::system(("rm -rf " + out + " " + out + ".replay").c_str());
+  // Depth perception: the Kinect's noise decides the segments, so a replay that dropped the
+  // recorded Kinect config would diverge at the first step's objects.
+  auto r = Declutter("run --random 1 --seed 2 --max-actions 1 --kinect-config " + kinect + " --generator-config " + generator +
+                     " --out " + out);
+  INFO(r.output);
+  REQUIRE((r.exit_code == 0 || r.exit_code == 3));
+  const nlohmann::json record = LoadJsonFile(out + "/episode.json");
+  CHECK(record.at("kinect").at("noise").at("lateral_noise") == false);
+  CHECK(record.at("kinect").at("noise").at("axial_noise") == false);
+  CHECK(record.at("kinect").at("noise").at("enabled") == true);
+  CHECK(record.at("scene").at("objects").at(0).at("shape") == "cylinder");  // every object a cylinder
+  r = Declutter("replay " + out + "/episode.json --out " + out + ".replay");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output.find("reproduced exactly") != std::string::npos);
+
+  // Bad files and misplaced options: exit 2 naming the file and the field.
+  const std::string bad = Tmp("kinect_bad.json");
+  WriteTextFile(bad, R"({"noise": {"lateral": false}})");
+  r = Declutter("run --random 1 --kinect-config " + bad);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("kinect_bad.json") != std::string::npos);
+  CHECK(r.output.find("lateral") != std::string::npos);
+  r = Declutter("run --scene " + declutter::DataPath("scenes/adjacent_pair.json") + " --generator-config " + generator);
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("--generator-config") != std::string::npos);
+
+  // A batch validates both files before any episode and hashes their contents.
+  const std::string batch = Tmp("configs_batch");
+  std::system(("rm -rf " + batch).c_str());
+  r = Declutter("batch --count 1 --objects 1..1 --seed 2 --perception ground-truth --generator-config " + generator +
+                " --kinect-config " + kinect + " --out " + batch);
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  const nlohmann::json info = LoadJsonFile(batch + "/batch.json");
+  CHECK(info.at("config").at("files").at("generator_config").at("cylinder_fraction") == 1.0);
+  CHECK(info.at("config").at("files").at("kinect_config").at("noise").at("lateral_noise") == false);
+  r = Declutter("batch --count 1 --objects 1..1 --seed 2 --kinect-config " + bad + " --out " + batch + "_bad");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("kinect_bad.json") != std::string::npos);
+}
