@@ -18,7 +18,7 @@
   <arg name="bag" default="" doc="record the episode's inputs into this .bag (empty: no bag)"/>
   <arg name="rviz" default="false" doc="start RViz with launch/declutter.rviz (Debian package rviz)"/>
   <arg name="sim_time" default="true" doc="simulated time on /clock (else real time)"/>
-  <arg name="real_time_factor" default="1" doc="with sim_time: simulated seconds per second, 0 = as fast as possible"/>
+  <arg name="real_time_factor" default="1" doc="with sim_time: simulated seconds per second, 0 = as fast as possible (the commands' latency grows with it)"/>
 
   <param name="/use_sim_time" value="$(arg sim_time)"/>
   <param name="robot_description" command="$(arg declutter) robot-description --config $(arg config)"/>

@@ -10,7 +10,10 @@
 /// - joint states (sensor_msgs/JointState) for the 7 arm joints and the gripper joints on
 ///   `joint_states_topic`, continuously (the WAM's driver publishes at 500 Hz);
 /// - gripper: a JointTrajectory controller on `gripper_command_topic`;
-/// - depth: the Kinect driver's registered cloud (`points_topic`) or depth image + camera info.
+/// - depth: the Kinect driver's registered cloud (`points_topic`) or depth image + camera info, and
+///   its CameraInfo on `camera_info_topic` (its frame_id names the camera's frame);
+/// - the camera's pose in tf (`base_frame` <- the camera frame; e.g. robot_state_publisher with
+///   `declutter robot-description`), unless camera_pose_source is "config".
 ///
 /// Safety, before and while anything moves:
 /// - `execute` refuses (nothing is sent) trajectories outside the joint limits, faster than the
@@ -36,8 +39,11 @@ namespace declutter::control {
 class RosBackend final : public Backend {
  public:
   /// Validates `config`, starts this process's ROS node (EnsureRosNode), subscribes to the joint
-  /// states and waits (at most connect_timeout_s) for the first arm joint state. Throws BadInput
-  /// for a bad config, Error if the master or the joint states do not come.
+  /// states and waits (at most connect_timeout_s) for the first arm joint state (and, on simulated
+  /// time, for /clock); then, before anything moves, checks the camera: the frame_id of the first
+  /// CameraInfo must be known to tf relative to base_frame (camera_pose_source "tf", waiting at
+  /// most tf_timeout_s) or equal camera_frame ("config"). Throws BadInput for a bad config, Error if
+  /// the master, the joint states or the CameraInfo do not come or the camera frame is refused.
   explicit RosBackend(RosBackendConfig config);
   ~RosBackend() override;
   RosBackend(const RosBackend&) = delete;
@@ -45,8 +51,10 @@ class RosBackend final : public Backend {
 
   /// Brings the arm home (home(); nothing moves if it is there), then returns the first frame
   /// stamped after the end of the last motion (or after construction) from the configured depth
-  /// source, with X_BC from the configuration. Throws Error if the arm cannot be brought home or no
-  /// such frame comes within sense_timeout_s.
+  /// source, with X_BC from tf at the frame's stamp (or the configuration's pose with
+  /// camera_pose_source "config"), and republishes it for a recorder (control/ros/bag.h). Throws
+  /// Error if the arm cannot be brought home, no such frame comes within sense_timeout_s, or the
+  /// frame is in another frame_id than the camera frame checked at start.
   perception::DepthFrame sense() override;
   /// The latest measured arm joints; throws Error if none arrived within joint_state_timeout_s
   /// (waiting at most connect_timeout_s for a fresh one).

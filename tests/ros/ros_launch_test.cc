@@ -18,41 +18,10 @@
 
 using namespace declutter;
 
-namespace {
-
-/// Messages of type M on `topic`, collected on their own queue and spinner.
-template <class M>
-class Collector {
- public:
-  explicit Collector(const std::string& topic) {
-    nh_.setCallbackQueue(&queue_);
-    sub_ = nh_.subscribe<M>(topic, 1000, boost::function<void(const boost::shared_ptr<const M>&)>(
-                                             [this](const boost::shared_ptr<const M>& m) {
-                                               std::lock_guard<std::mutex> lock(mu_);
-                                               msgs_.push_back(*m);
-                                             }));
-    spinner_.start();
-  }
-  ~Collector() { spinner_.stop(); }
-  std::vector<M> msgs() {
-    std::lock_guard<std::mutex> lock(mu_);
-    return msgs_;
-  }
-
- private:
-  ros::NodeHandle nh_;
-  ros::CallbackQueue queue_;
-  ros::AsyncSpinner spinner_{1, &queue_};
-  ros::Subscriber sub_;
-  std::mutex mu_;
-  std::vector<M> msgs_;
-};
-
-}  // namespace
 
 TEST_CASE("sim-bridge takes ROS remapping arguments (__name, topics) and logs to /rosout") {
   test::TestMaster::Get();
-  Collector<rosgraph_msgs::Log> rosout("/rosout");
+  test::Collector<rosgraph_msgs::Log> rosout("/rosout");
   control::RosBackendConfig c = test::TestConfig();
   c.connect_timeout_s = 30.0;
   c.joint_states_topic = "/wam/joint_states";
@@ -95,10 +64,10 @@ TEST_CASE("roslaunch declutter sim.launch starts the bridge, robot_state_publish
   WriteTextFile(executor_config, R"({"motion": {"joint_velocity_rad_per_s": 1.8, "joint_acceleration_rad_per_s2": 5.0,
                                                 "cartesian_speed_m_per_s": 0.15, "lift_speed_m_per_s": 0.3}})");
   const std::string out = dir + "/episode_launch";
-  Collector<tf2_msgs::TFMessage> tf("/tf");
+  test::Collector<tf2_msgs::TFMessage> tf("/tf");
   const pid_t pid = control::SpawnProcess(
       {roslaunch, "declutter", "sim.launch", "declutter:=" + std::string(DECLUTTER_BINARY_DIR) + "/declutter",
-       "scene:=" + DataPath("scenes/regression/separated.json"), "seed:=3", "real_time_factor:=0",
+       "scene:=" + DataPath("scenes/regression/separated.json"), "seed:=3", "real_time_factor:=2",
        "executor_config:=" + executor_config, "out:=" + out},
       dir + "/roslaunch.log");
   // The executor is required: the launch ends with its episode (bounded: SIGKILL after 150 s).

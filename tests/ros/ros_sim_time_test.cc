@@ -1,5 +1,7 @@
 // Issue 22: episodes through `declutter run --backend ros` against `declutter sim-bridge --sim-time`:
-// the per-step RViz markers, and the same actions at 2x and 0.5x real time. The real CLI in child
+// the per-step RViz markers, a recorded bag, and the same actions at 2x and 0.5x real time. (Not at
+// factor 0: there the commands' latency, multiplied by the speed-up, can exceed RosBackend's path
+// tolerance on a loaded machine; README "Running on the real robot".) The real CLI in child
 // processes over this test process's rosmaster; the checks read the recorded episode.json.
 
 #include <catch2/catch.hpp>
@@ -96,7 +98,7 @@ TEST_CASE("declutter run --backend ros publishes a MarkerArray per step with the
       }));
   ros::AsyncSpinner spinner(1, &queue);
   spinner.start();
-  const nlohmann::json e = SimTimeEpisode(0.0, "episode_markers");  // as fast as the simulation allows
+  const nlohmann::json e = SimTimeEpisode(2.0, "episode_markers");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   spinner.stop();
   REQUIRE(e.at("outcome") == "cleared");
@@ -167,7 +169,7 @@ TEST_CASE("On simulated time at 2x and at 0.5x real time the episode takes the s
 TEST_CASE("A bag recorded during an episode re-perceives offline to the same segmentation") {
   const std::string dir = test::TestMaster::Get().dir();
   const std::string bag = dir + "/episode.bag";
-  const nlohmann::json e = SimTimeEpisode(0.0, "episode_bag", nullptr, " --bag " + Quote(bag));
+  const nlohmann::json e = SimTimeEpisode(2.0, "episode_bag", nullptr, " --bag " + Quote(bag));
   REQUIRE(e.at("outcome") == "cleared");
   CHECK(e.value("bag", "") == bag);
   // Offline: `declutter perceive --bag` segments every frame the executor perceived.

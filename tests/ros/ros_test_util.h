@@ -280,6 +280,44 @@ class BridgeProcess {
   pid_t pid_ = 0;
 };
 
+/// Collects messages of type M on `topic` from its own queue and spinner.
+template <class M>
+class Collector {
+ public:
+  explicit Collector(const std::string& topic) {
+    nh_.setCallbackQueue(&queue_);
+    sub_ = nh_.subscribe<M>(topic, 1000, boost::function<void(const boost::shared_ptr<const M>&)>(
+                                             [this](const boost::shared_ptr<const M>& m) {
+                                               std::lock_guard<std::mutex> lock(mu_);
+                                               msgs_.push_back(*m);
+                                             }));
+    spinner_.start();
+  }
+  ~Collector() { spinner_.stop(); }
+  std::vector<M> msgs() {
+    std::lock_guard<std::mutex> lock(mu_);
+    return msgs_;
+  }
+  /// Waits at most `timeout_s` for at least `n` messages.
+  bool WaitFor(std::size_t n, double timeout_s) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (msgs().size() >= n) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return msgs().size() >= n;
+  }
+
+ private:
+  ros::NodeHandle nh_;
+  ros::CallbackQueue queue_;
+  ros::AsyncSpinner spinner_{1, &queue_};
+  ros::Subscriber sub_;
+  std::mutex mu_;
+  std::vector<M> msgs_;
+};
+
+
 /// A configuration for tests: the defaults with short time-outs and this process's master.
 inline control::RosBackendConfig TestConfig() {
   control::RosBackendConfig c;

@@ -41,50 +41,13 @@ Eigen::Isometry3d SimulatedCameraPose() {
   return renderer.CameraPose(*world.data());
 }
 
-/// Collects messages of type M on `topic` from its own queue and spinner.
-template <class M>
-class Collector {
- public:
-  explicit Collector(const std::string& topic) {
-    nh_.setCallbackQueue(&queue_);
-    sub_ = nh_.subscribe<M>(topic, 1000, boost::function<void(const boost::shared_ptr<const M>&)>(
-                                             [this](const boost::shared_ptr<const M>& m) {
-                                               std::lock_guard<std::mutex> lock(mu_);
-                                               msgs_.push_back(*m);
-                                             }));
-    spinner_.start();
-  }
-  ~Collector() { spinner_.stop(); }
-  std::vector<M> msgs() {
-    std::lock_guard<std::mutex> lock(mu_);
-    return msgs_;
-  }
-  /// Waits at most `timeout_s` for at least `n` messages.
-  bool WaitFor(std::size_t n, double timeout_s) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (msgs().size() >= n) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return msgs().size() >= n;
-  }
-
- private:
-  ros::NodeHandle nh_;
-  ros::CallbackQueue queue_;
-  ros::AsyncSpinner spinner_{1, &queue_};
-  ros::Subscriber sub_;
-  std::mutex mu_;
-  std::vector<M> msgs_;
-};
-
 }  // namespace
 
 TEST_CASE("sim-bridge sets robot_description and publishes /tf_static, /tf and CameraInfo, and RosBackend takes the "
           "camera pose from tf") {
   const control::RosBackendConfig c = TfConfig();  // starts this process's master and node
-  Collector<tf2_msgs::TFMessage> tf_static("/tf_static"), tf("/tf");
-  Collector<sensor_msgs::CameraInfo> info(c.camera_info_topic);
+  test::Collector<tf2_msgs::TFMessage> tf_static("/tf_static"), tf("/tf");
+  test::Collector<sensor_msgs::CameraInfo> info(c.camera_info_topic);
   test::BridgeProcess bridge(DataPath(kScene));
   control::RosBackend backend(c);  // waits for the joint states, checks the camera frame in tf
 
@@ -171,7 +134,7 @@ TEST_CASE("sim-bridge --sim-time publishes /clock at the real-time factor and as
   test::TestMaster::Get();
   for (const double factor : {0.5, 0.0}) {
     INFO("real-time factor " << factor);
-    Collector<rosgraph_msgs::Clock> clock("/clock");
+    test::Collector<rosgraph_msgs::Clock> clock("/clock");
     std::ostringstream f;
     f << factor;
     test::BridgeProcess bridge(DataPath(kScene), {"--sim-time", "--real-time-factor", f.str()});
