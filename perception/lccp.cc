@@ -16,7 +16,7 @@ namespace declutter::perception {
 
 LccpParams LccpParamsFrom(const SegmentationConfig& config) {
   LccpParams p;
-  p.concavity_tolerance_deg = static_cast<float>(config.concavity_tolerance_deg);
+  p.concavity_tolerance_deg = static_cast<float>(config.concavity_tolerance_rad * 180.0 / M_PI);  // PCL's LCCP works in degrees
   p.sanity_check = config.sanity_check;
   p.smoothness_check = config.smoothness_check;
   p.voxel_resolution_m = static_cast<float>(config.voxel_resolution_m);

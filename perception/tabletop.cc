@@ -59,8 +59,8 @@ void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& 
   if (c.table_ransac_max_points < 100) fail("table_ransac_max_points", "must be >= 100", c.table_ransac_max_points);
   if (!(c.table_up_B.norm() > 1e-9) || !c.table_up_B.allFinite())
     fail("table_up_B", "must be a non-zero vector", c.table_up_B.norm());
-  if (!(c.table_max_tilt_deg > 0 && c.table_max_tilt_deg <= 90))
-    fail("table_max_tilt_deg", "must be in (0, 90]", c.table_max_tilt_deg);
+  if (!(c.table_max_tilt_rad > 0 && c.table_max_tilt_rad <= M_PI / 2))
+    fail("table_max_tilt_rad", "must be in (0, pi/2]", c.table_max_tilt_rad);
   if (!(c.table_min_fraction >= 0 && c.table_min_fraction <= 1))
     fail("table_min_fraction", "must be in [0, 1]", c.table_min_fraction);
   non_negative("min_object_height_m", c.min_object_height_m);
@@ -72,12 +72,13 @@ void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& 
   non_negative("color_importance", c.color_importance);
   non_negative("spatial_importance", c.spatial_importance);
   non_negative("normal_importance", c.normal_importance);
-  if (!(c.concavity_tolerance_deg >= 0 && c.concavity_tolerance_deg < 90))
-    fail("concavity_tolerance_deg", "must be in [0, 90)", c.concavity_tolerance_deg);
+  if (!(c.concavity_tolerance_rad >= 0 && c.concavity_tolerance_rad < M_PI / 2))
+    fail("concavity_tolerance_rad", "must be in [0, pi/2)", c.concavity_tolerance_rad);
   non_negative("smoothness_threshold", c.smoothness_threshold);
   if (c.k_factor < 0 || c.k_factor > 10) fail("k_factor", "must be in [0, 10]", c.k_factor);
   if (c.min_segment_size < 0) fail("min_segment_size", "must be >= 0", c.min_segment_size);
-  if (!(c.top_max_tilt_deg > 0 && c.top_max_tilt_deg < 90)) fail("top_max_tilt_deg", "must be in (0, 90)", c.top_max_tilt_deg);
+  if (!(c.top_max_tilt_rad > 0 && c.top_max_tilt_rad < M_PI / 2))
+    fail("top_max_tilt_rad", "must be in (0, pi/2)", c.top_max_tilt_rad);
   positive("top_step_m", c.top_step_m);
   if (c.top_min_points < 1) fail("top_min_points", "must be >= 1", c.top_min_points);
   non_negative("top_height_tolerance_m", c.top_height_tolerance_m);
@@ -110,7 +111,7 @@ SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const 
   r.Optional("table_ransac_iterations", &c.table_ransac_iterations);
   r.Optional("table_ransac_max_points", &c.table_ransac_max_points);
   r.Optional("table_up_B", &c.table_up_B);
-  r.Optional("table_max_tilt_deg", &c.table_max_tilt_deg);
+  r.Optional("table_max_tilt_rad", &c.table_max_tilt_rad);
   r.Optional("table_min_fraction", &c.table_min_fraction);
   r.Optional("min_object_height_m", &c.min_object_height_m);
   r.Optional("max_object_height_m", &c.max_object_height_m);
@@ -119,14 +120,14 @@ SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const 
   r.Optional("color_importance", &c.color_importance);
   r.Optional("spatial_importance", &c.spatial_importance);
   r.Optional("normal_importance", &c.normal_importance);
-  r.Optional("concavity_tolerance_deg", &c.concavity_tolerance_deg);
+  r.Optional("concavity_tolerance_rad", &c.concavity_tolerance_rad);
   r.Optional("smoothness_check", &c.smoothness_check);
   r.Optional("smoothness_threshold", &c.smoothness_threshold);
   r.Optional("sanity_check", &c.sanity_check);
   r.Optional("k_factor", &c.k_factor);
   r.Optional("min_segment_size", &c.min_segment_size);
   r.Optional("split_multi_top", &c.split_multi_top);
-  r.Optional("top_max_tilt_deg", &c.top_max_tilt_deg);
+  r.Optional("top_max_tilt_rad", &c.top_max_tilt_rad);
   r.Optional("top_step_m", &c.top_step_m);
   r.Optional("top_min_points", &c.top_min_points);
   r.Optional("top_height_tolerance_m", &c.top_height_tolerance_m);
@@ -165,7 +166,7 @@ nlohmann::json ToJson(const SegmentationConfig& c) {
           {"table_ransac_iterations", c.table_ransac_iterations},
           {"table_ransac_max_points", c.table_ransac_max_points},
           {"table_up_B", declutter::ToJson(c.table_up_B)},
-          {"table_max_tilt_deg", c.table_max_tilt_deg},
+          {"table_max_tilt_rad", c.table_max_tilt_rad},
           {"table_min_fraction", c.table_min_fraction},
           {"min_object_height_m", c.min_object_height_m},
           {"max_object_height_m", c.max_object_height_m},
@@ -174,14 +175,14 @@ nlohmann::json ToJson(const SegmentationConfig& c) {
           {"color_importance", c.color_importance},
           {"spatial_importance", c.spatial_importance},
           {"normal_importance", c.normal_importance},
-          {"concavity_tolerance_deg", c.concavity_tolerance_deg},
+          {"concavity_tolerance_rad", c.concavity_tolerance_rad},
           {"smoothness_check", c.smoothness_check},
           {"smoothness_threshold", c.smoothness_threshold},
           {"sanity_check", c.sanity_check},
           {"k_factor", c.k_factor},
           {"min_segment_size", c.min_segment_size},
           {"split_multi_top", c.split_multi_top},
-          {"top_max_tilt_deg", c.top_max_tilt_deg},
+          {"top_max_tilt_rad", c.top_max_tilt_rad},
           {"top_step_m", c.top_step_m},
           {"top_min_points", c.top_min_points},
           {"top_height_tolerance_m", c.top_height_tolerance_m},
@@ -465,7 +466,7 @@ std::vector<TopSurface> FindTops(const std::map<std::uint32_t, pcl::Supervoxel<p
                                  const DepthFrame& frame, const SegmentationConfig& config) {
   const Eigen::Isometry3d X_CB = frame.X_BC.inverse();
   const Eigen::Vector3f n = table.normal_B.cast<float>();
-  const float cos_tilt = static_cast<float>(std::cos(config.top_max_tilt_deg * M_PI / 180.0));
+  const float cos_tilt = static_cast<float>(std::cos(config.top_max_tilt_rad));
   std::map<std::uint32_t, std::uint32_t> parent;  // union-find over flat supervoxels
   std::map<std::uint32_t, float> sv_height;
   for (const auto& [label, sv] : supervoxels) {
@@ -945,9 +946,9 @@ std::optional<TablePlane> FitTablePlane(const std::vector<Eigen::Vector3f>& poin
   if (sample->size() >= 3) {
     pcl::SACSegmentation<pcl::PointXYZ> sac;  // PCL seeds its RANSAC generator with a constant: deterministic
     sac.setOptimizeCoefficients(true);
-    sac.setModelType(config.table_max_tilt_deg >= 90 ? pcl::SACMODEL_PLANE : pcl::SACMODEL_PERPENDICULAR_PLANE);
+    sac.setModelType(config.table_max_tilt_rad >= M_PI / 2 ? pcl::SACMODEL_PLANE : pcl::SACMODEL_PERPENDICULAR_PLANE);
     sac.setAxis(config.table_up_B.normalized().cast<float>());
-    sac.setEpsAngle(config.table_max_tilt_deg * M_PI / 180.0);
+    sac.setEpsAngle(config.table_max_tilt_rad);
     sac.setMethodType(pcl::SAC_RANSAC);
     sac.setDistanceThreshold(config.table_distance_m);
     sac.setMaxIterations(config.table_ransac_iterations);
@@ -955,7 +956,7 @@ std::optional<TablePlane> FitTablePlane(const std::vector<Eigen::Vector3f>& poin
     sac.segment(sample_inliers, coefficients);
   }
   if (coefficients.values.size() != 4 || sample_inliers.indices.empty()) {
-    *why = "RANSAC found no plane within " + std::to_string(config.table_max_tilt_deg) + " deg of horizontal";
+    *why = "RANSAC found no plane within " + std::to_string(config.table_max_tilt_rad * 180.0 / M_PI) + " deg of horizontal";
     return std::nullopt;
   }
   const Eigen::Vector4d abcd(coefficients.values[0], coefficients.values[1], coefficients.values[2], coefficients.values[3]);
@@ -1117,10 +1118,10 @@ std::map<std::uint32_t, std::vector<int>> LccpSegments(Supervoxels* sv, std::siz
   return segments;
 }
 
-/// Per point of `above`: its supervoxel's normal is within top_max_tilt_deg of the table normal.
+/// Per point of `above`: its supervoxel's normal is within top_max_tilt_rad of the table normal.
 std::vector<char> FlatPoints(const Supervoxels& sv, const TablePlane& table, const SegmentationConfig& config) {
   const Eigen::Vector3f n = table.normal_B.cast<float>();
-  const float cos_tilt = static_cast<float>(std::cos(config.top_max_tilt_deg * M_PI / 180.0));
+  const float cos_tilt = static_cast<float>(std::cos(config.top_max_tilt_rad));
   std::map<std::uint32_t, char> flat_sv;
   for (const auto& [label, cluster] : sv.clusters) {
     const Eigen::Vector3f normal(cluster->normal_.normal_x, cluster->normal_.normal_y, cluster->normal_.normal_z);

@@ -31,7 +31,7 @@ struct SegmentationConfig {
   int table_ransac_iterations = 200;    ///< RANSAC iterations
   int table_ransac_max_points = 20000;  ///< RANSAC runs on at most this many points (even pixel subsample)
   Eigen::Vector3d table_up_B = Eigen::Vector3d::UnitZ();  ///< expected table normal in B (only its line matters)
-  double table_max_tilt_deg = 20.0;     ///< the table normal lies within this angle of table_up_B
+  double table_max_tilt_rad = 20.0 * M_PI / 180.0;  ///< the table normal lies within this angle of table_up_B (20 deg)
   double table_min_fraction = 0.05;     ///< the table must hold at least this fraction of the valid points
   // Points above the table (prism).
   double min_object_height_m = 0.007;   ///< low cut above the plane: lower points are table (thesis: 0.025, B15)
@@ -43,7 +43,7 @@ struct SegmentationConfig {
   double spatial_importance = 1.0;      ///< VCCS spatial weight (thesis: 1)
   double normal_importance = 4.0;       ///< VCCS normal weight (thesis: 4)
   // LCCP.
-  double concavity_tolerance_deg = 15.0;  ///< LCCP concavity tolerance (thesis: 15)
+  double concavity_tolerance_rad = 15.0 * M_PI / 180.0;  ///< LCCP concavity tolerance (thesis: 15 deg)
   bool smoothness_check = true;           ///< LCCP smoothness check (thesis: on)
   double smoothness_threshold = 0.1;      ///< LCCP smoothness threshold, in voxel units (thesis: 0.1)
   bool sanity_check = true;               ///< LCCP sanity criterion (thesis: on)
@@ -55,7 +55,7 @@ struct SegmentationConfig {
   // among them: each point goes to the lowest top whose footprint (widened by fragment_band_m) covers
   // it and that is not lower than the point (not in the thesis).
   bool split_multi_top = true;            ///< split segments holding several tops
-  double top_max_tilt_deg = 25.0;         ///< a supervoxel is flat if its normal is this close to the table normal
+  double top_max_tilt_rad = 25.0 * M_PI / 180.0;  ///< a supervoxel is flat if its normal is this close to the table normal (25 deg)
   double top_step_m = 0.01;               ///< adjacent flat supervoxels join one top if their heights differ less
   int top_min_points = 20;                ///< smaller tops are ignored (chosen on bench perception seeds 1-2)
   double top_height_tolerance_m = 0.005;  ///< a point may lie this much above the top it is given to (about the sensor's depth step at 1 m; chosen on bench seeds 1, 2, 5)

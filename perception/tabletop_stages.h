@@ -34,7 +34,7 @@ void FrameToPoints(const DepthFrame& frame, const SegmentationConfig& config, st
                    std::vector<int>* pixels);
 
 /// Stage 2. The table plane: RANSAC (PCL, deterministic) on an even subsample of at most
-/// table_ransac_max_points of `points_B`, for a plane within table_max_tilt_deg of table_up_B, within
+/// table_ransac_max_points of `points_B`, for a plane within table_max_tilt_rad of table_up_B, within
 /// table_distance_m; oriented so that the camera position `p_BC` lies above it (OrientedTablePlane).
 /// nullopt, with the reason in `*why`, when no plane qualifies or the plane passes through the camera.
 std::optional<TablePlane> FitTablePlane(const std::vector<Eigen::Vector3f>& points_B, const Eigen::Vector3d& p_BC,

@@ -43,8 +43,8 @@ void Validate(const KinectNoiseConfig& c, const std::string& where) {
   if (!(c.subpixel_steps >= 1 && c.subpixel_steps <= 1024)) fail("subpixel_steps", "must be in [1, 1024]", c.subpixel_steps);
   if (!(c.shadow_tolerance_m >= 0 && c.shadow_tolerance_m < 1))
     fail("shadow_tolerance_m", "must be in [0, 1) m", c.shadow_tolerance_m);
-  if (!(c.max_incidence_deg > 0 && c.max_incidence_deg <= 90))
-    fail("max_incidence_deg", "must be in (0, 90]", c.max_incidence_deg);
+  if (!(c.max_incidence_rad > 0 && c.max_incidence_rad <= M_PI / 2))
+    fail("max_incidence_rad", "must be in (0, pi/2]", c.max_incidence_rad);
 }
 
 KinectNoiseConfig LoadKinectNoiseConfig(const JsonReader& r) {
@@ -61,7 +61,7 @@ KinectNoiseConfig LoadKinectNoiseConfig(const JsonReader& r) {
   r.Optional("shadow_tolerance_m", &c.shadow_tolerance_m);
   r.Optional("range_limits", &c.range_limits);
   r.Optional("near_mode", &c.near_mode);
-  r.Optional("max_incidence_deg", &c.max_incidence_deg);
+  r.Optional("max_incidence_rad", &c.max_incidence_rad);
   r.RejectUnknownKeys();
   Validate(c, r.Where());
   return c;
@@ -80,7 +80,7 @@ nlohmann::json ToJson(const KinectNoiseConfig& c) {
           {"shadow_tolerance_m", c.shadow_tolerance_m},
           {"range_limits", c.range_limits},
           {"near_mode", c.near_mode},
-          {"max_incidence_deg", c.max_incidence_deg}};
+          {"max_incidence_rad", c.max_incidence_rad}};
 }
 
 double AxialSigma(double z_m, double theta_rad, bool steep_angle) { return AxialSigmaFast(z_m, theta_rad, steep_angle); }
@@ -259,7 +259,7 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
   const double fb = K.fx * config.baseline_m;
   const int steps = config.subpixel_steps;
   const double fb_steps = fb * steps;
-  const double cos_max = std::cos(config.max_incidence_deg * M_PI / 180.0);
+  const double cos_max = std::cos(config.max_incidence_rad);
   const float min_cos2 = static_cast<float>(cos_max * cos_max);
   const double zmin = config.range_limits ? config.min_range_m() : 0.0;
   const double zmax = config.range_limits ? config.max_range_m() : std::numeric_limits<double>::infinity();

@@ -17,7 +17,7 @@
 /// 4. Range: z' outside 0.8-4.0 m (near mode: 0.4-3.0 m) is invalid.
 /// Invalid pixels are NaN. theta, the angle between the surface normal and the viewing ray, comes from
 /// the clean depth's gradients (one-sided differences on the side with the smaller depth jump, so
-/// surfaces keep their own normal at occluding edges); beyond `max_incidence_deg` the pattern is lost
+/// surfaces keep their own normal at occluding edges); beyond `max_incidence_rad` the pattern is lost
 /// and the pixel is invalid. With `enabled = false` the output is the clean depth, unchanged.
 
 #include <Eigen/Geometry>
@@ -46,7 +46,7 @@ struct KinectNoiseConfig {
   double shadow_tolerance_m = 0.005; ///< a point this much behind the projector's surface is in shadow
   bool range_limits = true;          ///< pixels outside the sensor's range are invalid
   bool near_mode = false;            ///< Kinect for Windows near mode: 0.4-3.0 m instead of 0.8-4.0 m
-  double max_incidence_deg = 85.0;   ///< surfaces seen more obliquely than this are invalid
+  double max_incidence_rad = 85.0 * M_PI / 180.0;  ///< surfaces seen more obliquely than this are invalid (85 deg)
 
   /// Nearest valid depth [m] (0.8 m, near mode 0.4 m).
   double min_range_m() const { return near_mode ? 0.4 : 0.8; }

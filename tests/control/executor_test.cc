@@ -157,8 +157,6 @@ Run RunEpisode(ScriptedRobot* robot, const ExecutorConfig& config, bool with_tru
   return run;
 }
 
-std::vector<std::string> Executed(const EpisodeRecord& r) { return r.executed; }
-
 }  // namespace
 
 TEST_CASE("Executor: two separate boxes are grasped one by one and the table is cleared", "[control][executor]") {

@@ -86,7 +86,7 @@ TEST_CASE("stages 2-3: the table plane comes out level at z = 0, normal up, and 
   float top = 0;
   for (float h : e.heights) top = std::max(top, h);
   CHECK(top == Approx(0.06).margin(0.01));  // the box top
-  // Points on a wall only: no plane within table_max_tilt_deg of horizontal.
+  // Points on a wall only: no plane within table_max_tilt_rad of horizontal.
   std::vector<Eigen::Vector3f> wall;
   for (int i = 0; i < 50; ++i)
     for (int j = 0; j < 50; ++j) wall.emplace_back(1.0f, 0.01f * i, 0.01f * j);

@@ -82,8 +82,8 @@ TEST_CASE("The segmented table plane is oriented up and matches the table", "[pe
 
 TEST_CASE("Segmentation config loads from JSON and names bad fields", "[perception]") {
   const SegmentationConfig c =
-      SegmentationConfigFromJson(nlohmann::json{{"concavity_tolerance_deg", 10.0}, {"min_points_per_object", 150}}, "c.json");
-  CHECK(c.concavity_tolerance_deg == 10.0);
+      SegmentationConfigFromJson(nlohmann::json{{"concavity_tolerance_rad", 10.0 * M_PI / 180.0}, {"min_points_per_object", 150}}, "c.json");
+  CHECK(c.concavity_tolerance_rad == 10.0 * M_PI / 180.0);
   CHECK(c.min_points_per_object == 150);
   CHECK(c.voxel_resolution_m == 0.005);  // default kept
   CHECK(SegmentationConfigFromJson(ToJson(c), "round trip").min_points_per_object == 150);
