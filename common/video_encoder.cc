@@ -18,7 +18,7 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, const
                                          "-f", "rawvideo", "-pix_fmt", "rgb24",
                                          "-s", std::to_string(width) + "x" + std::to_string(height),
                                          "-framerate", fps, "-i", "pipe:0",
-                                         "-c:v", "libx264", "-preset", config.preset, "-crf", std::to_string(config.crf),
+                                         "-c:v", "libx264", "-threads", "1", "-preset", config.preset, "-crf", std::to_string(config.crf),
                                          "-pix_fmt", "yuv420p", "-r", fps, "-movflags", "+faststart", path};
   ProcessOptions options;
   options.stdin_pipe = true;

@@ -20,7 +20,9 @@ struct VideoEncoderConfig {
   std::string ffmpeg = "ffmpeg";      ///< the program (a name on PATH or a path)
 };
 
-/// Writes one MP4. Frames must all have the size given at construction (even width and height).
+/// Writes one MP4 through one ffmpeg process (libx264 on one thread: at these frame sizes more
+/// threads cost more CPU than they save; the episode and the renderer need the other cores).
+/// Frames must all have the size given at construction (even width and height).
 class VideoEncoder {
  public:
   /// Starts ffmpeg writing `path`, its messages going to `log_path`. Throws Error when ffmpeg cannot
