@@ -34,12 +34,14 @@ TEST_CASE("sim-bridge takes ROS remapping arguments (__name, topics) and logs to
   REQUIRE(ros::master::getNodes(nodes));
   CHECK(std::count(nodes.begin(), nodes.end(), "/other_bridge") == 1);
   CHECK(std::count(nodes.begin(), nodes.end(), "/declutter_sim_bridge") == 0);
-  // Its log lines reach /rosout under its name.
+  // Its log lines reach /rosout under its name. roscpp latches only the last line on /rosout, and the
+  // bridge may have logged more than its start line before this node connected (under load a slow
+  // master check says "went away", then "is back"), so any of its lines will do.
   bool logged = false;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (!logged && std::chrono::steady_clock::now() < deadline) {
     for (const auto& m : rosout.msgs())
-      if (m.name == "/other_bridge" && m.msg.find("sim-bridge: running") != std::string::npos) logged = true;
+      if (m.name == "/other_bridge" && m.msg.rfind("sim-bridge: ", 0) == 0) logged = true;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   CHECK(logged);
