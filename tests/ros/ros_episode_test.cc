@@ -2,12 +2,8 @@
 // `declutter sim-bridge` (the simulated world behind the real robot's ROS interface) takes the same
 // actions to the same outcome as the same episode on SimBackend (`declutter run --scene`). Both are
 // the real CLI in child processes over this test process's rosmaster on loopback; the comparison
-// reads the two recorded episode.json files.
-//
-// The scene is scenes/regression/separated.json: three objects far apart, so the segmentation is
-// unambiguous (the depth path's PCL segmentation is not bit-reproducible across processes under load,
-// tools/main.cc) and the episode is three grasps. The motions run at higher speed limits than the
-// defaults (the same executor config for both runs) so that the real-time episode takes ~30 s.
+// reads the two recorded episode.json files. The scene, the executor configuration and the bridge
+// on simulated time at real-time factor 1: ros_episode_util.h.
 
 #include <catch2/catch.hpp>
 
@@ -19,48 +15,28 @@
 #include "../tools/declutter_cli.h"
 #include "common/json_reader.h"
 #include "common/paths.h"
-#include "ros_test_util.h"
+#include "ros_episode_util.h"
 
 using namespace declutter;
 
-namespace {
-
-constexpr const char* kScene = "scenes/regression/separated.json";
-constexpr const char* kSeed = "3";
-
-// Faster motions than the defaults (still under RosBackend's 2 rad/s velocity limits).
-constexpr const char* kExecutorConfig =
-    R"({"motion": {"joint_velocity_rad_per_s": 1.8, "joint_acceleration_rad_per_s2": 5.0,
-                   "cartesian_speed_m_per_s": 0.15, "lift_speed_m_per_s": 0.3}})";
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
-
-/// The executed actions of a recorded episode, in order.
-std::vector<std::string> Actions(const nlohmann::json& episode) {
-  std::vector<std::string> actions;
-  for (const auto& step : episode.at("steps"))
-    if (step.contains("action")) actions.push_back(step.at("action").get<std::string>());
-  return actions;
-}
-
-}  // namespace
+using test::Actions;
+using test::kEpisodeExecutorConfig;
+using test::kEpisodeScene;
+using test::kEpisodeSeed;
+using test::Quote;
 
 TEST_CASE("An episode through --backend ros against sim-bridge takes the same actions to the same outcome as on "
           "SimBackend") {
   const test::TestMaster& master = test::TestMaster::Get();
   const std::string dir = master.dir();
-  const std::string scene = DataPath(kScene);
   const std::string executor_config = dir + "/executor.json";
-  WriteTextFile(executor_config, kExecutorConfig);
-  // The robot's configuration: the built-in WAM defaults (which sim-bridge speaks), this test's
-  // master, and time for the bridge to compile its world before the first joint state.
-  const std::string robot_config = dir + "/robot.json";
-  WriteTextFile(robot_config, nlohmann::json{{"master_uri", master.uri()}, {"connect_timeout_s", 30.0}}.dump());
+  WriteTextFile(executor_config, kEpisodeExecutorConfig);
 
   // 1. The episode on SimBackend.
   const std::string sim_out = dir + "/episode_sim";
-  const testing::CliRun sim = testing::Declutter("run --scene " + Quote(scene) + " --seed " + kSeed +
-                                                 " --config " + Quote(executor_config) + " --out " + Quote(sim_out));
+  const testing::CliRun sim = testing::Declutter("run --scene " + Quote(DataPath(kEpisodeScene)) + " --seed " +
+                                                 kEpisodeSeed + " --config " + Quote(executor_config) + " --out " +
+                                                 Quote(sim_out));
   INFO(sim.output);
   REQUIRE(sim.exit_code == 0);
   const nlohmann::json a = LoadJsonFile(sim_out + "/episode.json");
@@ -69,18 +45,9 @@ TEST_CASE("An episode through --backend ros against sim-bridge takes the same ac
   REQUIRE(Actions(a).size() == 3);
   CHECK(a.at("metrics").at("removed") == 3);
 
-  // 2. The same episode over ROS: the same scene and seed in the bridge, one frame per sense().
-  const std::string ros_out = dir + "/episode_ros";
-  testing::CliRun ros;
-  {
-    test::BridgeProcess bridge(scene, {"--seed", kSeed, "--cloud-rate-hz", "0", "--config", robot_config});
-    ros = testing::Declutter("run --backend ros --config " + Quote(robot_config) + " --executor-config " +
-                             Quote(executor_config) + " --out " + Quote(ros_out));
-  }
-  INFO(ros.output);
-  INFO("bridge log: " << testing::Slurp(dir + "/sim_bridge.log"));
-  CHECK(ros.exit_code == sim.exit_code);
-  const nlohmann::json b = LoadJsonFile(ros_out + "/episode.json");
+  // 2. The same episode over ROS: the same scene and seed in the bridge, one frame per sense(), at
+  // real-time factor 1 on simulated time.
+  const nlohmann::json b = test::SimTimeEpisode(1.0, "episode_ros");
   CHECK(b.value("backend", "") == "ros");
 
   // 3. The same episode: the same actions, step by step the same objects seen and the same plan, the
@@ -99,7 +66,7 @@ TEST_CASE("An episode through --backend ros against sim-bridge takes the same ac
     REQUIRE(ob.size() == oa.size());
     for (std::size_t k = 0; k < oa.size(); ++k) {
       // The same frame content: the bridge's k-th frame is SimBackend's k-th (same noise), of a world
-      // that differs only by what happened in real time (settling while the robot side thinks).
+      // that differs only by what happened while the robot side thinks (settling, on simulated time).
       CHECK(ob[k].at("id") == oa[k].at("id"));
       double d2 = 0.0;
       for (int c = 0; c < 3; ++c) d2 += std::pow(ob[k]["centroid_m"][c].get<double>() - oa[k]["centroid_m"][c].get<double>(), 2);
@@ -118,7 +85,7 @@ TEST_CASE("declutter run --backend ros stops with exit code 5 and records a back
   const std::string robot_config = dir + "/robot_kill.json";
   const control::RosBackendConfig defaults;
   WriteTextFile(robot_config, nlohmann::json{{"master_uri", master.uri()}, {"connect_timeout_s", 30.0}}.dump());
-  test::BridgeProcess bridge(DataPath(kScene), {"--seed", kSeed, "--cloud-rate-hz", "0"});
+  test::BridgeProcess bridge(DataPath(kEpisodeScene), {"--seed", kEpisodeSeed, "--cloud-rate-hz", "0"});
   // Watch the arm's command topic: the master dies 0.3 s into the episode's first trajectory.
   std::atomic<int> commands{0};
   ros::NodeHandle nh;

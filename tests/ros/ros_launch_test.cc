@@ -14,7 +14,7 @@
 #include "common/json_reader.h"
 #include "common/paths.h"
 #include "control/ros/ros_backend.h"
-#include "ros_test_util.h"
+#include "ros_episode_util.h"
 
 using namespace declutter;
 
@@ -63,13 +63,14 @@ TEST_CASE("roslaunch declutter sim.launch starts the bridge, robot_state_publish
   const std::string source = std::filesystem::path(DataPath("package.xml")).parent_path().string();
   ::setenv("ROS_PACKAGE_PATH", source.c_str(), 1);
   const std::string executor_config = dir + "/launch_executor.json";
-  WriteTextFile(executor_config, R"({"motion": {"joint_velocity_rad_per_s": 1.8, "joint_acceleration_rad_per_s2": 5.0,
-                                                "cartesian_speed_m_per_s": 0.15, "lift_speed_m_per_s": 0.3}})");
+  WriteTextFile(executor_config, test::kEpisodeExecutorConfig);
   const std::string out = dir + "/episode_launch";
   test::Collector<tf2_msgs::TFMessage> tf("/tf");
   const pid_t pid = control::SpawnProcess(
       {roslaunch, "declutter", "sim.launch", "declutter:=" + std::string(DECLUTTER_BINARY_DIR) + "/declutter",
-       "scene:=" + DataPath("scenes/regression/separated.json"), "seed:=3", "real_time_factor:=2",
+       // Real-time factor 1: at 2 a loaded machine's command latency, doubled in simulated seconds, once
+       // tripped RosBackend's path tolerance on the way home (the bridge starts a trajectory on receipt).
+       "scene:=" + DataPath(test::kEpisodeScene), std::string("seed:=") + test::kEpisodeSeed, "real_time_factor:=1",
        "executor_config:=" + executor_config, "out:=" + out},
       dir + "/roslaunch.log");
   // The executor is required: the launch ends with its episode (bounded: SIGKILL after 150 s).

@@ -6,7 +6,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <rosgraph_msgs/Clock.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <map>
@@ -16,70 +15,13 @@
 #include "../tools/declutter_cli.h"
 #include "common/json_reader.h"
 #include "common/paths.h"
-#include "ros_test_util.h"
+#include "ros_episode_util.h"
 
 using namespace declutter;
 
-namespace {
-
-constexpr const char* kScene = "scenes/regression/separated.json";
-constexpr const char* kSeed = "3";
-// Faster motions than the defaults (as tests/ros/ros_episode_test.cc).
-constexpr const char* kExecutorConfig =
-    R"({"motion": {"joint_velocity_rad_per_s": 1.8, "joint_acceleration_rad_per_s2": 5.0,
-                   "cartesian_speed_m_per_s": 0.15, "lift_speed_m_per_s": 0.3}})";
-
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
-
-std::vector<std::string> Actions(const nlohmann::json& episode) {
-  std::vector<std::string> actions;
-  for (const auto& step : episode.at("steps"))
-    if (step.contains("action")) actions.push_back(step.at("action").get<std::string>());
-  return actions;
-}
-
-/// Waits (at most `timeout_s`) until a message arrives on /clock: the bridge has set /use_sim_time
-/// by then, so a node started afterwards runs on simulated time.
-bool WaitForClock(double timeout_s) {
-  ros::NodeHandle nh;
-  ros::CallbackQueue queue;
-  nh.setCallbackQueue(&queue);
-  std::atomic<bool> got{false};
-  ros::Subscriber sub = nh.subscribe<rosgraph_msgs::Clock>(
-      "/clock", 1, boost::function<void(const rosgraph_msgs::ClockConstPtr&)>([&](const rosgraph_msgs::ClockConstPtr&) { got = true; }));
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!got && std::chrono::steady_clock::now() < deadline) queue.callAvailable(ros::WallDuration(0.05));
-  return got;
-}
-
-/// One episode of kScene over ROS with the bridge on simulated time at `factor`; returns the record.
-nlohmann::json SimTimeEpisode(double factor, const std::string& name, std::string* output = nullptr,
-                              const std::string& extra = "", int expected_exit_code = 0) {
-  const test::TestMaster& master = test::TestMaster::Get();
-  const std::string dir = master.dir();
-  const std::string executor_config = dir + "/executor.json";
-  WriteTextFile(executor_config, kExecutorConfig);
-  const std::string robot_config = dir + "/robot.json";
-  WriteTextFile(robot_config, nlohmann::json{{"master_uri", master.uri()}, {"connect_timeout_s", 30.0}}.dump());
-  std::ostringstream f;
-  f << factor;
-  const std::string out = dir + "/" + name;
-  testing::CliRun run;
-  {
-    test::BridgeProcess bridge(DataPath(kScene), {"--seed", kSeed, "--cloud-rate-hz", "0", "--sim-time",
-                                                  "--real-time-factor", f.str()});
-    REQUIRE(WaitForClock(30.0));
-    run = testing::Declutter("run --backend ros --config " + Quote(robot_config) + " --executor-config " +
-                             Quote(executor_config) + " --out " + Quote(out) + extra);
-  }
-  INFO(run.output);
-  INFO("bridge log: " << testing::Slurp(dir + "/sim_bridge.log"));
-  CHECK(run.exit_code == expected_exit_code);
-  if (output) *output = run.output;
-  return LoadJsonFile(out + "/episode.json");
-}
-
-}  // namespace
+using test::Actions;
+using test::Quote;
+using test::SimTimeEpisode;
 
 TEST_CASE("declutter run --backend ros publishes a MarkerArray per step with the step's segment, grasp and push ids "
           "and the chosen action") {
