@@ -102,4 +102,24 @@ JointTrajectory TimeParameterize(const std::vector<JointVector>& waypoints_in, c
   return traj;
 }
 
+JointTrajectory MinimumJerkMove(const JointVector& a, const JointVector& b, double max_speed_rad_per_s,
+                                double max_acceleration_rad_per_s2, double dt_s) {
+  DECLUTTER_THROW_UNLESS(max_speed_rad_per_s > 0 && max_acceleration_rad_per_s2 > 0 && dt_s > 0, max_speed_rad_per_s,
+                         max_acceleration_rad_per_s2, dt_s);
+  const double d = (b - a).cwiseAbs().maxCoeff();
+  // Quintic s(u) = 10u^3 - 15u^4 + 6u^5: peak ds/du 1.875, peak d2s/du2 10/sqrt(3) = 5.7735.
+  const double T = std::max({1.875 * d / max_speed_rad_per_s, std::sqrt(5.7735 * d / max_acceleration_rad_per_s2), 2 * dt_s});
+  const int n = std::max(2, static_cast<int>(std::ceil(T / dt_s)));
+  JointTrajectory t;
+  for (int i = 0; i <= n; ++i) {
+    const double u = static_cast<double>(i) / n;
+    const double s = u * u * u * (10 - 15 * u + 6 * u * u);
+    const double ds = 30 * u * u * (1 - u) * (1 - u) / T;
+    t.time_s.push_back(u * T);
+    t.position.push_back(a + s * (b - a));
+    t.velocity.push_back(ds * (b - a));
+  }
+  return t;
+}
+
 }  // namespace declutter::control

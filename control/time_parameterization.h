@@ -31,4 +31,11 @@ JointTrajectory TimeParameterize(const std::vector<JointVector>& waypoints, cons
 /// `max_step_rad` between consecutive waypoints (always at least the two ends).
 std::vector<JointVector> JointLine(const JointVector& a, const JointVector& b, double max_step_rad);
 
+/// A minimum-jerk (quintic) joint move from a to b at rest at both ends, sampled every `dt_s`, whose
+/// duration keeps the peak joint speed and acceleration within the given limits (at least two
+/// samples, 2 dt_s long). The one rest-to-rest move of the house: every backend's home() and the
+/// tests' simple moves. Throws Error unless the limits and dt_s are positive.
+JointTrajectory MinimumJerkMove(const JointVector& a, const JointVector& b, double max_speed_rad_per_s,
+                                double max_acceleration_rad_per_s2, double dt_s = 0.05);
+
 }  // namespace declutter::control

@@ -1,5 +1,7 @@
 #include "sim/sim_backend.h"
 
+#include "control/time_parameterization.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -28,26 +30,6 @@ void SimBackendConfig::Validate() const {
   if (!(settle_max_s >= 0)) throw BadInput("SimBackendConfig.settle_max_s must be >= 0");
 }
 
-control::JointTrajectory MinimumJerkMove(const ArmVector& a, const ArmVector& b, double max_speed_rad_per_s,
-                                         double max_acceleration_rad_per_s2, double dt_s) {
-  DECLUTTER_THROW_UNLESS(max_speed_rad_per_s > 0 && max_acceleration_rad_per_s2 > 0 && dt_s > 0, max_speed_rad_per_s,
-                         max_acceleration_rad_per_s2, dt_s);
-  const double d = (b - a).cwiseAbs().maxCoeff();
-  // Quintic s(u) = 10u^3 - 15u^4 + 6u^5: peak ds/du 1.875, peak d2s/du2 10/sqrt(3) = 5.7735.
-  const double T = std::max({1.875 * d / max_speed_rad_per_s, std::sqrt(5.7735 * d / max_acceleration_rad_per_s2), 2 * dt_s});
-  const int n = std::max(2, static_cast<int>(std::ceil(T / dt_s)));
-  control::JointTrajectory t;
-  for (int i = 0; i <= n; ++i) {
-    const double u = static_cast<double>(i) / n;
-    const double s = u * u * u * (10 - 15 * u + 6 * u * u);
-    const double ds = 30 * u * u * (1 - u) * (1 - u) / T;
-    t.time_s.push_back(u * T);
-    t.position.push_back(a + s * (b - a));
-    t.velocity.push_back(ds * (b - a));
-  }
-  return t;
-}
-
 SenseFunction KinectSense(SyntheticKinect* kinect) {
   DECLUTTER_THROW_UNLESS(kinect != nullptr, "KinectSense: kinect must not be null");
   return [kinect](SimWorld& world) {
@@ -74,7 +56,7 @@ control::ExecutionReport SimBackend::execute(const control::JointTrajectory& tra
     report.message = "trajectory longer than max_trajectory_s";
     return report;
   }
-  const ArmVector q0 = world_->ArmPositions();
+  const control::JointVector q0 = world_->ArmPositions();
   const double start_err = (traj.position.front() - q0).cwiseAbs().maxCoeff();
   if (start_err > config_.start_tolerance_rad) {
     std::ostringstream os;
@@ -101,7 +83,7 @@ control::ExecutionReport SimBackend::execute(const control::JointTrajectory& tra
     world_->SetArmTarget(q_ref, qd_ref);
     const SimStatus st = world_->Step(1);
     ++steps;
-    const ArmVector q = world_->ArmPositions();
+    const control::JointVector q = world_->ArmPositions();
     const double err = (q_ref - q).cwiseAbs().maxCoeff();
     if (config_.record_trace) trace_.push_back({t, q_ref, q});
     if (st != SimStatus::kOk) {
@@ -149,16 +131,16 @@ control::GripperReport SimBackend::gripper(control::GripperCommand command) {
 }
 
 control::ExecutionReport SimBackend::home() {
-  ArmVector home;
-  for (int i = 0; i < kArmJoints; ++i) home[i] = world_->scene().world.home_q_rad[i];
-  return execute(MinimumJerkMove(world_->ArmPositions(), home, config_.home_speed_rad_per_s,
-                                 config_.home_acceleration_rad_per_s2));
+  control::JointVector home;
+  for (int i = 0; i < control::kNumJoints; ++i) home[i] = world_->scene().world.home_q_rad[i];
+  return execute(control::MinimumJerkMove(world_->ArmPositions(), home, config_.home_speed_rad_per_s,
+                                          config_.home_acceleration_rad_per_s2));
 }
 
 perception::DepthFrame SimBackend::sense() {
   if (!sense_) throw Error("SimBackend::sense: this backend was built without a renderer");
-  ArmVector home;
-  for (int i = 0; i < kArmJoints; ++i) home[i] = world_->scene().world.home_q_rad[i];
+  control::JointVector home;
+  for (int i = 0; i < control::kNumJoints; ++i) home[i] = world_->scene().world.home_q_rad[i];
   if ((world_->ArmPositions() - home).cwiseAbs().maxCoeff() > config_.reached_tolerance_rad) {
     const control::ExecutionReport r = this->home();
     if (!r.reached) throw control::BackendFailure("SimBackend::sense: could not bring the arm home: " + r.message);

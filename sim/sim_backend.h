@@ -37,8 +37,8 @@ struct SimBackendConfig {
 /// One physics step of an execution, when SimBackendConfig::record_trace is on.
 struct TraceSample {
   double t_s = 0;             ///< time since the start of the execution
-  ArmVector q_reference;      ///< the controller's reference
-  ArmVector q;                ///< the arm's joints after the step
+  control::JointVector q_reference;      ///< the controller's reference
+  control::JointVector q;                ///< the arm's joints after the step
 };
 
 /// Produces the Kinect frame of the world's current state (the renderer; see sim/ renderer headers).
@@ -78,9 +78,5 @@ class SimBackend : public control::Backend {
   double wall_s_ = 0;
 };
 
-/// A minimum-jerk (quintic) joint move from a to b at rest at both ends, sampled every `dt_s`, whose
-/// duration keeps the peak speed and acceleration within the given limits.
-control::JointTrajectory MinimumJerkMove(const ArmVector& a, const ArmVector& b, double max_speed_rad_per_s,
-                                         double max_acceleration_rad_per_s2, double dt_s = 0.05);
 
 }  // namespace declutter::sim

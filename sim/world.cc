@@ -294,7 +294,7 @@ ControllerConfig ControllerConfig::FromJson(const nlohmann::json& json, const st
     std::vector<double> v;
     r.Optional(key, &v);
     if (!r.Has(key)) continue;
-    if (v.size() != kArmJoints) r.Fail(key, "expected 7 gains, got " + std::to_string(v.size()));
+    if (v.size() != control::kNumJoints) r.Fail(key, "expected 7 gains, got " + std::to_string(v.size()));
     auto& dst = std::strcmp(key, "kp") == 0 ? c.kp : c.kd;
     std::copy(v.begin(), v.end(), dst.begin());
   }
@@ -309,7 +309,7 @@ ControllerConfig ControllerConfig::FromJson(const nlohmann::json& json, const st
 }
 
 void ControllerConfig::Validate() const {
-  for (int i = 0; i < kArmJoints; ++i) {
+  for (int i = 0; i < control::kNumJoints; ++i) {
     if (!(kp[i] >= 0.0) || !std::isfinite(kp[i])) throw BadInput("controller.kp[" + std::to_string(i) + "]: must be >= 0 and finite");
     if (!(kd[i] >= 0.0) || !std::isfinite(kd[i])) throw BadInput("controller.kd[" + std::to_string(i) + "]: must be >= 0 and finite");
   }
@@ -321,7 +321,7 @@ SimWorld::SimWorld(const Scene& scene, SimWorldConfig config, const WorldSources
   model_ = CompileMjcf(BuildWorldXml(scene, sources));
   data_ = DataPtr(mj_makeData(model_.get()));
   const mjModel* m = model_.get();
-  for (int i = 0; i < kArmJoints; ++i) {
+  for (int i = 0; i < control::kNumJoints; ++i) {
     const std::string jn = "wam_j" + std::to_string(i + 1);
     const int j = mj_name2id(m, mjOBJ_JOINT, jn.c_str());
     DECLUTTER_DEMAND(j >= 0 && m->jnt_qposadr[j] == i && m->jnt_dofadr[j] == i, jn);
@@ -334,7 +334,7 @@ SimWorld::SimWorld(const Scene& scene, SimWorldConfig config, const WorldSources
   finger_left_qpos_ = m->jnt_qposadr[jl];
   finger_right_qpos_ = m->jnt_qposadr[jr];
   DECLUTTER_DEMAND(finger_left_qpos_ == 7 && finger_right_qpos_ == 8, finger_left_qpos_, finger_right_qpos_);
-  DECLUTTER_DEMAND(m->nu == kArmJoints + 2, m->nu);
+  DECLUTTER_DEMAND(m->nu == control::kNumJoints + 2, m->nu);
   tcp_site_ = mj_name2id(m, mjOBJ_SITE, "gripper_tcp");
   tool_site_ = mj_name2id(m, mjOBJ_SITE, "tool_plate");
   camera_id_ = mj_name2id(m, mjOBJ_CAMERA, "kinect");
@@ -351,8 +351,8 @@ SimWorld::SimWorld(const Scene& scene, SimWorldConfig config, const WorldSources
     object_dof_.push_back(m->jnt_dofadr[j]);
     object_radius_m_.push_back(BoundingRadius(o));
   }
-  ArmVector home;
-  for (int i = 0; i < kArmJoints; ++i) home[i] = scene_.world.home_q_rad[i];
+  control::JointVector home;
+  for (int i = 0; i < control::kNumJoints; ++i) home[i] = scene_.world.home_q_rad[i];
   ResetArm(home);
   OpenGripper();
   const double stroke = 0.5 * (gripper_.opening_width_m - gripper_.closed_width_m);
@@ -365,9 +365,9 @@ SimWorld::~SimWorld() = default;
 SimWorld::SimWorld(SimWorld&&) noexcept = default;
 SimWorld& SimWorld::operator=(SimWorld&&) noexcept = default;
 
-void SimWorld::ResetArm(const ArmVector& q) {
+void SimWorld::ResetArm(const control::JointVector& q) {
   DECLUTTER_THROW_UNLESS(q.allFinite(), q.transpose());
-  for (int i = 0; i < kArmJoints; ++i) {
+  for (int i = 0; i < control::kNumJoints; ++i) {
     data_->qpos[i] = q[i];
     data_->qvel[i] = 0.0;
   }
@@ -379,29 +379,29 @@ void SimWorld::ResetArm(const ArmVector& q) {
   Forward();
 }
 
-void SimWorld::SetArmTarget(const ArmVector& q, const ArmVector& qd) {
+void SimWorld::SetArmTarget(const control::JointVector& q, const control::JointVector& qd) {
   DECLUTTER_THROW_UNLESS(q.allFinite() && qd.allFinite(), q.transpose(), qd.transpose());
   q_target_ = q;
   qd_target_ = qd;
 }
 
-ArmVector SimWorld::ArmPositions() const { return Eigen::Map<const ArmVector>(data_->qpos); }
-ArmVector SimWorld::ArmVelocities() const { return Eigen::Map<const ArmVector>(data_->qvel); }
+control::JointVector SimWorld::ArmPositions() const { return Eigen::Map<const control::JointVector>(data_->qpos); }
+control::JointVector SimWorld::ArmVelocities() const { return Eigen::Map<const control::JointVector>(data_->qvel); }
 
 void SimWorld::SetGripperOpening(double gap_m) {
   DECLUTTER_THROW_UNLESS(std::isfinite(gap_m), gap_m);
   const double gap = std::clamp(gap_m, gripper_.closed_width_m, gripper_.opening_width_m);
   const double target = 0.5 * (gap - gripper_.closed_width_m);
-  data_->ctrl[kArmJoints] = target;
-  data_->ctrl[kArmJoints + 1] = target;
+  data_->ctrl[control::kNumJoints] = target;
+  data_->ctrl[control::kNumJoints + 1] = target;
 }
 
 void SimWorld::OpenGripper() { SetGripperOpening(gripper_.opening_width_m); }
 
 void SimWorld::CloseGripper() {
   const double overdrive = gripper_.finger_force_limit_n / gripper_.finger_kp_n_per_m;
-  data_->ctrl[kArmJoints] = -overdrive;
-  data_->ctrl[kArmJoints + 1] = -overdrive;
+  data_->ctrl[control::kNumJoints] = -overdrive;
+  data_->ctrl[control::kNumJoints + 1] = -overdrive;
 }
 
 double SimWorld::GripperOpening() const {
@@ -415,7 +415,7 @@ SimStatus SimWorld::Step(int n) {
   const ControllerConfig& c = config_.controller;
   for (int k = 0; k < n; ++k) {
     mj_step1(m, d);  // positions and velocities: qfrc_bias at the current state
-    for (int i = 0; i < kArmJoints; ++i) {
+    for (int i = 0; i < control::kNumJoints; ++i) {
       double tau = c.kp[i] * (q_target_[i] - d->qpos[i]) + c.kd[i] * (qd_target_[i] - d->qvel[i]);
       if (c.gravity_compensation) tau += d->qfrc_bias[i];
       const double lo = m->actuator_ctrlrange[2 * i], hi = m->actuator_ctrlrange[2 * i + 1];

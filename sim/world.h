@@ -40,14 +40,10 @@
 
 #include "common/gripper_dimensions.h"
 #include "common/ids.h"
+#include "control/joint_trajectory.h"
 #include "sim/scene.h"
 
 namespace declutter::sim {
-
-/// Number of arm joints (wam_j1..wam_j7).
-inline constexpr int kArmJoints = 7;
-/// Arm joint positions [rad] or velocities [rad/s], J1 first (same layout as control::JointVector).
-using ArmVector = Eigen::Matrix<double, kArmJoints, 1>;
 
 /// Deleters so mjModel / mjData can live in unique_ptr.
 struct MjModelDeleter {
@@ -81,8 +77,8 @@ ModelPtr CompileMjcf(const std::string& xml);
 /// `tau = kp (q_d - q) + kd (qd_d - qd) + qfrc_bias`, clipped to the motors' ctrlrange (the URDF
 /// effort limits). qfrc_bias is MuJoCo's gravity + Coriolis/centrifugal force at the current state.
 struct ControllerConfig {
-  std::array<double, kArmJoints> kp{{900, 2500, 600, 500, 50, 50, 8}};        ///< [N m/rad], libbarrett wam7w.conf
-  std::array<double, kArmJoints> kd{{10, 20, 5, 2, 0.5, 0.5, 0.05}};          ///< [N m s/rad], libbarrett wam7w.conf
+  std::array<double, control::kNumJoints> kp{{900, 2500, 600, 500, 50, 50, 8}};        ///< [N m/rad], libbarrett wam7w.conf
+  std::array<double, control::kNumJoints> kd{{10, 20, 5, 2, 0.5, 0.5, 0.05}};          ///< [N m s/rad], libbarrett wam7w.conf
   bool gravity_compensation = true;  ///< add qfrc_bias (gravity and Coriolis) to the PD torque
 
   /// Reads the fields present in `json` (a JsonReader-checked object: unknown keys rejected).
@@ -136,14 +132,14 @@ class SimWorld {
 
   /// Puts the arm at `q` with velocity zero and targets it there; fingers keep their state.
   /// Throws BadInput if q is not finite.
-  void ResetArm(const ArmVector& q);
+  void ResetArm(const control::JointVector& q);
   /// Sets the controller's reference: joint positions [rad] and velocities [rad/s].
-  void SetArmTarget(const ArmVector& q, const ArmVector& qd = ArmVector::Zero());
+  void SetArmTarget(const control::JointVector& q, const control::JointVector& qd = control::JointVector::Zero());
   /// Current arm joint positions [rad] and velocities [rad/s].
-  ArmVector ArmPositions() const;
-  ArmVector ArmVelocities() const;
+  control::JointVector ArmPositions() const;
+  control::JointVector ArmVelocities() const;
   /// The controller's current reference position.
-  const ArmVector& ArmTarget() const { return q_target_; }
+  const control::JointVector& ArmTarget() const { return q_target_; }
 
   /// Commands the gap between the fingers [m], clamped to [closed_width_m, opening_width_m].
   void SetGripperOpening(double gap_m);
@@ -206,8 +202,8 @@ class SimWorld {
   SimWorldConfig config_;
   ModelPtr model_;
   DataPtr data_;
-  ArmVector q_target_ = ArmVector::Zero();
-  ArmVector qd_target_ = ArmVector::Zero();
+  control::JointVector q_target_ = control::JointVector::Zero();
+  control::JointVector qd_target_ = control::JointVector::Zero();
   std::vector<int> object_body_, object_geom_, object_qpos_, object_dof_;
   std::vector<double> object_radius_m_;
   int finger_left_qpos_ = -1, finger_right_qpos_ = -1;

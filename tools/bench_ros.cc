@@ -21,6 +21,7 @@
 #include "common/paths.h"
 #include "common/rng.h"
 #include "common/stats.h"
+#include "control/time_parameterization.h"
 #include "control/ros/ros_backend.h"
 #include "control/ros/ros_messages.h"
 #include "control/ros/ros_node.h"
@@ -143,7 +144,7 @@ int RunBenchRos(const std::vector<std::string>& tokens) {
     for (int j : {0, 1, 3}) target(j) += rng.Uniform(-0.4, 0.4);
     for (int j = 0; j < control::kNumJoints; ++j)
       target(j) = std::clamp(target(j), c.joint_lower_rad[j] + 0.05, c.joint_upper_rad[j] - 0.05);
-    const control::JointTrajectory t = control::RestToRestMove(backend.joints(), target, 0.8);
+    const control::JointTrajectory t = control::MinimumJerkMove(backend.joints(), target, 0.8, 4.0);
     const control::ExecutionReport r = backend.execute(t);
     ++attempted;
     if (r.reached) ++reached;

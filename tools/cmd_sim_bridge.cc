@@ -206,7 +206,7 @@ class Bridge {
       t.origin = ToIsometry(j->parent_to_joint_origin_transform);
       t.type = j->type;
       t.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
-      for (int i = 0; i < sim::kArmJoints; ++i)
+      for (int i = 0; i < control::kNumJoints; ++i)
         if (name == c.joint_names[i]) t.source = i;
       for (std::size_t i = 0; i < c.gripper_joint_names.size() && i < 2; ++i)
         if (name == c.gripper_joint_names[i]) t.source = 7 + static_cast<int>(i);
@@ -390,7 +390,7 @@ class Bridge {
     if (!o_.tf) return;
     tf2_msgs::TFMessage msg;
     const mjData* d = world_.data();
-    const sim::ArmVector q = world_.ArmPositions();
+    const control::JointVector q = world_.ArmPositions();
     for (const TfJoint& j : tf_joints_) {
       if (j.type == urdf::Joint::FIXED) continue;
       const double v = j.source < 7 ? q[j.source] : d->qpos[j.source];
@@ -419,9 +419,9 @@ class Bridge {
     sensor_msgs::JointState js;
     js.header.stamp = stamp;
     js.name = c_.joint_names;
-    const sim::ArmVector q = world_.ArmPositions(), qd = world_.ArmVelocities();
-    js.position.assign(q.data(), q.data() + sim::kArmJoints);
-    js.velocity.assign(qd.data(), qd.data() + sim::kArmJoints);
+    const control::JointVector q = world_.ArmPositions(), qd = world_.ArmVelocities();
+    js.position.assign(q.data(), q.data() + control::kNumJoints);
+    js.velocity.assign(qd.data(), qd.data() + control::kNumJoints);
     const mjData* d = world_.data();
     for (std::size_t i = 0; i < c_.gripper_joint_names.size(); ++i) {
       js.name.push_back(c_.gripper_joint_names[i]);

@@ -17,6 +17,7 @@
 #include "control/ros/ros_messages.h"
 #include "control/ros/ros_node.h"
 #include "control/ros/trajectory_checks.h"
+#include "control/time_parameterization.h"
 
 namespace declutter::control {
 namespace {
@@ -374,7 +375,7 @@ ExecutionReport RosBackend::home() {
     report.reached = true;
     return report;
   }
-  return m.Execute(RestToRestMove(q_now, q_home, m.c.home_speed_rad_per_s));
+  return m.Execute(MinimumJerkMove(q_now, q_home, m.c.home_speed_rad_per_s, m.c.home_acceleration_rad_per_s2));
 }
 
 GripperReport RosBackend::gripper(GripperCommand command) {

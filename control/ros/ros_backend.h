@@ -66,7 +66,8 @@ class RosBackend final : public Backend {
   /// Sends the configured open/close command and waits until the finger gap has settled (at most
   /// gripper_timeout_s). `holding`: closed on something (gap wider than the closed gap + margin).
   GripperReport gripper(GripperCommand command) override;
-  /// A rest-to-rest move to home_q_rad at home_speed_rad_per_s (nothing sent if already there).
+  /// A minimum-jerk move (control::MinimumJerkMove) to home_q_rad within home_speed_rad_per_s and
+  /// home_acceleration_rad_per_s2 (nothing sent if already there).
   ExecutionReport home() override;
 
   /// The configuration in use.

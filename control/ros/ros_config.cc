@@ -114,6 +114,7 @@ void RosBackendConfig::Validate(const std::string& source) const {
   RequirePositive(source, "joint_state_timeout_s", joint_state_timeout_s);
   RequirePositive(source, "hold_time_s", hold_time_s);
   RequirePositive(source, "home_speed_rad_per_s", home_speed_rad_per_s);
+  RequirePositive(source, "home_acceleration_rad_per_s2", home_acceleration_rad_per_s2);
   for (const auto& [field, pose] : {std::make_pair("home_q_rad", &home_q_rad), std::make_pair("bin_q_rad", &bin_q_rad)}) {
     RequireCount(source, field, pose->size(), kNumJoints);
     for (int i = 0; i < kNumJoints; ++i) {
@@ -185,6 +186,7 @@ RosBackendConfig RosBackendConfigFromJson(const nlohmann::json& json, const std:
   r.Optional("joint_state_timeout_s", &c.joint_state_timeout_s);
   r.Optional("hold_time_s", &c.hold_time_s);
   r.Optional("home_speed_rad_per_s", &c.home_speed_rad_per_s);
+  r.Optional("home_acceleration_rad_per_s2", &c.home_acceleration_rad_per_s2);
   r.Optional("home_q_rad", &c.home_q_rad);
   r.Optional("bin_q_rad", &c.bin_q_rad);
   ReadStrings(r, "gripper_joint_names", &c.gripper_joint_names);
@@ -270,6 +272,7 @@ nlohmann::json RosBackendConfigToJson(const RosBackendConfig& c) {
   j["joint_state_timeout_s"] = c.joint_state_timeout_s;
   j["hold_time_s"] = c.hold_time_s;
   j["home_speed_rad_per_s"] = c.home_speed_rad_per_s;
+  j["home_acceleration_rad_per_s2"] = c.home_acceleration_rad_per_s2;
   j["home_q_rad"] = c.home_q_rad;
   j["bin_q_rad"] = c.bin_q_rad;
   j["gripper_joint_names"] = c.gripper_joint_names;

@@ -65,6 +65,7 @@ struct RosBackendConfig {
   double joint_state_timeout_s = 0.5;      ///< joint states older than this = driver gone (then: hold, fail)
   double hold_time_s = 0.05;               ///< time_from_start of the one-point hold command
   double home_speed_rad_per_s = 0.5;       ///< peak joint speed of home() moves (the thesis used 0.5)
+  double home_acceleration_rad_per_s2 = 1.0;  ///< peak joint acceleration of home()'s minimum-jerk move
   /// Home pose [rad]: the arm out of the camera's view (models/world.json home_q_rad).
   std::vector<double> home_q_rad{0.0, -1.9, 0.0, 2.9, 0.0, 0.0, 0.0};
   /// Joint pose above the bin where grasped objects are released [rad] (for the executor). Default:

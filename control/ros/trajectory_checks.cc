@@ -77,16 +77,4 @@ void SampleTrajectory(const JointTrajectory& t, double t_s, JointVector* q, Join
   if (qd) *qd = qd_out;
 }
 
-JointTrajectory RestToRestMove(const JointVector& q0, const JointVector& q1, double peak_speed_rad_per_s,
-                               double min_duration_s) {
-  DECLUTTER_THROW_UNLESS(peak_speed_rad_per_s > 0.0, peak_speed_rad_per_s);
-  const double distance = (q1 - q0).cwiseAbs().maxCoeff();
-  const double duration = std::max(min_duration_s, 1.5 * distance / peak_speed_rad_per_s);
-  JointTrajectory t;
-  t.time_s = {0.0, duration};
-  t.position = {q0, q1};
-  t.velocity = {JointVector::Zero(), JointVector::Zero()};
-  return t;
-}
-
 }  // namespace declutter::control

@@ -24,9 +24,4 @@ std::string CheckTrajectory(const JointTrajectory& trajectory, const RosBackendC
 /// velocity per sample.
 void SampleTrajectory(const JointTrajectory& trajectory, double t_s, JointVector* q, JointVector* qd);
 
-/// A two-sample rest-to-rest move from `q0` to `q1` whose peak joint speed (1.5 times the mean speed
-/// of a cubic with zero end velocities) is `peak_speed_rad_per_s`; at least `min_duration_s` long.
-JointTrajectory RestToRestMove(const JointVector& q0, const JointVector& q1, double peak_speed_rad_per_s,
-                               double min_duration_s = 0.5);
-
 }  // namespace declutter::control

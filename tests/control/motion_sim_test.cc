@@ -13,6 +13,7 @@
 #include "common/world_spec.h"
 #include "control/kinematics.h"
 #include "control/motion.h"
+#include "control/time_parameterization.h"
 #include "perception/depth_frame.h"
 #include "sim/kinect.h"
 #include "sim/sim_backend.h"
@@ -90,12 +91,12 @@ TEST_CASE("SimBackend refuses a trajectory that does not start at the arm, and t
   const JointVector q0 = backend.joints();
   JointVector far = q0;
   far[0] += 0.5;
-  const JointTrajectory bad = sim::MinimumJerkMove(far, far, 1.0, 1.0);
+  const JointTrajectory bad = control::MinimumJerkMove(far, far, 1.0, 1.0);
   const ExecutionReport refused = backend.execute(bad);
   CHECK_FALSE(refused.reached);
   CHECK(refused.message.find("away from the current joints") != std::string::npos);
   CHECK((backend.joints() - q0).norm() < 1e-9);  // it did not move
-  const JointTrajectory good = sim::MinimumJerkMove(q0, far, 1.0, 1.0);
+  const JointTrajectory good = control::MinimumJerkMove(q0, far, 1.0, 1.0);
   const ExecutionReport r = backend.execute(good);
   CHECK(r.reached);
   CHECK(r.duration_s >= good.duration_s());
@@ -169,7 +170,7 @@ TEST_CASE("SimBackend::sense brings the arm home and renders a Kinect frame with
   JointVector q = backend.joints();
   JointVector away = q;
   away << 0.0, 0.3, 0.0, 1.5, 0.0, 0.5, 0.0;
-  REQUIRE(backend.execute(sim::MinimumJerkMove(q, away, 1.0, 1.0)).reached);
+  REQUIRE(backend.execute(control::MinimumJerkMove(q, away, 1.0, 1.0)).reached);
   const perception::DepthFrame f = backend.sense();
   CHECK((backend.joints() - HomeJoints(scene.world)).cwiseAbs().maxCoeff() < 0.02);
   REQUIRE(f.labels.size() == static_cast<std::size_t>(f.intrinsics.width * f.intrinsics.height));

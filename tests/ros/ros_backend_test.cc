@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "control/time_parameterization.h"
 #include "control/ros/ros_backend.h"
 #include "ros_test_util.h"
 
@@ -27,7 +28,7 @@ TEST_CASE("RosBackend executes a trajectory to its goal and goes home") {
   TestDriver driver(c, c.home_q());
   control::RosBackend backend(c);
   CHECK((backend.joints() - c.home_q()).norm() < 1e-9);
-  const control::JointTrajectory t = control::RestToRestMove(c.home_q(), Away(c), 1.5);
+  const control::JointTrajectory t = control::MinimumJerkMove(c.home_q(), Away(c), 1.5, 4.0);
   const control::ExecutionReport r = backend.execute(t);
   INFO(r.message);
   CHECK(r.reached);
@@ -49,8 +50,10 @@ TEST_CASE("RosBackend refuses an over-speed trajectory and sends nothing") {
   const control::RosBackendConfig c = test::TestConfig();
   TestDriver driver(c, c.home_q());
   control::RosBackend backend(c);
-  control::JointTrajectory t = control::RestToRestMove(c.home_q(), Away(c), 1.5);
-  t.time_s[1] = 0.2;  // 0.8 rad in 0.2 s on joint 4
+  control::JointTrajectory t;  // 0.8 rad in 0.2 s on joint 4
+  t.time_s = {0.0, 0.2};
+  t.position = {c.home_q(), Away(c)};
+  t.velocity = {control::JointVector::Zero(), control::JointVector::Zero()};
   const control::ExecutionReport r = backend.execute(t);
   CHECK_FALSE(r.reached);
   CHECK_THAT(r.message, Catch::StartsWith("refused:") && Catch::Contains("velocity limit"));
@@ -65,7 +68,7 @@ TEST_CASE("RosBackend refuses a trajectory outside the joint limits and sends no
   control::RosBackend backend(c);
   JointVector q = c.home_q();
   q(5) = 1.7;  // J6 limit 1.6
-  const control::ExecutionReport r = backend.execute(control::RestToRestMove(c.home_q(), q, 0.5));
+  const control::ExecutionReport r = backend.execute(control::MinimumJerkMove(c.home_q(), q, 0.5, 4.0));
   CHECK_FALSE(r.reached);
   CHECK_THAT(r.message, Catch::StartsWith("refused:") && Catch::Contains("joint 6") && Catch::Contains("joint limits"));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -77,7 +80,7 @@ TEST_CASE("RosBackend stops with a hold when joint states stop arriving, and doe
   TestDriver driver(c, c.home_q());
   control::RosBackend backend(c);
   driver.SetModeAfterCommand(TestDriver::Mode::kSilent, 0.4);
-  const control::JointTrajectory t = control::RestToRestMove(c.home_q(), Away(c), 0.5);  // ~2.4 s
+  const control::JointTrajectory t = control::MinimumJerkMove(c.home_q(), Away(c), 0.5, 4.0);  // ~2.4 s
   const auto start = std::chrono::steady_clock::now();
   const control::ExecutionReport r = backend.execute(t);
   const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -101,7 +104,7 @@ TEST_CASE("RosBackend stops with a hold when the tracking error exceeds the boun
   TestDriver driver(c, c.home_q());
   driver.SetMode(TestDriver::Mode::kFrozen);
   control::RosBackend backend(c);
-  const control::ExecutionReport r = backend.execute(control::RestToRestMove(c.home_q(), Away(c), 1.0));
+  const control::ExecutionReport r = backend.execute(control::MinimumJerkMove(c.home_q(), Away(c), 1.0, 4.0));
   CHECK_FALSE(r.reached);
   CHECK_THAT(r.message, Catch::Contains("tracking error") && Catch::Contains("path_tolerance_rad"));
   CHECK(r.max_tracking_error_rad > c.path_tolerance_rad);
@@ -120,7 +123,7 @@ TEST_CASE("RosBackend stops with a hold when the goal is not reached in time aft
   control::RosBackend backend(c);
   JointVector q1 = c.home_q();
   q1(2) += 0.3;
-  const control::JointTrajectory t = control::RestToRestMove(c.home_q(), q1, 1.0);
+  const control::JointTrajectory t = control::MinimumJerkMove(c.home_q(), q1, 1.0, 4.0);
   const control::ExecutionReport r = backend.execute(t);
   CHECK_FALSE(r.reached);
   CHECK_THAT(r.message, Catch::Contains("goal not reached") && Catch::Contains("hold"));
@@ -134,7 +137,7 @@ TEST_CASE("RosBackend stops with a hold and throws when the ROS master goes away
   {
     TestDriver driver(c, c.home_q());
     control::RosBackend backend(c);
-    const control::JointTrajectory t = control::RestToRestMove(c.home_q(), Away(c), 0.5);
+    const control::JointTrajectory t = control::MinimumJerkMove(c.home_q(), Away(c), 0.5, 4.0);
     std::thread killer([] {
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
       test::TestMaster::Get().Kill();
@@ -164,9 +167,9 @@ TEST_CASE("RosBackend sends nothing more once the ROS master is gone") {
     control::RosBackend backend(c);
     JointVector q1 = c.home_q();
     q1(2) += 0.2;
-    REQUIRE(backend.execute(control::RestToRestMove(c.home_q(), q1, 1.0)).reached);  // connected and moving
+    REQUIRE(backend.execute(control::MinimumJerkMove(c.home_q(), q1, 1.0, 4.0)).reached);  // connected and moving
     test::TestMaster::Get().Kill();
-    CHECK_THROWS_WITH(backend.execute(control::RestToRestMove(q1, c.home_q(), 1.0)),
+    CHECK_THROWS_WITH(backend.execute(control::MinimumJerkMove(q1, c.home_q(), 1.0, 4.0)),
                       Catch::Contains("master") && Catch::Contains("not sent"));
     CHECK_THROWS_WITH(backend.gripper(control::GripperCommand::kClose), Catch::Contains("stopped"));
     CHECK_THROWS_WITH(backend.sense(), Catch::Contains("stopped"));
@@ -210,7 +213,7 @@ TEST_CASE("RosBackend senses a frame stamped after the last motion, with the con
   CHECK(std::isnan(f.depth_m[5]));
   CHECK(f.X_BC.isApprox(c.X_BC()));
   // Away from home: sense() brings the arm home first, and the frame is one taken after that.
-  REQUIRE(backend.execute(control::RestToRestMove(c.home_q(), Away(c), 1.5)).reached);
+  REQUIRE(backend.execute(control::MinimumJerkMove(c.home_q(), Away(c), 1.5, 4.0)).reached);
   const perception::DepthFrame g = backend.sense();
   const double after_s = ros::Time::now().toSec();
   CHECK((backend.joints() - c.home_q()).cwiseAbs().maxCoeff() <= c.goal_tolerance_rad);

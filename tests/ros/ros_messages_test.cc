@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "common/rng.h"
+#include "control/time_parameterization.h"
 #include "control/ros/ros_config.h"
 #include "control/ros/ros_messages.h"
 #include "control/ros/trajectory_checks.h"
@@ -110,7 +111,7 @@ TEST_CASE("Trajectory messages round-trip with the joints in any order") {
   const control::RosBackendConfig c;
   control::JointVector q1 = c.home_q();
   q1(0) = 0.5;
-  const control::JointTrajectory t = control::RestToRestMove(c.home_q(), q1, 0.5);
+  const control::JointTrajectory t = control::MinimumJerkMove(c.home_q(), q1, 0.5, 4.0);
   trajectory_msgs::JointTrajectory msg = control::ToTrajectoryMsg(t, c.joint_names);
   CHECK(msg.header.stamp.isZero());
   // Reverse the joint order in the message.

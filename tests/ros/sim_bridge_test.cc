@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "common/paths.h"
+#include "control/time_parameterization.h"
 #include "control/ros/ros_backend.h"
 #include "ros_test_util.h"
 
@@ -41,7 +42,7 @@ TEST_CASE("Through sim-bridge: a trajectory reaches its goal, the gripper moves,
   const JointVector q0 = backend.joints();
   CHECK((q0 - c.home_q()).cwiseAbs().maxCoeff() < 0.05);
 
-  const control::ExecutionReport r = backend.execute(control::RestToRestMove(q0, Away(c), 0.8));
+  const control::ExecutionReport r = backend.execute(control::MinimumJerkMove(q0, Away(c), 0.8, 4.0));
   INFO(r.message);
   CHECK(r.reached);
   CHECK((backend.joints() - Away(c)).cwiseAbs().maxCoeff() <= c.goal_tolerance_rad);
@@ -79,7 +80,7 @@ TEST_CASE("Through sim-bridge: RosBackend stops when the bridge stops publishing
   BridgeProcess bridge(DataPath("scenes/isolated_box.json"));
   control::RosBackend backend(c);
   const JointVector q0 = backend.joints();
-  const control::JointTrajectory t = control::RestToRestMove(q0, Away(c), 0.4);
+  const control::JointTrajectory t = control::MinimumJerkMove(q0, Away(c), 0.4, 4.0);
   std::thread freezer([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(800));
     ::kill(bridge.pid(), SIGSTOP);  // the driver hangs: no more joint states

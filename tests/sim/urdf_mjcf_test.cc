@@ -65,7 +65,7 @@ UrdfChain LoadChain() {
   return c;
 }
 
-Eigen::Isometry3d UrdfFk(const UrdfChain& c, const ArmVector& q) {
+Eigen::Isometry3d UrdfFk(const UrdfChain& c, const control::JointVector& q) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   int k = 0;
   for (std::size_t i = 0; i < c.origin.size(); ++i) {
@@ -76,7 +76,7 @@ Eigen::Isometry3d UrdfFk(const UrdfChain& c, const ArmVector& q) {
 }
 
 /// Barrett's standard DH (docs/facts/wam.md §1.1), d7 = 0.06, frame 0 at the shoulder 0.346 m above the mount.
-Eigen::Isometry3d DhFk(const ArmVector& q) {
+Eigen::Isometry3d DhFk(const control::JointVector& q) {
   const double a[7] = {0, 0, 0.045, -0.045, 0, 0, 0};
   const double alpha[7] = {-M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, -M_PI / 2, M_PI / 2, 0};
   const double d[7] = {0, 0, 0.55, 0, 0.3, 0, 0.06};
@@ -93,8 +93,8 @@ double RotationError(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return Eigen::AngleAxisd(A.transpose() * B).angle();
 }
 
-ArmVector RandomQ(const UrdfChain& c, Rng* rng) {
-  ArmVector q;
+control::JointVector RandomQ(const UrdfChain& c, Rng* rng) {
+  control::JointVector q;
   for (int i = 0; i < 7; ++i) q[i] = rng->Uniform(c.lower[i], c.upper[i]);
   return q;
 }
@@ -103,13 +103,13 @@ ArmVector RandomQ(const UrdfChain& c, Rng* rng) {
 
 TEST_CASE("URDF matches Barrett's DH table", "[sim][models]") {
   const UrdfChain chain = LoadChain();
-  const Eigen::Isometry3d X0 = UrdfFk(chain, ArmVector::Zero());
+  const Eigen::Isometry3d X0 = UrdfFk(chain, control::JointVector::Zero());
   CHECK(X0.translation().z() == Approx(1.256).margin(1e-12));
   CHECK(X0.translation().head<2>().norm() < 1e-12);
   Rng rng(20260101);
   double max_p = 0, max_r = 0;
   for (int n = 0; n < 1000; ++n) {
-    const ArmVector q = RandomQ(chain, &rng);
+    const control::JointVector q = RandomQ(chain, &rng);
     const Eigen::Isometry3d Xu = UrdfFk(chain, q), Xd = DhFk(q);
     max_p = std::max(max_p, (Xu.translation() - Xd.translation()).norm());
     max_r = std::max(max_r, RotationError(Xu.linear(), Xd.linear()));
@@ -140,7 +140,7 @@ TEST_CASE("MJCF TCP matches the URDF at 1000 random joint vectors", "[sim][model
   Rng rng(7);
   double max_p = 0, max_r = 0, max_tool = 0;
   for (int n = 0; n < 1000; ++n) {
-    const ArmVector q = RandomQ(chain, &rng);
+    const control::JointVector q = RandomQ(chain, &rng);
     for (int i = 0; i < 7; ++i) d->qpos[i] = q[i];
     mj_kinematics(m.get(), d.get());
     const Eigen::Isometry3d X_BT = UrdfFk(chain, q) * Eigen::Translation3d(0, 0, g.tcp_from_mount_m);
@@ -269,7 +269,7 @@ TEST_CASE("The generated robot description (WAM + gripper + camera) matches the 
   const UrdfChain chain = LoadChain();
   for (int n = 0; n < 200; ++n) {
     std::map<std::string, double> q;
-    const ArmVector qa = RandomQ(chain, &rng);
+    const control::JointVector qa = RandomQ(chain, &rng);
     for (int i = 0; i < 7; ++i) {
       d->qpos[i] = qa[i];
       q[names.arm_joint_names[i]] = qa[i];

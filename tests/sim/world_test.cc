@@ -134,9 +134,9 @@ TEST_CASE("Gripper boxes in the MJCF equal gripper.json", "[sim][world]") {
 
 TEST_CASE("Controller holds the home pose", "[sim][world]") {
   SimWorld world(EmptyScene());
-  const ArmVector home = world.ArmPositions();
+  const control::JointVector home = world.ArmPositions();
   REQUIRE(world.Step(1500) == SimStatus::kOk);  // 3 s
-  const ArmVector err = world.ArmPositions() - home;
+  const control::JointVector err = world.ArmPositions() - home;
   INFO("joint error " << err.transpose());
   CHECK(err.cwiseAbs().maxCoeff() < 0.01);
   CHECK(world.ArmVelocities().cwiseAbs().maxCoeff() < 0.01);
@@ -145,9 +145,9 @@ TEST_CASE("Controller holds the home pose", "[sim][world]") {
 
 TEST_CASE("Controller tracks a joint move and gravity compensation matters", "[sim][world]") {
   SimWorld world(EmptyScene());
-  ArmVector q = world.ArmPositions();
-  const ArmVector start = q;
-  ArmVector goal = start;
+  control::JointVector q = world.ArmPositions();
+  const control::JointVector start = q;
+  control::JointVector goal = start;
   goal << 0.3, -1.0, 0.2, 1.8, 0.2, 0.5, 0.3;
   // A 2 s smooth move (cosine blend), then 1 s hold.
   for (int k = 1; k <= 1000; ++k) {
@@ -206,7 +206,7 @@ TEST_CASE("Home pose keeps the arm out of the Kinect's view", "[sim][world]") {
 
 TEST_CASE("Fingers hold a 0.5 kg box by friction while the arm moves", "[sim][world]") {
   // A pose with the gripper pointing straight down, 0.28 m above the table.
-  ArmVector q0;
+  control::JointVector q0;
   q0 << 0, 0.9, 0, 1.6, 0, 0.64, 0;
   SimWorld probe(EmptyScene());
   probe.ResetArm(q0);
@@ -227,8 +227,8 @@ TEST_CASE("Fingers hold a 0.5 kg box by friction while the arm moves", "[sim][wo
   auto box_in_tcp = [&] { return Eigen::Vector3d(world.X_BTcp().inverse() * world.ObjectPose(0).translation()); };
   const Eigen::Vector3d held = box_in_tcp();
   // Swing J1 by 0.4 rad and J4 by -0.3 rad over 2 s, then hold 0.5 s.
-  const ArmVector start = world.ArmPositions();
-  ArmVector delta = ArmVector::Zero();
+  const control::JointVector start = world.ArmPositions();
+  control::JointVector delta = control::JointVector::Zero();
   delta[0] = 0.4;
   delta[3] = -0.3;
   for (int k = 1; k <= 1000; ++k) {
