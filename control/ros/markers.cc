@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "common/error.h"
+#include "perception/frame_io.h"
 
 namespace declutter::control {
 namespace {
@@ -19,19 +20,11 @@ std_msgs::ColorRGBA Rgba(double r, double g, double b, double a = 1.0) {
 }
 
 /// A distinct colour per id (golden-angle hues, as perception's label images).
+/// The object's colour in the label image and the episode pictures (perception::LabelColour).
 std_msgs::ColorRGBA IdColour(int id) {
-  const double h = std::fmod(id * 137.508, 360.0) / 60.0;
-  const double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
-  double r = 0, g = 0, b = 0;
-  switch (static_cast<int>(h)) {
-    case 0: r = 1, g = x; break;
-    case 1: r = x, g = 1; break;
-    case 2: g = 1, b = x; break;
-    case 3: g = x, b = 1; break;
-    case 4: r = x, b = 1; break;
-    default: r = 1, b = x; break;
-  }
-  return Rgba(0.2 + 0.8 * r, 0.2 + 0.8 * g, 0.2 + 0.8 * b);
+  std::uint8_t rgb[3];
+  perception::LabelColour(id, rgb);
+  return Rgba(rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0);
 }
 
 geometry_msgs::Point Pt(const Eigen::Vector3d& p) {

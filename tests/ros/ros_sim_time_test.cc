@@ -15,6 +15,7 @@
 #include "../tools/declutter_cli.h"
 #include "common/json_reader.h"
 #include "common/paths.h"
+#include "perception/frame_io.h"
 #include "ros_episode_util.h"
 
 using namespace declutter;
@@ -64,6 +65,13 @@ TEST_CASE("declutter run --backend ros publishes a MarkerArray per step with the
       if (m.action != visualization_msgs::Marker::ADD) continue;
       CHECK(m.header.frame_id == defaults.base_frame);
       ids[m.ns].insert(m.id);
+      if (m.ns == "segments") {  // each id in its label-image colour
+        std::uint8_t rgb[3];
+        perception::LabelColour(m.id, rgb);
+        CHECK(m.color.r == Approx(rgb[0] / 255.0));
+        CHECK(m.color.g == Approx(rgb[1] / 255.0));
+        CHECK(m.color.b == Approx(rgb[2] / 255.0));
+      }
       if (m.ns == "chosen" && m.id == 0) chosen = m.text;
     }
     CHECK(ids["segments"] == expected);
