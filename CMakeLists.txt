@@ -22,6 +22,23 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Sanitizers (README "Sanitizers and fuzzing"): AddressSanitizer + UndefinedBehaviorSanitizer over
+# everything built here; undefined behaviour stops the program (no recovery). The CI builds the suite
+# this way in build-asan/ (tools/sanitize.sh) after the Release suite.
+option(DECLUTTER_SANITIZE "Build with -fsanitize=address,undefined (halt on the first finding)" OFF)
+if(DECLUTTER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer harnesses (fuzz/): needs clang; every library gets libFuzzer's coverage instrumentation.
+option(DECLUTTER_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
+if(DECLUTTER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DECLUTTER_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
@@ -57,3 +74,6 @@ endif()
 
 enable_testing()
 add_subdirectory(tests)
+if(DECLUTTER_FUZZ)
+  add_subdirectory(fuzz)
+endif()

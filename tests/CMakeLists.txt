@@ -39,3 +39,9 @@ if(DECLUTTER_WITH_ROS AND DECLUTTER_ROSMASTER)
   target_compile_definitions(test_ros PRIVATE DECLUTTER_ROSMASTER="${DECLUTTER_ROSMASTER}")
   add_dependencies(test_ros declutter)
 endif()
+
+# The sanitizer stage runs last in the Release suite (cmake/sanitizers_test.cmake.in, tools/sanitize.sh).
+if(NOT DECLUTTER_SANITIZE AND NOT DECLUTTER_FUZZ)
+  configure_file("${CMAKE_SOURCE_DIR}/cmake/sanitizers_test.cmake.in" "${CMAKE_CURRENT_BINARY_DIR}/sanitizers_test.cmake" @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_BINARY_DIR}/sanitizers_test.cmake")
+endif()

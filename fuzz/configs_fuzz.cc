@@ -1,0 +1,69 @@
+// libFuzzer harness: every config loader. Each input is offered to each loader (each rejects the
+// others' keys by name, so coverage guides the fuzzer into all of them): the executor config (with its
+// nested segmentation, predicates, geometry and motion configs), the segmentation, predicate, scene
+// generator, controller, Kinect, IK, search, Fast Downward and random-problem configs, the camera
+// intrinsics, models/world.json and models/gripper.json, and with ROS the RosBackend config.
+// Seeds: models/, control/ros/wam_ros.json, fuzz/seeds/configs/ (tools/fuzz.sh configs).
+
+#include <cstddef>
+#include <cstdint>
+
+#include "common/gripper_dimensions.h"
+#include "common/json_reader.h"
+#include "common/world_spec.h"
+#include "control/executor.h"
+#include "control/ik.h"
+#include "control/motion.h"
+#include "fuzz/fuzz_util.h"
+#include "perception/frame_io.h"
+#include "perception/tabletop.h"
+#include "planning/fast_downward.h"
+#include "planning/object_geometry.h"
+#include "planning/predicates.h"
+#include "planning/search.h"
+#include "planning/table_problem_generator.h"
+#include "sim/kinect.h"
+#include "sim/scene_generator.h"
+#include "sim/world.h"
+#ifdef DECLUTTER_WITH_ROS
+#include "control/ros/ros_config.h"
+#endif
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace declutter;
+  nlohmann::json j;
+  try {
+    j = ParseJson(fuzz::Text(data, size), "fuzz.json");
+  } catch (const BadInput&) {
+    return 0;
+  }
+  const std::string src = "fuzz.json";
+  fuzz::ExpectAcceptOrBadInput("executor config", [&] {
+    const control::ExecutorConfig c = control::ExecutorConfig::FromJson(j, src);
+    control::ExecutorConfig::FromJson(c.ToJson(), "round trip");  // what is accepted reads back
+  });
+  fuzz::ExpectAcceptOrBadInput("segmentation config", [&] { perception::SegmentationConfigFromJson(j, src); });
+  fuzz::ExpectAcceptOrBadInput("predicate config", [&] { planning::PredicateConfigFromJson(j, src); });
+  fuzz::ExpectAcceptOrBadInput("geometry config", [&] { planning::ObjectGeometryConfigFromJson(j, src); });
+  fuzz::ExpectAcceptOrBadInput("generator config", [&] { sim::GeneratorConfig::FromJson(j, src); });
+  fuzz::ExpectAcceptOrBadInput("controller config", [&] { sim::ControllerConfig::FromJson(j, src); });
+  fuzz::ExpectAcceptOrBadInput("kinect config", [&] { sim::LoadKinectConfig(JsonReader(j, src)); });
+  fuzz::ExpectAcceptOrBadInput("camera intrinsics", [&] { perception::LoadCameraIntrinsics(JsonReader(j, src)); });
+  fuzz::ExpectAcceptOrBadInput("ik config", [&] { control::IkConfig::FromJson(JsonReader(j, src)); });
+  fuzz::ExpectAcceptOrBadInput("motion config", [&] { control::MotionConfig::FromJson(JsonReader(j, src)); });
+  fuzz::ExpectAcceptOrBadInput("search limits", [&] { planning::LoadSearchLimits(JsonReader(j, src)); });
+  fuzz::ExpectAcceptOrBadInput("fast downward config", [&] { planning::LoadFastDownwardConfig(JsonReader(j, src)); });
+  fuzz::ExpectAcceptOrBadInput("random problem config", [&] { planning::LoadRandomProblemConfig(JsonReader(j, src)); });
+  // File loaders read a path: the input goes through a scratch file.
+  const std::string path = fuzz::ScratchPath("config.json");
+  fuzz::WriteBytes(path, data, size);
+  fuzz::ExpectAcceptOrBadInput("world spec", [&] { LoadWorldSpec(path); });
+  fuzz::ExpectAcceptOrBadInput("gripper dimensions", [&] { LoadGripperDimensions(path); });
+#ifdef DECLUTTER_WITH_ROS
+  fuzz::ExpectAcceptOrBadInput("ros backend config", [&] {
+    const control::RosBackendConfig c = control::RosBackendConfigFromJson(j, src);
+    control::RosBackendConfigFromJson(control::RosBackendConfigToJson(c), "round trip");
+  });
+#endif
+  return 0;
+}

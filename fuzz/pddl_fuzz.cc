@@ -1,0 +1,38 @@
+// libFuzzer harness: the PDDL parser and grounder. An input is a problem of the table-clearing domain
+// (planning/domains/table_clearing.pddl), or a domain and a problem separated by a line
+// ";;; problem". Parsed tasks are grounded (with limits small enough for a fuzzer) and written in
+// the expanded encoding Fast Downward reads, which must parse again.
+// Seeds: planning/domains/, fuzz/seeds/pddl/ (tools/fuzz.sh pddl).
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "fuzz/fuzz_util.h"
+#include "planning/backtracking.h"
+#include "planning/pddl.h"
+#include "planning/pddl_grounder.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace declutter;
+  static const std::string table_clearing = planning::TableClearingDomainPddl();
+  const std::string text = fuzz::Text(data, size);
+  const std::string marker = "\n;;; problem\n";
+  const auto split = text.find(marker);
+  const std::string domain_text = split == std::string::npos ? table_clearing : text.substr(0, split);
+  const std::string problem_text = split == std::string::npos ? text : text.substr(split + marker.size());
+  fuzz::ExpectAcceptOrBadInput("pddl", [&] {
+    const planning::PddlDomain domain = planning::ParseDomain(domain_text, "domain.pddl");
+    const planning::PddlProblem problem = planning::ParseProblem(problem_text, "problem.pddl", domain);
+    planning::GroundingLimits limits;
+    limits.max_operators = 20000;
+    limits.max_dnf_terms = 256;
+    planning::Ground(domain, problem, limits);
+    if (problem.objects.size() <= 16) {
+      const planning::ExpandedPddl expanded = planning::WriteExpandedPddl(domain, problem);
+      const planning::PddlDomain d2 = planning::ParseDomain(expanded.domain, "expanded domain");
+      planning::ParseProblem(expanded.problem, "expanded problem", d2);
+    }
+  });
+  return 0;
+}

@@ -1,0 +1,23 @@
+(define (domain lights)
+  (:requirements :typing :negative-preconditions :conditional-effects :existential-preconditions
+                 :universal-preconditions :disjunctive-preconditions :action-costs :equality)
+  (:types lamp switch)
+  (:predicates (on ?l - lamp) (wired ?s - switch ?l - lamp) (broken ?l - lamp) (done))
+  (:functions (total-cost) - number (press-cost ?s - switch) - number)
+  ; press: toggles every lamp wired to the switch (conditional effects under forall)
+  (:action press :parameters (?s - switch)
+    :precondition (exists (?l - lamp) (and (wired ?s ?l) (not (broken ?l))))
+    :effect (and (forall (?l - lamp) (when (and (wired ?s ?l) (on ?l)) (not (on ?l))))
+                 (forall (?l - lamp) (when (and (wired ?s ?l) (not (on ?l))) (on ?l)))
+                 (increase (total-cost) (press-cost ?s))))
+  ; finish: every unbroken lamp on, or (imply) nothing broken
+  (:action finish :parameters ()
+    :precondition (and (forall (?l - lamp) (or (broken ?l) (on ?l))) (imply (exists (?l - lamp) (broken ?l)) (not (done))))
+    :effect (and (done) (forall (?l - lamp) (when (on ?l) (not (on ?l)))) (increase (total-cost) 1))))
+;;; problem
+(define (problem lights-1) (:domain lights)
+  (:objects l1 l2 l3 - lamp s1 s2 s3 - switch)
+  (:init (wired s1 l1) (wired s1 l2) (wired s2 l2) (wired s3 l3) (wired s3 l1) (on l2)
+         (= (press-cost s1) 1) (= (press-cost s2) 5) (= (press-cost s3) 2) (= (total-cost) 0))
+  (:goal (done))
+  (:metric minimize (total-cost)))

@@ -1,0 +1,6 @@
+(define (problem fuzz) (:domain table_clearing)
+  (:objects o0 o1 o2 - obj dir1 dir2 dir3 dir4 - direction)
+  (:init (on o1 o0) (block_grasp o2 o0) (block_dir o2 o0 dir1) (= (total-cost) 0)
+         (= (push-cost o0 dir1) 3) (= (push-cost o0 dir2) 4) (= (push-cost o0 dir3) 5) (= (push-cost o0 dir4) 6) (= (push-cost o1 dir1) 4) (= (push-cost o1 dir2) 5) (= (push-cost o1 dir3) 6) (= (push-cost o1 dir4) 7) (= (push-cost o2 dir1) 5) (= (push-cost o2 dir2) 6) (= (push-cost o2 dir3) 7) (= (push-cost o2 dir4) 8))
+  (:goal (and (removed o0) (removed o1) (removed o2)))
+  (:metric minimize (total-cost)))

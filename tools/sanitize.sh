@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The sanitizer stage of the CI (README "Sanitizers and fuzzing"): builds the suite with clang,
+# AddressSanitizer + UndefinedBehaviorSanitizer (-DDECLUTTER_SANITIZE=ON) and the libFuzzer harnesses
+# (-DDECLUTTER_FUZZ=ON) in build-asan/, then runs the suite there: every test except those labelled
+# "slow" (the longest end-to-end episodes, which run in the Release suite only), plus the short fuzz
+# runs (label "fuzz": each harness replays its seeds and kept regression inputs, then fuzzes 5 s).
+# The Release suite runs it last, as its test "sanitizers" (label "sanitize"); alone:
+#
+#   bash tools/sanitize.sh               # configure + build build-asan/, run the sanitizer suite
+#   bash tools/sanitize.sh --build-only  # only build (e.g. before tools/fuzz.sh)
+#   DECLUTTER_SANITIZE_LABELS_EXCLUDE='slow|ros' bash tools/sanitize.sh   # another subset
+#
+# A finding stops the test that met it (halt on the first error, no recovery from undefined
+# behaviour); the report names the file and line. tools/sanitizers/*.supp hold the suppressions for
+# findings inside Debian's libraries, each with its reason.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+build=${DECLUTTER_ASAN_BUILD:-build-asan}
+exclude=${DECLUTTER_SANITIZE_LABELS_EXCLUDE:-slow}
+jobs=$(nproc 2>/dev/null || echo 2)
+[ "$jobs" -gt 2 ] || jobs=2
+
+for tool in clang clang++; do
+  command -v "$tool" >/dev/null || { echo "sanitize.sh: $tool not found (bash tools/setup.sh installs it)" >&2; exit 6; }
+done
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    -DDECLUTTER_SANITIZE=ON -DDECLUTTER_FUZZ=ON
+fi
+start=$(date +%s)
+cmake --build "$build" -j "$jobs"
+echo "sanitize.sh: built $build in $(( $(date +%s) - start )) s"
+[ "${1:-}" = "--build-only" ] && exit 0
+# Halt on the first finding (ASan's and, compiled in, UBSan's default), leaks included, with the
+# suppressions for Debian's libraries.
+supp="$root/tools/sanitizers"
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:suppressions=$supp/asan.supp${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+start=$(date +%s)
+ctest --test-dir "$build" --output-on-failure -j "$jobs" ${exclude:+-LE "$exclude"}
+echo "sanitize.sh: sanitizer suite (all but labels '$exclude') passed in $(( $(date +%s) - start )) s"
