@@ -4,6 +4,8 @@
 ///
 /// - `BadInput`: the caller's input (file, config, CLI argument, PDDL text) is wrong. The message names
 ///   what and where (a file, a JSON path, a line). The CLI maps it to `ExitCode::kBadInput`.
+/// - `OutputError`: an output file could not be written (disk full, read-only folder). The CLI
+///   reports it as such (exit code 1, "cannot write ...").
 /// - `Error`: everything else that must stop the current operation (an internal invariant broke, a
 ///   library failed). The CLI maps it to `ExitCode::kInternalError`.
 /// Expected outcomes (no plan, IK failure, object fell) are status values, never exceptions.
@@ -22,6 +24,13 @@ class Error : public std::runtime_error {
 
 /// The input is malformed or out of range; `what()` names the input and the offending value.
 class BadInput : public Error {
+ public:
+  using Error::Error;
+};
+
+/// An output file could not be written (disk full, read-only or vanished folder); `what()` names the
+/// file and the system's reason. Whatever was written before stays (records are replaced atomically).
+class OutputError : public Error {
  public:
   using Error::Error;
 };

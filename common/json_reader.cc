@@ -1,7 +1,9 @@
 #include "common/json_reader.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -17,15 +19,24 @@ std::string ReadTextFile(const std::string& path) {
 }
 
 void WriteTextFile(const std::string& path, const std::string& text) {
+  // Written to a temporary file, flushed and closed with every error checked, then renamed over
+  // `path`: a failure (disk full) leaves the previous version of `path` intact and no partial file.
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot open file for writing");
-    out << text;
-    out.flush();
-    if (!out) throw Error(path + ": write error");
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw OutputError(path + ": cannot open " + tmp + " for writing (" + std::strerror(errno) + ")");
+  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0;
+  const int write_errno = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !closed) {
+    const std::string why = std::strerror(written ? errno : write_errno);
+    std::remove(tmp.c_str());
+    throw OutputError(path + ": write error (" + why + ")");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw Error(path + ": cannot rename " + tmp);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw OutputError(path + ": cannot rename " + tmp + " (" + why + ")");
+  }
 }
 
 nlohmann::json ParseJson(const std::string& text, const std::string& source) {

@@ -2,7 +2,9 @@
 
 #include <png.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "common/error.h"
@@ -30,7 +32,7 @@ using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 void WritePng(const std::string& path, int width, int height, int bit_depth, int color_type,
               const std::uint8_t* rows, std::size_t row_bytes) {
   FilePtr f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw Error(path + ": cannot open for writing");
+  if (!f) throw OutputError(path + ": cannot open for writing (" + std::strerror(errno) + ")");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
@@ -39,7 +41,7 @@ void WritePng(const std::string& path, int width, int height, int bit_depth, int
   }
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw Error(path + ": PNG write failed");
+    throw OutputError(path + ": PNG write failed");
   }
   png_init_io(png, f.get());
   png_set_IHDR(png, info, width, height, bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
@@ -49,6 +51,15 @@ void WritePng(const std::string& path, int width, int height, int bit_depth, int
   for (int v = 0; v < height; ++v) png_write_row(png, const_cast<png_bytep>(rows + v * row_bytes));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+  // stdio buffers: a full disk shows at the flush or the close, which must not pass unnoticed.
+  const bool flushed = std::fflush(f.get()) == 0 && !std::ferror(f.get());
+  const int flush_errno = errno;
+  const bool closed = std::fclose(f.release()) == 0;
+  if (!flushed || !closed) {
+    const std::string why = std::strerror(flushed ? errno : flush_errno);
+    std::remove(path.c_str());
+    throw OutputError(path + ": write error (" + why + ")");
+  }
 }
 
 }  // namespace

@@ -36,8 +36,19 @@ class BackendFailure : public Error {
   using Error::Error;
 };
 
-/// A robot with a depth camera. Calls block until done. Implementations report failures in the
-/// returned reports; they throw `BackendFailure` when they cannot go on, `declutter::Error` on misuse.
+/// Thrown by `Backend::sense` when the sensor delivered a frame that cannot be used (a malformed
+/// point cloud or image from the camera's driver: wrong fields, sizes or encoding). Not bad input
+/// (the user's files were fine) and not a backend failure (the robot can go on): the executor ends
+/// the episode with outcome perception_failed and records the reason.
+class SensorFailure : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A robot with a depth camera. Calls block until done. Implementations report expected failures
+/// (a trajectory not reached, a gripper that did not settle) in the returned reports; they throw
+/// `BackendFailure` when they cannot go on (a physics blow-up, a lost connection, no frame within the
+/// time-out), `SensorFailure` for an unusable frame, and `declutter::Error` on misuse.
 class Backend {
  public:
   virtual ~Backend() = default;

@@ -350,14 +350,23 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
   };
 
   {
-    const ExecutionReport home = backend_->home();
-    if (!home.reached) {
+    std::string failure;
+    try {
+      const ExecutionReport home = backend_->home();
+      if (!home.reached) failure = "could not reach home: " + home.message;
+    } catch (const BackendFailure& e) {
+      failure = e.what();
+    }
+    if (!failure.empty()) {
+      update_metrics();
       record->outcome = ToString(EpisodeOutcome::kBackendFailure);
-      record->metrics["error"] = "could not reach home: " + home.message;
+      record->metrics["error"] = failure;
+      if (on_step) on_step(*record, StepArtifacts{});
       return EpisodeOutcome::kBackendFailure;
     }
   }
 
+  std::string perception_error;  // an unusable frame: recorded in the step and in metrics.error
   // Every iteration either executes one action or ends the episode; the action budget bounds it.
   try {
     for (int step = 0;; ++step) {
@@ -377,14 +386,34 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
       perception::SegmentationResult segmentation;
       perception::TabletopScene scene;
       auto t0 = Clock::now();
+      // An unusable frame from the sensor, or a check in the segmentation that this frame fails (the
+      // config was validated before the episode), is a perception failure of this step, not bad input.
+      std::string sensor_error;
       if (config_.perception == PerceptionMode::kDepth || on_step) {
-        frame = backend_->sense();
-        artifacts.frame = &frame;
+        try {
+          frame = backend_->sense();
+          artifacts.frame = &frame;
+        } catch (const SensorFailure& e) {
+          sensor_error = std::string("sensor: ") + e.what();
+        }
       }
       AddTime("sense", "sense_s", Since(t0), &stage_time_s, &sj);
       t0 = Clock::now();
+      if (sensor_error.empty() && config_.perception == PerceptionMode::kDepth) {
+        try {
+          segmentation = perception::SegmentTabletop(frame, config_.segmentation);
+        } catch (const BadInput& e) {
+          sensor_error = std::string("segmentation: ") + e.what();
+        }
+      }
+      if (!sensor_error.empty()) {
+        sj["perception"] = {{"status", "sensor_error"}, {"message", sensor_error}};
+        record->steps.push_back(sj);
+        perception_error = sensor_error;
+        outcome = EpisodeOutcome::kPerceptionFailed;
+        break;
+      }
       if (config_.perception == PerceptionMode::kDepth) {
-        segmentation = perception::SegmentTabletop(frame, config_.segmentation);
         if (segmentation.status != perception::PerceptionStatus::kOk) {
           sj["perception"] = {{"status", perception::ToString(segmentation.status)}, {"message", segmentation.message}};
           record->steps.push_back(sj);
@@ -665,6 +694,7 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
     return outcome;
   }
   update_metrics();
+  if (!perception_error.empty()) record->metrics["error"] = perception_error;
   record->outcome = ToString(outcome);
   if (on_step) on_step(*record, StepArtifacts{});
   return outcome;

@@ -7,10 +7,10 @@ function(declutter_fuzzer name)
   target_link_libraries(fuzz_${name} PRIVATE ${ARGN})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   set_target_properties(fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
-  add_test(NAME "fuzz: ${name}"
+  add_test(NAME fuzz_${name}
            COMMAND bash "${CMAKE_SOURCE_DIR}/tools/fuzz.sh" ${name} 5
            WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
-  set_tests_properties("fuzz: ${name}" PROPERTIES LABELS fuzz TIMEOUT 300
+  set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz TIMEOUT 300
                        ENVIRONMENT "DECLUTTER_FUZZ_BUILD=${CMAKE_BINARY_DIR}")
 endfunction()
 

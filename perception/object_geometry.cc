@@ -16,7 +16,9 @@
 namespace declutter::perception {
 
 TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> points_B, const TablePlane& table) {
-  DECLUTTER_THROW_UNLESS(points_B.size() >= 3, points_B.size(), id);
+  if (points_B.size() < 3)
+    throw DegenerateSegment("segment " + std::to_string(id.value()) + " has " + std::to_string(points_B.size()) +
+                            " points (an object needs 3)");
   TabletopObject object;
   object.id = id;
   const Eigen::Vector3d n = table.normal_B;
@@ -46,7 +48,9 @@ TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> poin
   std::nth_element(heights.begin(), heights.begin() + top_index, heights.end());
   const double top_m = std::max(0.0, heights[top_index]);
   const std::vector<Eigen::Vector2d> hull2 = ConvexHull2d(flat);
-  DECLUTTER_THROW_UNLESS(hull2.size() >= 3, "the object's points project onto a line", id, points_B.size());
+  if (hull2.size() < 3)
+    throw DegenerateSegment("segment " + std::to_string(id.value()) + ": its " + std::to_string(points_B.size()) +
+                            " points project onto a line on the table");
   double best_area = std::numeric_limits<double>::infinity();
   Eigen::Vector2d best_dir(1, 0), best_lo(0, 0), best_hi(0, 0);
   for (std::size_t i = 0; i < hull2.size(); ++i) {
@@ -98,7 +102,9 @@ TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> poin
   pcl::PointCloud<pcl::PointXYZ> vertices;
   std::vector<pcl::Vertices> polygons;
   hull.reconstruct(vertices, polygons);
-  DECLUTTER_DEMAND(vertices.size() >= 4 && !polygons.empty(), "degenerate rich hull", id, points_B.size());
+  if (vertices.size() < 4 || polygons.empty())
+    throw DegenerateSegment("segment " + std::to_string(id.value()) + ": degenerate hull of its " +
+                            std::to_string(points_B.size()) + " points");
   Eigen::Vector3d inside = Eigen::Vector3d::Zero();
   for (const auto& v : vertices) {
     object.hull.vertices.emplace_back(v.x, v.y, v.z);

@@ -32,7 +32,8 @@ nlohmann::json ToJson(const SegmentationResult& r) {
   }
   nlohmann::json dropped = nlohmann::json::array();
   for (const DroppedSegment& d : r.dropped)
-    dropped.push_back({{"segment_key", d.segment_key}, {"num_points", d.num_points}, {"centroid_m", declutter::ToJson(d.centroid_B)}});
+    dropped.push_back({{"segment_key", d.segment_key}, {"num_points", d.num_points}, {"centroid_m", declutter::ToJson(d.centroid_B)},
+                       {"reason", d.reason}});
   return {{"status", ToString(r.status)},
           {"message", r.message},
           {"table", {{"normal", declutter::ToJson(r.scene.table.normal_B)}, {"offset_m", r.scene.table.offset_m}, {"outline_m", outline}}},

@@ -1190,6 +1190,7 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
         s.pixels.push_back(r.input_pixels[above[j]]);
       }
       s.centroid_B /= static_cast<double>(members.size());
+      s.reason = "too small";
       r.dropped.push_back(std::move(s));
       continue;
     }
@@ -1203,8 +1204,22 @@ SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationCo
     }
     if (config.snap_side_points)
       r.num_side_points_snapped += SnapSidePoints(k, pixels, votes, table, config, &scratch, &object_points);
-    r.scene.objects.push_back(
-        MakeTabletopObject(ObjectId(static_cast<std::int32_t>(r.scene.objects.size())), std::move(object_points), table));
+    try {
+      r.scene.objects.push_back(MakeTabletopObject(ObjectId(static_cast<std::int32_t>(r.scene.objects.size())),
+                                                   object_points, table));
+    } catch (const DegenerateSegment& e) {
+      // Points that span no object (a sliver on one line, a flat hull): dropped like a too small
+      // segment, with the reason, instead of ending the caller's run.
+      DroppedSegment s;
+      s.segment_key = static_cast<int>(label);
+      s.num_points = static_cast<int>(object_points.size());
+      for (const auto& p : object_points) s.centroid_B += p;
+      s.centroid_B /= static_cast<double>(std::max<std::size_t>(1, object_points.size()));
+      s.pixels = std::move(pixels);
+      s.reason = e.what();
+      r.dropped.push_back(std::move(s));
+      continue;
+    }
     r.object_pixels.push_back(std::move(pixels));
   }
   r.times.objects_ms = MsSince(t0);

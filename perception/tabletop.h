@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/error.h"
 #include "perception/depth_frame.h"
 #include "perception/tabletop_scene.h"
 
@@ -154,12 +155,21 @@ struct StageTimes {
   double wall_ms = 0;         ///< everything, wall clock
 };
 
-/// A segment that LCCP returned but that was too small to be an object (or VCCS' unlabelled points).
+/// Thrown by MakeTabletopObject for points that span no object (too few, on one line seen from above,
+/// a flat hull): a property of the frame, not of the caller's input.
+class DegenerateSegment : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A segment that LCCP returned but that was too small to be an object (or VCCS' unlabelled points),
+/// or whose points span no object (DegenerateSegment).
 struct DroppedSegment {
   int segment_key = 0;                    ///< 0: points VCCS left unlabelled (LCCP label 0); else 1 + its first point's index
   int num_points = 0;                     ///< number of points
   Eigen::Vector3d centroid_B = Eigen::Vector3d::Zero();  ///< their centroid
   std::vector<int> pixels;                ///< their pixel indices (v * width + u)
+  std::string reason;                     ///< why it was dropped: "too small" or the DegenerateSegment message
 };
 
 /// The result of SegmentTabletop: the scene plus what evaluation and reports need.
@@ -199,7 +209,8 @@ TablePlane OrientedTablePlane(const Eigen::Vector4d& coefficients, const Eigen::
 /// the points and their projections onto the table; triangles counter-clockwise seen from outside)
 /// and the minimum-area bounding box on the table plane (axis 0 the longer side, axis 2 the normal;
 /// from the table up to the 98th percentile of the points' heights, robust to outliers).
-/// Needs at least 3 points not all on one vertical line; throws BadInput otherwise.
+/// Needs at least 3 points not all on one vertical line with a hull of some volume; throws
+/// DegenerateSegment otherwise (SegmentTabletop then drops the segment).
 TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> points_B, const TablePlane& table);
 
 }  // namespace declutter::perception

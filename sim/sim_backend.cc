@@ -83,10 +83,9 @@ control::ExecutionReport SimBackend::execute(const control::JointTrajectory& tra
     report.message = os.str();
     return report;
   }
-  if (world_->status() != SimStatus::kOk) {
-    report.message = "simulation unstable: " + world_->status_message();
-    return report;
-  }
+  // A physics blow-up is not a failed motion but a backend that cannot go on (control/backend.h).
+  if (world_->status() != SimStatus::kOk)
+    throw control::BackendFailure("SimBackend::execute: simulation unstable: " + world_->status_message());
   const double dt = world_->model()->opt.timestep;
   const auto wall0 = Clock::now();
   const double t_end = traj.duration_s();
@@ -105,8 +104,10 @@ control::ExecutionReport SimBackend::execute(const control::JointTrajectory& tra
     const double err = (q_ref - q).cwiseAbs().maxCoeff();
     if (config_.record_trace) trace_.push_back({t, q_ref, q});
     if (st != SimStatus::kOk) {
-      report.message = "simulation unstable: " + world_->status_message();
-      break;
+      simulated_s_ += steps * dt;
+      wall_s_ += std::chrono::duration<double>(Clock::now() - wall0).count();
+      throw control::BackendFailure("SimBackend::execute: simulation unstable at t = " + std::to_string(t) +
+                                    " s of the trajectory: " + world_->status_message());
     }
     if (k <= n_traj) {
       max_err = std::max(max_err, err);
@@ -144,7 +145,8 @@ control::GripperReport SimBackend::gripper(control::GripperCommand command) {
   report.opening_m = world_->GripperOpening();
   report.holding = command == control::GripperCommand::kClose &&
                    report.opening_m > world_->gripper().closed_width_m + config_.holding_margin_m;
-  if (st != SimStatus::kOk) report.message = "simulation unstable: " + world_->status_message();
+  if (st != SimStatus::kOk)
+    throw control::BackendFailure("SimBackend::gripper: simulation unstable: " + world_->status_message());
   return report;
 }
 

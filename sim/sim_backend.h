@@ -50,6 +50,8 @@ SenseFunction KinectSense(SyntheticKinect* kinect);
 
 /// The simulator behind the control interface. Holds a non-owning pointer to the world, which must
 /// outlive it; the world's state may be read (ground truth) but not changed by others meanwhile.
+/// A physics blow-up (SimWorld's status not ok: NaN or huge accelerations) during execute(),
+/// gripper() or home() throws control::BackendFailure, as the interface promises.
 class SimBackend : public control::Backend {
  public:
   /// `sense` renders a frame; if empty, sense() throws Error (motion-only use, e.g. tests).

@@ -23,10 +23,12 @@ enum class ExitCode : int {
   kInternalError = 1,    ///< a bug or an unexpected library failure
   kBadInput = 2,         ///< bad CLI arguments, files, configs, scenes or PDDL
   kNoPlan = 3,           ///< the planner proved that no plan exists / the episode stopped with objects left
-  kTimeout = 4,          ///< a time or step budget ran out
+  kTimeout = 4,          ///< a time or step budget ran out (`run`: wall time, simulated time, action budget)
   kBackendFailure = 5,   ///< the robot/simulator backend failed (physics blow-up, lost connection)
   kUnavailable = 6,      ///< an optional external tool (Fast Downward, ffmpeg, ROS) is not installed
   kMismatch = 7,         ///< a check found a difference (`validate`: invalid plan; `replay`: diverged)
+  kPerceptionFailed = 8, ///< the depth frame could not be used (no table in view, no valid depth, a malformed
+                         ///< frame from the sensor): the input files were fine, the sensor's data was not
 };
 
 /// Declares one option of a command: `--name VALUE` (takes_value) or a flag `--name`.

@@ -22,6 +22,7 @@
 #include "common/rng.h"
 #include "tools/batch_summary.h"
 #include "tools/cli.h"
+#include "tools/episode_faults.h"
 #include "tools/episode_output.h"
 
 extern char** environ;
@@ -113,6 +114,7 @@ nlohmann::json ResultLine(const Job& job, int status, bool killed, double wall_s
   } else if (!line.contains("outcome")) {
     line["outcome"] = "no_record";
   }
+  ClassifyUnfinishedEpisode(job.dir, &line);  // hardening: write errors, bad input, crashes (episode_faults.h)
   return line;
 }
 
@@ -145,6 +147,16 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
   auto finish = [&](const Job& job, int status, bool killed) {
     const nlohmann::json line = ResultLine(job, status, killed, elapsed(job.start));
     results << line.dump() << "\n" << std::flush;
+    // hardening: a line that cannot be appended (disk full) stops the batch with what is recorded so
+    // far; the episodes still running are stopped (their records stay in their folders).
+    if (!results) {
+      for (const auto& [pid, running_job] : running) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
+      throw OutputError(options.out + "/results.jsonl: cannot append the line of episode seed " +
+                                    std::to_string(job.seed) + " (" + (FileSystemFull(options.out) ? "disk full" : "write error") + ")");
+    }
     AddEpisode(line, &summary);
     PrintProgress("batch", ++done, pending.size(), elapsed(t0));
   };

@@ -48,8 +48,9 @@ constexpr const char* kHelp =
     "  labels_truth.png          the ground-truth object-id image\n"
     "  object_K.pcd              the points of object K in the robot base frame (binary PCD)\n"
     "\n"
-    "exit codes: 0 done (also when the pipeline reports a status other than ok: see report.json),\n"
-    "            2 bad scene, config or arguments, 1 internal error\n"
+    "exit codes: 0 segmented, 8 the pipeline reported a status other than ok (no table in view, no\n"
+    "            valid depth; report.json and the pictures are written all the same), 2 bad scene,\n"
+    "            config or arguments, 1 internal error\n"
     "\n"
     "examples:\n"
     "  declutter perceive scenes/adjacent_pair.json --out /tmp/perceive\n"
@@ -108,7 +109,7 @@ int RunPerceive(const std::vector<std::string>& tokens) {
               t.wall_ms, run.render_ms);
   std::printf("wrote %s/report.json, segmentation_camera.png, segmentation_top.png, labels_truth.png, %zu PCD files\n",
               out.c_str(), r.scene.objects.size());
-  return static_cast<int>(ExitCode::kOk);
+  return static_cast<int>(r.status == perception::PerceptionStatus::kOk ? ExitCode::kOk : ExitCode::kPerceptionFailed);
 }
 
 const bool kRegistered =

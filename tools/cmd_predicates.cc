@@ -53,8 +53,8 @@ constexpr const char* kHelp =
     "push arrows (dir1..dir4) from the pusher's start, labelled with the push length in cm; red\n"
     "when blocked, labelled with the blockers ('T' = off the table).\n"
     "\n"
-    "exit codes: 0 ok, 1 perception failed (no table in the frame), 2 bad input (scene, config,\n"
-    "options).\n"
+    "exit codes: 0 ok, 8 perception failed (no table in the frame; depth path), 2 bad input (scene,\n"
+    "config, options), 1 internal error.\n"
     "\n"
     "example:\n"
     "  declutter predicates scenes/thesis_fig1_5.json --ground-truth --out /tmp/pred\n"
@@ -88,7 +88,7 @@ int RunPredicates(const std::vector<std::string>& tokens) {
     if (run.result.status != perception::PerceptionStatus::kOk) {
       std::fprintf(stderr, "declutter predicates: perception failed: %s: %s\n", perception::ToString(run.result.status),
                    run.result.message.c_str());
-      return static_cast<int>(ExitCode::kInternalError);
+      return static_cast<int>(ExitCode::kPerceptionFailed);
     }
     tabletop = run.result.scene;
     const auto& e = run.evaluation;

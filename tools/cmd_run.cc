@@ -69,10 +69,12 @@ constexpr const char* kRunHelp =
     "without clearance and a push drive 1.5 cm deeper into one than it already is, rung 2 3 cm\n"
     "(executor config \"relaxations\"; [] turns the ladder off). Such actions are counted as\n"
     "relaxed_actions and marked in the images.\n\n"
-    "exit codes: 0 table cleared; 3 objects left (no plan, budget, repeated state); 4 time budget;\n"
-    "            5 backend failure or perception failure (with --backend ros also: no master, no joint\n"
-    "            states, the master went away); 2 bad input; 6 --backend ros in a build without ROS;\n"
-    "            1 internal error\n\n"
+    "exit codes: 0 table cleared; 3 objects left (no plan, repeated layout); 4 a budget ran out (action\n"
+    "            budget --max-actions, wall or simulated time); 5 backend failure (physics blow-up; with\n"
+    "            --backend ros also: no master, no joint states, the master went away, no frame);\n"
+    "            8 perception failed (no table in view, no valid depth, a malformed frame from the\n"
+    "            sensor: recorded as outcome perception_failed); 2 bad input; 6 --backend ros in a build\n"
+    "            without ROS; 1 internal error\n\n"
     "examples:\n"
     "  declutter run --random 6 --seed 1 --images --out episodes/demo\n"
     "  declutter run --scene scenes/thesis_fig1_5.json --perception ground-truth\n"
@@ -98,10 +100,11 @@ int ExitCodeFor(control::EpisodeOutcome outcome) {
   switch (outcome) {
     case control::EpisodeOutcome::kCleared: return static_cast<int>(ExitCode::kOk);
     case control::EpisodeOutcome::kWallTimeBudget:
-    case control::EpisodeOutcome::kSimTimeBudget: return static_cast<int>(ExitCode::kTimeout);
-    case control::EpisodeOutcome::kBackendFailure:
-    case control::EpisodeOutcome::kPerceptionFailed: return static_cast<int>(ExitCode::kBackendFailure);
-    default: return static_cast<int>(ExitCode::kNoPlan);
+    case control::EpisodeOutcome::kSimTimeBudget:
+    case control::EpisodeOutcome::kActionBudget: return static_cast<int>(ExitCode::kTimeout);
+    case control::EpisodeOutcome::kBackendFailure: return static_cast<int>(ExitCode::kBackendFailure);
+    case control::EpisodeOutcome::kPerceptionFailed: return static_cast<int>(ExitCode::kPerceptionFailed);
+    default: return static_cast<int>(ExitCode::kNoPlan);  // no plan, repeated layout, objects missed
   }
 }
 
@@ -137,7 +140,12 @@ control::EpisodeOutcome RunEpisode(const EpisodeSpec& spec, const EpisodeOutputO
     outcome = executor.Run(record);
   } catch (...) {
     record->outcome = "crashed";
-    writer.Finish(*record);  // keep what was recorded so far
+    try {
+      writer.Finish(*record);  // keep what was recorded so far
+    } catch (const OutputError& e) {
+      // The disk is full (or the folder gone): the record of the last step written stays as it was.
+      std::fprintf(stderr, "declutter run: could not write the final record: %s\n", e.what());
+    }
     throw;
   }
   const std::string video = writer.Finish(*record);

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "common/draw.h"
 #include "common/error.h"
@@ -21,7 +22,7 @@ void MakeDirectories(const std::string& path) {
   for (std::size_t i = 0; i <= path.size(); ++i) {
     if (i == path.size() || path[i] == '/') {
       if (!partial.empty() && mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST)
-        throw Error(partial + ": cannot create directory");
+        throw OutputError(partial + ": cannot create directory (" + std::strerror(errno) + ")");
     }
     if (i < path.size()) partial += path[i];
   }

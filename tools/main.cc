@@ -24,8 +24,9 @@ void PrintTopHelp() {
       "commands:\n");
   for (const auto& [name, cmd] : Commands()) std::printf("  %-12s %s\n", name.c_str(), cmd.summary.c_str());
   std::printf(
-      "\nexit codes: 0 ok, 1 internal error, 2 bad input, 3 no plan / not cleared, 4 time-out,\n"
-      "            5 backend failure, 6 optional tool unavailable, 7 mismatch (validate, replay)\n"
+      "\nexit codes: 0 ok, 1 internal error, 2 bad input, 3 no plan / not cleared, 4 time or step budget,\n"
+      "            5 backend failure, 6 optional tool unavailable, 7 mismatch (validate, replay),\n"
+      "            8 perception failed (no table in view, unusable depth frame)\n"
       "data files are read from %s (override with DECLUTTER_DATA_DIR)\n",
       DataRoot().c_str());
 }
@@ -97,6 +98,10 @@ int main(int argc, char** argv) {
   } catch (const declutter::BadInput& e) {
     std::fprintf(stderr, "declutter: error: %s\n", e.what());
     return static_cast<int>(ExitCode::kBadInput);
+  } catch (const declutter::OutputError& e) {
+    // Disk full, a read-only or vanished output folder: what was written before stays.
+    std::fprintf(stderr, "declutter: cannot write output: %s\n", e.what());
+    return static_cast<int>(ExitCode::kInternalError);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "declutter: internal error: %s\n", e.what());
     return static_cast<int>(ExitCode::kInternalError);

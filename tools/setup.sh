@@ -14,6 +14,8 @@ PACKAGES=(
   libpcl-dev libfcl-dev libccd-dev libeigen3-dev
   liburdfdom-dev liburdfdom-headers-dev libtinyxml2-dev
   nlohmann-json3-dev libpng-dev catch2
+  # clang + compiler-rt for the sanitizer build and the libFuzzer harnesses (tools/sanitize.sh, tools/fuzz.sh)
+  clang libclang-rt-dev
   # ROS 1 for RosBackend and `declutter sim-bridge` (optional at build time: DECLUTTER_WITH_ROS)
   libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev libstd-msgs-dev python3-rosmaster
 )

@@ -82,14 +82,14 @@ struct RosBackend::Impl {
   }
 
   void ThrowIfBroken() const {
-    if (broken) throw Error("RosBackend is stopped: " + broken_reason);
+    if (broken) throw BackendFailure("RosBackend is stopped: " + broken_reason);
   }
 
   /// Declares the connection broken after a stop; throws.
   [[noreturn]] void Break(const std::string& reason) {
     broken = true;
     broken_reason = reason;
-    throw Error(reason);
+    throw BackendFailure(reason);
   }
 
   /// Checks the master at most every master_check_period_s; false if it is gone.
@@ -106,7 +106,7 @@ struct RosBackend::Impl {
     while (!(have_arm && SecondsSince(arm_received) <= c.joint_state_timeout_s)) {
       if (cv.wait_until(lock, deadline) == std::cv_status::timeout &&
           !(have_arm && SecondsSince(arm_received) <= c.joint_state_timeout_s)) {
-        throw Error("no joint states for the arm joints (" + c.joint_names[0] + ", ...) on " + c.joint_states_topic +
+        throw BackendFailure("no joint states for the arm joints (" + c.joint_names[0] + ", ...) on " + c.joint_states_topic +
                     " within " + Num(c.connect_timeout_s) + " s");
       }
     }
@@ -244,7 +244,7 @@ JointVector RosBackend::joints() {
 double RosBackend::gripper_opening_m() {
   std::lock_guard<std::mutex> lock(impl_->mu);
   if (!impl_->have_gripper)
-    throw Error("no joint states for the gripper joints (" + impl_->c.gripper_joint_names[0] + ", ...) on " +
+    throw BackendFailure("no joint states for the gripper joints (" + impl_->c.gripper_joint_names[0] + ", ...) on " +
                 impl_->c.joint_states_topic);
   return impl_->opening_m;
 }
@@ -303,7 +303,7 @@ GripperReport RosBackend::gripper(GripperCommand command) {
     if (!m.MasterOk()) {
       m.broken = true;
       m.broken_reason = "the ROS master at " + RosMasterUri() + " went away during a gripper command";
-      throw Error(m.broken_reason);
+      throw BackendFailure(m.broken_reason);
     }
     const Clock::time_point now = Clock::now();
     if (have && age_s <= m.c.joint_state_timeout_s) {
@@ -333,7 +333,7 @@ perception::DepthFrame RosBackend::sense() {
   m.ThrowIfBroken();
   // Like SimBackend: bring the arm home (out of the camera's view) first.
   const ExecutionReport h = home();
-  if (!h.reached) throw Error("sense(): could not bring the arm home: " + h.message);
+  if (!h.reached) throw BackendFailure("sense(): could not bring the arm home: " + h.message);
   // Subscribing to the depth topic needs the master.
   if (!m.MasterOk(/*force=*/true)) m.Break("stopped: the ROS master at " + RosMasterUri() + " is gone; no frame can come");
   ros::Time after;
@@ -387,14 +387,20 @@ perception::DepthFrame RosBackend::sense() {
       lock.unlock();
       a.shutdown();
       b.shutdown();
-      throw Error("no depth frame on " + (points ? m.c.points_topic : m.c.depth_image_topic + " + " + m.c.camera_info_topic) +
+      throw BackendFailure("no depth frame on " + (points ? m.c.points_topic : m.c.depth_image_topic + " + " + m.c.camera_info_topic) +
                   " stamped after " + Num(after.toSec()) + " within sense_timeout_s " + Num(m.c.sense_timeout_s) + " s");
     }
   }
   a.shutdown();
   b.shutdown();
-  perception::DepthFrame frame = points ? DepthFrameFromCloud(*cloud, m.c.intrinsics, m.c.X_BC())
-                                        : DepthFrameFromImage(*image, *info, m.c.X_BC());
+  // A malformed message from the camera's driver is the sensor's failure, not the user's bad input.
+  perception::DepthFrame frame;
+  try {
+    frame = points ? DepthFrameFromCloud(*cloud, m.c.intrinsics, m.c.X_BC()) : DepthFrameFromImage(*image, *info, m.c.X_BC());
+  } catch (const BadInput& e) {
+    throw SensorFailure(std::string("unusable frame from ") + (points ? m.c.points_topic : m.c.depth_image_topic) + ": " +
+                        e.what());
+  }
   frame.metadata["backend"] = "ros";
   return frame;
 }

@@ -45,14 +45,15 @@ class RosBackend final : public Backend {
 
   /// Brings the arm home (home(); nothing moves if it is there), then returns the first frame
   /// stamped after the end of the last motion (or after construction) from the configured depth
-  /// source, with X_BC from the configuration. Throws Error if the arm cannot be brought home or no
-  /// such frame comes within sense_timeout_s.
+  /// source, with X_BC from the configuration. Throws BackendFailure if the arm cannot be brought home
+  /// or no such frame comes within sense_timeout_s, SensorFailure if the frame is malformed (fields,
+  /// sizes, encoding: the executor records a perception failure).
   perception::DepthFrame sense() override;
-  /// The latest measured arm joints; throws Error if none arrived within joint_state_timeout_s
+  /// The latest measured arm joints; throws BackendFailure if none arrived within joint_state_timeout_s
   /// (waiting at most connect_timeout_s for a fresh one).
   JointVector joints() override;
   /// Checks, sends and monitors `trajectory` (see the file comment). Refusals carry a message
-  /// starting with "refused:" and send nothing; other failures have sent a hold. Throws Error when
+  /// starting with "refused:" and send nothing; other failures have sent a hold. Throws BackendFailure when
   /// the master went away (after sending the hold) or the backend is already broken.
   ExecutionReport execute(const JointTrajectory& trajectory) override;
   /// Sends the configured open/close command and waits until the finger gap has settled (at most
@@ -63,7 +64,7 @@ class RosBackend final : public Backend {
 
   /// The configuration in use.
   const RosBackendConfig& config() const;
-  /// Latest measured finger gap [m]; throws Error if no gripper joint state has arrived.
+  /// Latest measured finger gap [m]; throws BackendFailure if no gripper joint state has arrived.
   double gripper_opening_m();
 
  private:
