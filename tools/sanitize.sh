@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The sanitizer stage of the CI (README "Sanitizers and fuzzing"): builds the suite with clang,
 # AddressSanitizer + UndefinedBehaviorSanitizer (-DDECLUTTER_SANITIZE=ON) and the libFuzzer harnesses
-# (-DDECLUTTER_FUZZ=ON) in build-asan/, then runs the suite there: every test except those labelled
-# "slow" (the longest end-to-end episodes, which run in the Release suite only), plus the short fuzz
-# runs (label "fuzz": each harness replays its seeds and kept regression inputs, then fuzzes 5 s).
+# (-DDECLUTTER_FUZZ=ON) in build-asan/, then runs the suite there: every test except the slowest
+# end-to-end episodes (label "regression": the golden episodes, and the tests named by
+# DECLUTTER_SANITIZE_EXCLUDE), which run in the Release suite only, plus the short fuzz runs (label
+# "fuzz": each harness replays its seeds and kept regression inputs, then fuzzes 5 s).
 # The Release suite runs it last, as its test "sanitizers" (label "sanitize"); alone:
 #
 #   bash tools/sanitize.sh               # configure + build build-asan/, run the sanitizer suite
 #   bash tools/sanitize.sh --build-only  # only build (e.g. before tools/fuzz.sh)
-#   DECLUTTER_SANITIZE_LABELS_EXCLUDE='slow|ros' bash tools/sanitize.sh   # another subset
+#   DECLUTTER_SANITIZE_LABELS_EXCLUDE= DECLUTTER_SANITIZE_EXCLUDE= bash tools/sanitize.sh   # everything
 #
 # A finding stops the test that met it (halt on the first error, no recovery from undefined
 # behaviour); the report names the file and line. tools/sanitizers/*.supp hold the suppressions for
@@ -17,7 +18,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 build=${DECLUTTER_ASAN_BUILD:-build-asan}
-exclude=${DECLUTTER_SANITIZE_LABELS_EXCLUDE:-slow}
+exclude=${DECLUTTER_SANITIZE_LABELS_EXCLUDE-regression}
+# Test names (a ctest -E regex) left to the Release suite: the end-to-end batches and episodes over ROS.
+exclude_names=${DECLUTTER_SANITIZE_EXCLUDE-tools:batch: |ros:An episode}
 jobs=$(nproc 2>/dev/null || echo 2)
 [ "$jobs" -gt 2 ] || jobs=2
 
@@ -39,5 +42,5 @@ export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:suppressions=$supp/asan.supp
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 start=$(date +%s)
-ctest --test-dir "$build" --output-on-failure -j "$jobs" ${exclude:+-LE "$exclude"}
-echo "sanitize.sh: sanitizer suite (all but labels '$exclude') passed in $(( $(date +%s) - start )) s"
+ctest --test-dir "$build" --output-on-failure -j "$jobs" ${exclude:+-LE "$exclude"} ${exclude_names:+-E "$exclude_names"}
+echo "sanitize.sh: sanitizer suite (all but labels '$exclude' and tests '$exclude_names') passed in $(( $(date +%s) - start )) s"

@@ -249,3 +249,29 @@ TEST_CASE("RosBackend refuses to start without joint states, naming the topic") 
   c.joint_states_topic = "/nobody_publishes_here";
   CHECK_THROWS_WITH(control::RosBackend(c), Catch::Contains("/nobody_publishes_here"));
 }
+
+TEST_CASE("RosBackend::sense: a malformed frame from the driver is a SensorFailure, no frame a BackendFailure") {
+  control::RosBackendConfig c = test::TestConfig();
+  c.depth_source = control::RosDepthSource::kImage;
+  c.sense_timeout_s = 1.0;
+  TestDriver driver(c, c.home_q());
+  {
+    control::RosBackend backend(c);
+    // Nothing on the depth topics: the robot's side is broken, not the frame.
+    CHECK_THROWS_AS(backend.sense(), control::BackendFailure);
+  }
+  // A driver that sends an image whose data is shorter than its rows say (a 320 x 240 CameraInfo,
+  // 100 pixels of data): the frame is unusable, the episode's perception fails.
+  perception::DepthFrame broken;
+  broken.intrinsics.width = 320;
+  broken.intrinsics.height = 240;
+  broken.depth_m.assign(100, 0.9f);
+  driver.PublishDepthImage(broken);
+  control::RosBackend backend(c);
+  try {
+    backend.sense();
+    FAIL("sense() accepted a malformed image");
+  } catch (const control::SensorFailure& e) {
+    CHECK(std::string(e.what()).find(c.depth_image_topic) != std::string::npos);
+  }
+}
