@@ -1,6 +1,7 @@
 #include "common/png_io.h"
 
 #include <png.h>
+#include <sys/stat.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -57,7 +58,8 @@ void WritePng(const std::string& path, int width, int height, int bit_depth, int
   const bool closed = std::fclose(f.release()) == 0;
   if (!flushed || !closed) {
     const std::string why = std::strerror(flushed ? errno : flush_errno);
-    std::remove(path.c_str());
+    struct stat st;
+    if (stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) std::remove(path.c_str());  // no partial file
     throw OutputError(path + ": write error (" + why + ")");
   }
 }
@@ -78,6 +80,9 @@ void WritePngGray16(const std::string& path, int width, int height, const std::v
 
 namespace {
 
+// The largest image side read (the camera intrinsics' limit).
+constexpr png_uint_32 kMaxPngSide = 8192;
+
 // Reads any PNG into rows of the requested layout (8-bit RGB or 16-bit gray).
 std::vector<std::uint8_t> ReadPng(const std::string& path, bool gray16, int* width, int* height) {
   FilePtr f(std::fopen(path.c_str(), "rb"));
@@ -88,10 +93,15 @@ std::vector<std::uint8_t> ReadPng(const std::string& path, bool gray16, int* wid
     png_destroy_read_struct(&png, &info, nullptr);
     throw Error(path + ": libpng initialisation failed");
   }
+  // The pixels live in `out`, constructed before setjmp: a libpng error (a truncated or corrupt
+  // file) longjmps back here, and the exception thrown from here destroys `out` (a vector
+  // constructed after the setjmp would be skipped by the longjmp and leak: found by fuzz/frame).
+  std::vector<std::uint8_t> out;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
     throw BadInput(path + ": not a readable PNG");
   }
+  png_set_user_limits(png, kMaxPngSide, kMaxPngSide);  // larger images are rejected before any allocation
   png_init_io(png, f.get());
   png_read_info(png, info);
   *width = static_cast<int>(png_get_image_width(png, info));
@@ -112,7 +122,13 @@ std::vector<std::uint8_t> ReadPng(const std::string& path, bool gray16, int* wid
   }
   png_read_update_info(png, info);
   const std::size_t row_bytes = png_get_rowbytes(png, info);
-  std::vector<std::uint8_t> out(row_bytes * *height);
+  const std::size_t want = static_cast<std::size_t>(*width) * (gray16 ? 2 : 3);
+  if (row_bytes != want) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw BadInput(path + ": unsupported PNG layout (" + std::to_string(row_bytes) + " bytes per row for " +
+                   std::to_string(*width) + " pixels)");
+  }
+  out.resize(row_bytes * *height);
   for (int v = 0; v < *height; ++v) png_read_row(png, out.data() + v * row_bytes, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);
   return out;

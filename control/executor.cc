@@ -406,7 +406,8 @@ EpisodeOutcome Executor::Run(EpisodeRecord* record) {
           sensor_error = std::string("segmentation: ") + e.what();
         }
       }
-      if (!sensor_error.empty()) {
+      // (With ground-truth perception the frame is only drawn: the step goes on without it.)
+      if (!sensor_error.empty() && config_.perception == PerceptionMode::kDepth) {
         sj["perception"] = {{"status", "sensor_error"}, {"message", sensor_error}};
         record->steps.push_back(sj);
         perception_error = sensor_error;

@@ -35,6 +35,7 @@ ParsedPlan ParseSasPlan(const std::string& text, const std::string& file) {
         std::size_t e = k;
         while (e < line.size() && std::isdigit(static_cast<unsigned char>(line[e]))) ++e;
         if (e == k) fail(k, "expected an integer after 'cost ='");
+        if (e - k > 18) fail(k, "cost " + line.substr(k, e - k) + " is too large");  // std::stoll would throw out_of_range
         plan.cost = std::stoll(line.substr(k, e - k));
       }
       continue;

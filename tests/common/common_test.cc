@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "common/gripper_dimensions.h"
 #include "common/hash.h"
@@ -109,6 +111,37 @@ TEST_CASE("PNG round trip (8-bit RGB and 16-bit gray)", "[common]") {
   CHECK_THROWS_AS(ReadPngGray16("png_test_rgb.png", &w, &h), BadInput);
   std::remove("png_test_rgb.png");
   std::remove("png_test_gray.png");
+}
+
+TEST_CASE("PNG readers reject truncated, oversized and unwritable files cleanly", "[common]") {
+  // Truncated mid-image (fuzz/regressions/frame: the pixels leaked when libpng gave up mid-row).
+  RgbImage img(64, 48, 10, 200, 30);
+  WritePngRgb("png_test_trunc.png", img);
+  std::string bytes;
+  {
+    std::ifstream in("png_test_trunc.png", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  REQUIRE(bytes.size() > 80);
+  {
+    std::ofstream out("png_test_trunc.png", std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() - 40));
+  }
+  CHECK_THROWS_AS(ReadPngRgb("png_test_trunc.png"), BadInput);
+  // A header claiming 100000 x 100000 pixels is refused before anything is allocated.
+  std::string huge = bytes.substr(0, 33);
+  for (int k : {16, 20}) {  // IHDR width and height, big-endian
+    huge[k] = 0, huge[k + 1] = 0x01, huge[k + 2] = static_cast<char>(0x86), huge[k + 3] = static_cast<char>(0xa0);
+  }
+  {
+    std::ofstream out("png_test_trunc.png", std::ios::binary | std::ios::trunc);
+    out.write(huge.data(), static_cast<std::streamsize>(huge.size()));
+  }
+  CHECK_THROWS_AS(ReadPngRgb("png_test_trunc.png"), BadInput);
+  std::remove("png_test_trunc.png");
+  // Writing into a folder that does not exist: OutputError naming the file.
+  CHECK_THROWS_AS(WritePngRgb("/nonexistent_dir/x.png", img), OutputError);
+  CHECK_THROWS_AS(WriteTextFile("/nonexistent_dir/x.json", "{}"), OutputError);
 }
 
 TEST_CASE("Hash is stable", "[common]") {

@@ -290,3 +290,10 @@ TEST_CASE("a bad input is an invalid-input outcome of the planner, not an except
   CHECK(r.status == PlanStatus::kInvalidInput);
   CHECK(r.message == "bad.pddl:2:16: undeclared object or constant 'o7'");
 }
+
+TEST_CASE("sas_plan reader: a cost beyond 64 bits is bad input, not an internal error", "[planning][pddl]") {
+  // fuzz/regressions/plan: std::stoll threw std::out_of_range, which reached the user as exit code 1.
+  CHECK_THROWS_WITH(ParseSasPlan("(grasp o0)\n; cost = 99999999999999999999999 (general cost)\n", "sas_plan"),
+                    Catch::Contains("sas_plan:2:10: cost 99999999999999999999999 is too large"));
+  CHECK(ParseSasPlan("(grasp o0)\n; cost = 123456789012345678 (general cost)\n", "p").cost == 123456789012345678LL);
+}
