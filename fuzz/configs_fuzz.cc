@@ -16,11 +16,11 @@
 #include "control/motion.h"
 #include "fuzz/fuzz_util.h"
 #include "perception/frame_io.h"
+#include "pddl/fast_downward.h"
+#include "pddl/search.h"
 #include "perception/tabletop.h"
-#include "planning/fast_downward.h"
 #include "planning/object_geometry.h"
 #include "planning/predicates.h"
-#include "planning/search.h"
 #include "planning/table_problem_generator.h"
 #include "sim/kinect.h"
 #include "sim/scene_generator.h"
@@ -51,8 +51,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::ExpectAcceptOrBadInput("camera intrinsics", [&] { perception::LoadCameraIntrinsics(JsonReader(j, src)); });
   fuzz::ExpectAcceptOrBadInput("ik config", [&] { control::IkConfig::FromJson(JsonReader(j, src)); });
   fuzz::ExpectAcceptOrBadInput("motion config", [&] { control::MotionConfig::FromJson(JsonReader(j, src)); });
-  fuzz::ExpectAcceptOrBadInput("search limits", [&] { planning::LoadSearchLimits(JsonReader(j, src)); });
-  fuzz::ExpectAcceptOrBadInput("fast downward config", [&] { planning::LoadFastDownwardConfig(JsonReader(j, src)); });
+  fuzz::ExpectAcceptOrBadInput("search limits", [&] { pddl::LoadSearchLimits(JsonReader(j, src)); });
+  fuzz::ExpectAcceptOrBadInput("fast downward config", [&] { pddl::LoadFastDownwardConfig(JsonReader(j, src)); });
   fuzz::ExpectAcceptOrBadInput("random problem config", [&] { planning::LoadRandomProblemConfig(JsonReader(j, src)); });
   // File loaders read a path: the input goes through a scratch file.
   const std::string path = fuzz::ScratchPath("config.json");

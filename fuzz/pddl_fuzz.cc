@@ -10,8 +10,8 @@
 
 #include "fuzz/fuzz_util.h"
 #include "planning/backtracking.h"
-#include "planning/pddl.h"
-#include "planning/pddl_grounder.h"
+#include "pddl/grounder.h"
+#include "pddl/parser.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace declutter;
@@ -22,16 +22,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string domain_text = split == std::string::npos ? table_clearing : text.substr(0, split);
   const std::string problem_text = split == std::string::npos ? text : text.substr(split + marker.size());
   fuzz::ExpectAcceptOrBadInput("pddl", [&] {
-    const planning::PddlDomain domain = planning::ParseDomain(domain_text, "domain.pddl");
-    const planning::PddlProblem problem = planning::ParseProblem(problem_text, "problem.pddl", domain);
-    planning::GroundingLimits limits;
+    const pddl::PddlDomain domain = pddl::ParseDomain(domain_text, "domain.pddl");
+    const pddl::PddlProblem problem = pddl::ParseProblem(problem_text, "problem.pddl", domain);
+    pddl::GroundingLimits limits;
     limits.max_operators = 20000;
     limits.max_dnf_terms = 256;
-    planning::Ground(domain, problem, limits);
+    pddl::Ground(domain, problem, limits);
     if (problem.objects.size() <= 16) {
-      const planning::ExpandedPddl expanded = planning::WriteExpandedPddl(domain, problem);
-      const planning::PddlDomain d2 = planning::ParseDomain(expanded.domain, "expanded domain");
-      planning::ParseProblem(expanded.problem, "expanded problem", d2);
+      const pddl::ExpandedPddl expanded = pddl::WriteExpandedPddl(domain, problem);
+      const pddl::PddlDomain d2 = pddl::ParseDomain(expanded.domain, "expanded domain");
+      pddl::ParseProblem(expanded.problem, "expanded problem", d2);
     }
   });
   return 0;

@@ -8,8 +8,8 @@
 
 #include "fuzz/fuzz_util.h"
 #include "planning/backtracking.h"
-#include "planning/pddl.h"
-#include "planning/pddl_plan.h"
+#include "pddl/parser.h"
+#include "pddl/plan.h"
 
 namespace {
 // Three objects: o1 on o0, o2 blocking o0's grasp and its push in dir1.
@@ -23,19 +23,19 @@ constexpr const char* kProblem = R"((define (problem fuzz) (:domain table_cleari
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace declutter;
-  static const planning::PddlDomain domain = planning::ParseDomain(planning::TableClearingDomainPddl(), "domain");
-  static const planning::PddlProblem fixed = planning::ParseProblem(kProblem, "problem", domain);
+  static const pddl::PddlDomain domain = pddl::ParseDomain(planning::TableClearingDomainPddl(), "domain");
+  static const pddl::PddlProblem fixed = pddl::ParseProblem(kProblem, "problem", domain);
   const std::string text = fuzz::Text(data, size);
   const std::string marker = "\n;;; plan\n";
   const auto split = text.find(marker);
   fuzz::ExpectAcceptOrBadInput("plan", [&] {
-    const planning::ParsedPlan plan =
-        planning::ParseSasPlan(split == std::string::npos ? text : text.substr(split + marker.size()), "sas_plan");
+    const pddl::ParsedPlan plan =
+        pddl::ParseSasPlan(split == std::string::npos ? text : text.substr(split + marker.size()), "sas_plan");
     if (split == std::string::npos) {
-      planning::ValidatePlan(domain, fixed, plan.steps);
+      pddl::ValidatePlan(domain, fixed, plan.steps);
     } else {
-      const planning::PddlProblem problem = planning::ParseProblem(text.substr(0, split), "problem.pddl", domain);
-      planning::ValidatePlan(domain, problem, plan.steps);
+      const pddl::PddlProblem problem = pddl::ParseProblem(text.substr(0, split), "problem.pddl", domain);
+      pddl::ValidatePlan(domain, problem, plan.steps);
     }
   });
   return 0;
