@@ -57,6 +57,10 @@ nlohmann::json ParseJson(const std::string& text, const std::string& source) {
     const auto pos = what.find("syntax error");
     throw BadInput(source + ":" + std::to_string(line) + ":" + std::to_string(col) + ": malformed JSON: " +
                    (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const nlohmann::json::exception& e) {
+    // E.g. out_of_range 406, a number too large for a double ("1e999"): bad input too (found by
+    // fuzz/scene: it escaped as an internal error).
+    throw BadInput(source + ": malformed JSON: " + e.what());
   }
 }
 

@@ -18,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 build=${DECLUTTER_ASAN_BUILD:-build-asan}
-exclude=${DECLUTTER_SANITIZE_LABELS_EXCLUDE-regression}
+exclude=${DECLUTTER_SANITIZE_LABELS_EXCLUDE-regression|slurm}
 # Test names (a ctest -E regex) left to the Release suite: the end-to-end batches and episodes over ROS.
 exclude_names=${DECLUTTER_SANITIZE_EXCLUDE-tools:batch: |ros:An episode}
 jobs=$(nproc 2>/dev/null || echo 2)

@@ -51,6 +51,13 @@ TEST_CASE("Malformed JSON reports line and column", "[common]") {
   }
 }
 
+TEST_CASE("JSON numbers beyond a double are bad input, not an internal error", "[common]") {
+  // fuzz/regressions/scene: nlohmann's out_of_range (406) escaped ParseJson as an internal error.
+  CHECK_THROWS_WITH(ParseJson("{\"x\": 1.5e705}", "s.json"), Catch::Contains("s.json: malformed JSON") &&
+                                                                  Catch::Contains("number overflow"));
+  CHECK_THROWS_AS(ParseJson("[-1e400]", "s.json"), BadInput);
+}
+
 TEST_CASE("Model files load and validate", "[common]") {
   const GripperDimensions g = DefaultGripperDimensions();
   CHECK(g.opening_width_m == Approx(0.07));
