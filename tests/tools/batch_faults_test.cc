@@ -45,20 +45,20 @@ std::map<std::uint64_t, nlohmann::json> BySeed(const std::vector<nlohmann::json>
 
 // Shell helpers: the batch in the background, waiting (bounded) for a file or a process, the
 // process of one episode (found by its own output folder, which no other process names).
-const char* kHelpers = R"(
+const char* kHelpers = R"sh(
 declutter() { "$BIN/declutter" "$@"; }
 wait_for_file() { for _ in $(seq 1 "$2"); do [ -s "$1" ] && return 0; sleep 0.1; done; return 1; }
 episode_pid() { pgrep -f -- "--out $1( |\$)" | head -n 1; }
 wait_for_pid() { for _ in $(seq 1 "$2"); do p=$(episode_pid "$1"); [ -n "$p" ] && { echo "$p"; return 0; }; sleep 0.1; done; return 1; }
 wait_gone() { for _ in $(seq 1 "$2"); do kill -0 "$1" 2>/dev/null || return 0; sleep 0.1; done; kill -9 "$1"; return 1; }
-)";
+)sh";
 
 }  // namespace
 
 TEST_CASE("batch: an episode killed with SIGKILL mid-episode is recorded as crashed, its record kept, the batch goes on",
           "[tools][batch][faults]") {
   const std::string dir = Tmp("batch_kill9");
-  const int rc = Bash("batch_kill9", std::string("BIN=") + DECLUTTER_BINARY_DIR + "\nD=" + dir + "\n" + kHelpers + R"(
+  const int rc = Bash("batch_kill9", std::string("BIN=") + DECLUTTER_BINARY_DIR + "\nD=" + dir + "\n" + kHelpers + R"sh(
 rm -rf "$D"
 declutter batch --count 2 --objects 3..3 --seed 21 --jobs 1 --perception ground-truth --out "$D" > "$D.log" 2>&1 &
 batch=$!
@@ -69,7 +69,7 @@ pid=$(episode_pid "$D/episodes/seed_21") || true
 kill -9 "$pid"
 wait_gone "$batch" 6000 || { echo "batch did not finish"; exit 12; }
 wait "$batch"; echo "batch exit $?" >> "$D.log"
-)");
+)sh");
   INFO(Slurp(dir + ".log"));
   REQUIRE(rc == 0);
   const auto results = BySeed(Results(dir));
@@ -88,7 +88,7 @@ wait "$batch"; echo "batch exit $?" >> "$D.log"
 TEST_CASE("batch: an episode that hangs is killed at --episode-timeout and recorded as killed_timeout",
           "[tools][batch][faults]") {
   const std::string dir = Tmp("batch_hang");
-  const int rc = Bash("batch_hang", std::string("BIN=") + DECLUTTER_BINARY_DIR + "\nD=" + dir + "\n" + kHelpers + R"(
+  const int rc = Bash("batch_hang", std::string("BIN=") + DECLUTTER_BINARY_DIR + "\nD=" + dir + "\n" + kHelpers + R"sh(
 rm -rf "$D"
 declutter batch --count 2 --objects 1..1 --seed 31 --jobs 1 --episode-timeout 15 --perception ground-truth --out "$D" > "$D.log" 2>&1 &
 batch=$!
@@ -96,7 +96,7 @@ batch=$!
 pid=$(wait_for_pid "$D/episodes/seed_31" 3000) || { echo "seed 31 never started"; exit 10; }
 kill -STOP "$pid"
 wait_gone "$batch" 6000 || { echo "batch did not finish"; exit 12; }
-)");
+)sh");
   INFO(Slurp(dir + ".log"));
   REQUIRE(rc == 0);
   const auto results = BySeed(Results(dir));
@@ -120,7 +120,7 @@ TEST_CASE("batch: a full disk under the output folder gives write_error episodes
   }
   const std::string dir = Tmp("batch_full_disk");
   const int rc = Bash("batch_full_disk", std::string("BIN=") + DECLUTTER_BINARY_DIR + "\nD=" + dir + "\nUNSHARE='" +
-                                             unshare + "'\n" + kHelpers + R"(
+                                             unshare + "'\n" + kHelpers + R"sh(
 rm -rf "$D" && mkdir -p "$D/mnt"
 $UNSHARE bash -c '
   mount -t tmpfs -o size=384k tmpfs "$1/mnt" || exit 20
@@ -130,7 +130,7 @@ $UNSHARE bash -c '
   df -k "$1/mnt" >> "$1/batch.log"
   cp -r "$1/mnt/b" "$1/copy"
 ' _ "$D" "$BIN"
-)");
+)sh");
   INFO(Slurp(dir + "/batch.log"));
   REQUIRE(rc == 0);
   const auto results = BySeed(Results(dir + "/copy"));
