@@ -15,7 +15,7 @@
 /// Depth precision. The renderer sets the near and far clipping planes itself (`znear_m`, `zfar_m`,
 /// metric, independent of the model's extent, so adding objects to a scene cannot change the sensor)
 /// and converts the depth buffer with exactly those planes: z = n / (1 - d (1 - n/f)) (the extent-scaled
-/// formula of facts/kinect.md §3.4 with n, f the planes passed to OpenGL). With a 24-bit depth buffer
+/// formula of docs/facts/kinect.md §3.4 with n, f the planes passed to OpenGL). With a 24-bit depth buffer
 /// the depth step at distance z is dz = 2^-24 z^2 (1 - n/f) / n: with the defaults n = 0.05 m,
 /// f = 20 m that is 0.0012 mm at 1 m and 0.019 mm at 4 m, over 100 times finer than the Kinect's own
 /// 1/8-pixel disparity step (2.9 mm at 1 m, 46 mm at 4 m). `DepthStep()` computes the bound; the tests
@@ -83,6 +83,12 @@ class OffscreenRenderer {
   void RenderDepth(mjData* data, const Eigen::Isometry3d& X_BC, const perception::CameraIntrinsics& K,
                    std::vector<float>* depth_m, std::vector<std::uint8_t>* rgb = nullptr);
 
+  /// Renders only the colour of the same view (3 bytes per pixel, row-major, top row first) into
+  /// `*rgb`, without reading depth back: for pictures (the rollout video). `shadows` turns on the
+  /// lights' shadows (off for the sensor). Throws BadInput for bad intrinsics.
+  void RenderRgb(mjData* data, const Eigen::Isometry3d& X_BC, const perception::CameraIntrinsics& K,
+                 std::vector<std::uint8_t>* rgb, bool shadows = false);
+
   /// Renders the label image (see `GeomLabel`) of the same view: one int32 per pixel, row-major.
   void RenderLabels(mjData* data, const Eigen::Isometry3d& X_BC, const perception::CameraIntrinsics& K,
                     std::vector<std::int32_t>* labels);
@@ -102,7 +108,7 @@ class OffscreenRenderer {
  private:
   struct Gl;  // OSMesa and MuJoCo rendering state (keeps GL headers out of this header)
   void Prepare(mjData* data, const Eigen::Isometry3d& X_BC, const perception::CameraIntrinsics& K,
-               bool segment);
+               bool segment, bool shadows = false);
   void ReadBack(const perception::CameraIntrinsics& K, bool rgb, bool depth);
 
   const mjModel* model_;

@@ -16,6 +16,11 @@ PACKAGES=(
   nlohmann-json3-dev libpng-dev catch2
   # clang + compiler-rt for the sanitizer build and the libFuzzer harnesses (tools/sanitize.sh, tools/fuzz.sh)
   clang libclang-rt-dev
+  # episode images (cairo + DejaVu), the rollout video (ffmpeg, ffprobe), the report's browser test
+  libcairo2-dev fonts-dejavu-core ffmpeg chromium
+  # python3: repository checks (tests/repository/, pytest) and the Fast Downward stand-in of the
+  # contract tests (tests/pddl/fast_downward_standin.py)
+  python3 python3-pytest
   # ROS 1 for RosBackend and `declutter sim-bridge` (optional at build time: DECLUTTER_WITH_ROS)
   libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev libstd-msgs-dev python3-rosmaster
   # Slurm job arrays (tools/slurm/; the CTest test labelled "slurm" brings up a one-node cluster)
