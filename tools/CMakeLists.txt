@@ -15,7 +15,7 @@ function(declutter_program name)
 endfunction()
 
 set(_episode_support "${_t}/episode_output.cc" "${_t}/perception_run.cc" "${_t}/batch_summary.cc" "${_t}/batch_dir.cc"
-                     "${_t}/planner_check.cc")
+                     "${_t}/planner_check.cc" "${_t}/episode_faults.cc")
 
 declutter_program(plan
   SOURCES "${_t}/cmd_plan.cc" "${_t}/bench_planner.cc" "${_t}/bench_startup.cc"
@@ -27,7 +27,7 @@ declutter_program(core
   SOURCES "${_t}/cmd_run.cc" "${_t}/cmd_batch.cc" "${_t}/cmd_perceive.cc" "${_t}/cmd_predicates.cc" "${_t}/cmd_render.cc"
           "${_t}/bench_episodes.cc" "${_t}/bench_grasp_width.cc" "${_t}/bench_ik.cc" "${_t}/bench_motion.cc"
           "${_t}/bench_perception.cc" "${_t}/bench_predicates.cc" "${_t}/bench_render.cc" "${_t}/bench_sim.cc"
-          ${_episode_support}
+          "${_t}/bench_memory.cc" ${_episode_support}
   LIBS declutter_sim declutter_control declutter_planning declutter_pddl declutter_perception declutter_common)
 # ROS 1 only here: `declutter sim-bridge`, `bench ros` and `run --backend ros` (without ROS they exit 6).
 declutter_program(ros

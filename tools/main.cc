@@ -58,6 +58,7 @@ const std::vector<Route>& Benches() {
       {"episodes", "core", "full clearing episodes over seeded random scenes"},
       {"grasp-width", "core", "physical grasps of boxes near the gripper's opening"},
       {"ik", "core", "IK solve rate and time (TRAC-IK protocol)"},
+      {"memory", "core", "resident memory over many steps in one process (leaks over time)"},
       {"motion", "core", "grasp/push motion build time, sim real-time factor, trial success"},
       {"perception", "core", "segmentation accuracy vs ground truth and per-stage times"},
       {"planner", "plan", "built-in planner on random table-clearing problems"},
