@@ -15,7 +15,7 @@ function(declutter_program name)
 endfunction()
 
 set(_episode_support "${_t}/episode_output.cc" "${_t}/perception_run.cc" "${_t}/batch_summary.cc" "${_t}/batch_dir.cc"
-                     "${_t}/planner_check.cc" "${_t}/episode_faults.cc")
+                     "${_t}/planner_check.cc" "${_t}/sim_episode.cc" "${_t}/episode_faults.cc")
 
 declutter_program(plan
   SOURCES "${_t}/cmd_plan.cc" "${_t}/bench_planner.cc" "${_t}/bench_startup.cc"
@@ -25,6 +25,7 @@ declutter_program(scene
   LIBS declutter_sim declutter_common)
 declutter_program(core
   SOURCES "${_t}/cmd_run.cc" "${_t}/cmd_batch.cc" "${_t}/cmd_perceive.cc" "${_t}/cmd_predicates.cc" "${_t}/cmd_render.cc"
+          "${_t}/cmd_report.cc" "${_t}/report.cc"
           "${_t}/bench_episodes.cc" "${_t}/bench_grasp_width.cc" "${_t}/bench_ik.cc" "${_t}/bench_motion.cc"
           "${_t}/bench_perception.cc" "${_t}/bench_predicates.cc" "${_t}/bench_render.cc" "${_t}/bench_sim.cc"
           "${_t}/bench_memory.cc" ${_episode_support}

@@ -21,6 +21,8 @@ PACKAGES=(
   # python3: repository checks (tests/repository/, pytest) and the Fast Downward stand-in of the
   # contract tests (tests/pddl/fast_downward_standin.py)
   python3 python3-pytest
+  # the Python module (python/) and its tests
+  pybind11-dev python3-dev python3-numpy
   # ROS 1 for RosBackend and `declutter sim-bridge` (optional at build time: DECLUTTER_WITH_ROS)
   libroscpp-dev libsensor-msgs-dev libtrajectory-msgs-dev libstd-msgs-dev python3-rosmaster
   # Slurm job arrays (tools/slurm/; the CTest test labelled "slurm" brings up a one-node cluster)
