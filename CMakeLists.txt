@@ -32,6 +32,10 @@ option(DECLUTTER_SANITIZE "Build with -fsanitize=address,undefined (halt on the 
 if(DECLUTTER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Debug information names paths relative to the source tree, so that ccache (CCACHE_BASEDIR above)
+  # shares the objects of this -g build between clones and worktrees: without a prefix map it hashes
+  # the working directory of every compilation that emits debug information.
+  add_compile_options("-fdebug-prefix-map=${CMAKE_SOURCE_DIR}=.")
 endif()
 # libFuzzer harnesses (fuzz/): needs clang; every library gets libFuzzer's coverage instrumentation.
 option(DECLUTTER_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)

@@ -3,6 +3,14 @@
 # It is built for the first interpreter that has numpy: Debian's /usr/bin/python3 (where apt installs
 # numpy and pytest), else the python3 on PATH.
 set(DECLUTTER_PYTHON_MODULE_PYTHON "")
+# The sanitizer build (tools/sanitize.sh) leaves the module out: Debian's uninstrumented interpreter
+# cannot load an extension built with -fsanitize=address (the runtime must come first), and the
+# declutter binaries the Python tests start carry their own. The module's C++ (the libraries,
+# tools/sim_episode.cc, tools/episode_output.cc) runs under the sanitizers in the C++ suite.
+if(DECLUTTER_SANITIZE)
+  message(STATUS "declutter: DECLUTTER_SANITIZE: the Python module is not built")
+  return()
+endif()
 find_program(_declutter_path_python3 python3)
 foreach(_py /usr/bin/python3 "${_declutter_path_python3}")
   if(_py AND EXISTS "${_py}")

@@ -196,8 +196,7 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const Episo
     throw;
   } catch (const Error& e) {
     // The robot's side failed (no master, no joint states, the master went away, no frame): a backend
-    // failure, recorded with what happened so far.
-    std::fprintf(stderr, "declutter run: backend ros: %s\n", e.what());
+    // failure, recorded with what happened so far (RunRun prints metrics.error).
     record->outcome = control::ToString(control::EpisodeOutcome::kBackendFailure);
     record->metrics["error"] = e.what();
     writer.Finish(*record);
@@ -328,6 +327,9 @@ int RunRun(const std::vector<std::string>& tokens) {
                 m.value("wall_time_s", 0.0));
   }
   std::printf("record: %s/episode.json%s\n", output.dir.c_str(), output.images ? " (images: contact_sheet.png)" : "");
+  // Why a backend or perception failure ended the episode (also in the record's metrics.error).
+  if (m.contains("error") && m["error"].is_string())
+    std::fprintf(stderr, "declutter run: %s: %s\n", record.outcome.c_str(), m["error"].get<std::string>().c_str());
   return ExitCodeFor(outcome);
 }
 

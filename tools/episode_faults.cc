@@ -43,6 +43,8 @@ void ClassifyUnfinishedEpisode(const std::string& dir, nlohmann::json* line) {
     l["outcome"] = "crashed";  // killed by a signal (kill -9, a segfault): the record so far stays
   } else if (FileSystemFull(dir) || error.find("cannot write") != std::string::npos) {
     l["outcome"] = "write_error";
+    // A disk that was already full when the episode started leaves not even its log: say so.
+    if (error.empty()) l["error"] = "No space left on device under " + dir + " (the episode could not write its log)";
   } else if (l.value("exit_code", -1) == 2) {
     l["outcome"] = "bad_input";
   } else {

@@ -18,7 +18,8 @@ bool IsFinishedOutcome(const std::string& outcome);
 /// "crashed", "no_record", "unreadable_record"): "write_error" when its output could not be written
 /// (the file system of `dir` is full, or the log says "cannot write"), "bad_input" for exit code 2
 /// (an unreadable scene or config), "crashed" for any other exit or a signal (with "signal").
-/// Adds "error": the last line of DIR/log.txt (the episode's own message), where there is one.
+/// Adds "error": the last line of DIR/log.txt (the episode's own message), where there is one (for
+/// a write error without a log line: that the disk under DIR was full).
 /// Lines of finished episodes and of episodes killed at their time-out are left as they are.
 void ClassifyUnfinishedEpisode(const std::string& dir, nlohmann::json* line);
 

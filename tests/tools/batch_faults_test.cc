@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <string>
@@ -48,6 +49,7 @@ std::map<std::uint64_t, nlohmann::json> BySeed(const std::vector<nlohmann::json>
 const char* kHelpers = R"sh(
 declutter() { "$BIN/declutter" "$@"; }
 wait_for_file() { for _ in $(seq 1 "$2"); do [ -s "$1" ] && return 0; sleep 0.1; done; return 1; }
+wait_for_text() { for _ in $(seq 1 "$3"); do grep -qF -- "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; return 1; }
 episode_pid() { pgrep -f -- "--out $1( |\$)" | head -n 1; }
 wait_for_pid() { for _ in $(seq 1 "$2"); do p=$(episode_pid "$1"); [ -n "$p" ] && { echo "$p"; return 0; }; sleep 0.1; done; return 1; }
 wait_gone() { for _ in $(seq 1 "$2"); do kill -0 "$1" 2>/dev/null || return 0; sleep 0.1; done; kill -9 "$1"; return 1; }
@@ -62,8 +64,9 @@ TEST_CASE("batch: an episode killed with SIGKILL mid-episode is recorded as cras
 rm -rf "$D"
 declutter batch --count 2 --objects 3..3 --seed 21 --jobs 1 --perception ground-truth --out "$D" > "$D.log" 2>&1 &
 batch=$!
-# Episode seed 21: once its first step is on disk (it is in the middle of its episode), kill -9.
-wait_for_file "$D/episodes/seed_21/episode.json" 3000 || { echo "no record of seed 21"; exit 10; }
+# Episode seed 21: once its first executed step is in its record on disk (the record is written
+# before the first step too, with no steps), it is in the middle of its episode: kill -9.
+wait_for_text "$D/episodes/seed_21/episode.json" '"execution_s"' 3000 || { echo "no step in the record of seed 21"; exit 10; }
 pid=$(episode_pid "$D/episodes/seed_21") || true
 [ -n "$pid" ] || { echo "seed 21 already finished"; exit 11; }
 kill -9 "$pid"
@@ -133,14 +136,26 @@ $UNSHARE bash -c '
 )sh");
   INFO(Slurp(dir + "/batch.log"));
   REQUIRE(rc == 0);
+  // The disk holds one episode with its images (about 280 KiB), not three: it fills up during the
+  // second. Every episode has its line (the batch went on after each failure), each as what it was.
   const auto results = BySeed(Results(dir + "/copy"));
-  REQUIRE(results.size() == 3);  // every episode has its line: the batch went on after each failure
+  REQUIRE(results.size() == 3);
+  int write_errors = 0;
   for (const auto& [seed, line] : results) {
     INFO("seed " << seed << ": " << line.dump());
-    CHECK(line.at("outcome") == "write_error");
+    const std::string record_path = dir + "/copy/episodes/seed_" + std::to_string(seed) + "/episode.json";
+    if (line.at("outcome") != "write_error") {
+      // Finished before the disk filled: its record is complete and says the same.
+      CHECK(line.at("exit_code") != 1);
+      CHECK(LoadJsonFile(record_path).at("outcome") == line.at("outcome"));
+      continue;
+    }
+    ++write_errors;
     CHECK(line.at("exit_code") == 1);
     CHECK(line.value("error", std::string()).find("No space left on device") != std::string::npos);
-    // The record written before the disk filled up is complete JSON, never a torn file.
-    CHECK_NOTHROW(LoadJsonFile(dir + "/copy/episodes/seed_" + std::to_string(seed) + "/episode.json"));
+    // A record written before the disk filled up is complete JSON, never a torn file.
+    if (std::filesystem::exists(record_path)) CHECK_NOTHROW(LoadJsonFile(record_path));
   }
+  CHECK(write_errors >= 1);
+  CHECK(results.at(43).at("outcome") == "write_error");  // the disk was full by the last episode
 }

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <filesystem>
 #include <regex>
 #include <set>
 #include <string>
@@ -100,6 +101,9 @@ TEST_CASE("every command exits 2 on bad input and names it", "[tools][exit]") {
   };
   const std::string garbage = Tmp("exit_garbage.json");
   WriteTextFile(garbage, "{\"objects\": [");
+  const std::string garbage_episode = Tmp("exit_report_garbage");
+  std::filesystem::create_directories(garbage_episode);
+  WriteTextFile(garbage_episode + "/episode.json", "{\"steps\": [");
   const std::vector<Case> cases = {
       {"frobnicate", "frobnicate"},
       {"run --random 0", "--random"},
@@ -118,6 +122,9 @@ TEST_CASE("every command exits 2 on bad input and names it", "[tools][exit]") {
       {"bench nosuch", "nosuch"},
       {"bench planner --sizes x", "--sizes"},
       {"sim-bridge --scene " + garbage, garbage},
+      {"report /nonexistent_report_dir", "/nonexistent_report_dir"},
+      {"report " + garbage_episode, garbage_episode + "/episode.json"},
+      {"report --bogus", "--bogus"},
   };
   for (const auto& c : cases) {
     const auto r = Declutter(c.args);
