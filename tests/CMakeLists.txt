@@ -96,6 +96,9 @@ add_test(NAME "install: a consumer project builds against the installed tree"
 set_tests_properties("install: a consumer project builds against the installed tree" PROPERTIES TIMEOUT 600)
 
 # The sanitizer stage runs last in the Release suite (cmake/sanitizers_test.cmake.in, tools/sanitize.sh).
+# There (build-asan/) every test runs except repeats of long end-to-end runs, left to this suite (README
+# "What the sanitizer suite leaves to the Release suite"): the labels "regression" and "slurm" and the
+# tests named "tools:batch: " and "ros:An episode" (tools/sanitize.sh, DECLUTTER_SANITIZE_EXCLUDE).
 if(NOT DECLUTTER_SANITIZE AND NOT DECLUTTER_FUZZ)
   configure_file("${CMAKE_SOURCE_DIR}/cmake/sanitizers_test.cmake.in" "${CMAKE_CURRENT_BINARY_DIR}/sanitizers_test.cmake" @ONLY)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_BINARY_DIR}/sanitizers_test.cmake")

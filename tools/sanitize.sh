@@ -28,7 +28,10 @@ for tool in clang clang++; do
   command -v "$tool" >/dev/null || { echo "sanitize.sh: $tool not found (bash tools/setup.sh installs it)" >&2; exit 6; }
 done
 if [ ! -f "$build/CMakeCache.txt" ]; then
+  # -O2 with line tables only: the sanitizers' reports name file and line (all they symbolize), without
+  # the full debug information that made compiling and linking the PCL-heavy objects slow.
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -gline-tables-only -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -gline-tables-only -DNDEBUG" \
     -DDECLUTTER_SANITIZE=ON -DDECLUTTER_FUZZ=ON
 fi
 start=$(date +%s)
