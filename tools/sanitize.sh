@@ -41,7 +41,12 @@ echo "sanitize.sh: built $build in $(( $(date +%s) - start )) s"
 # Halt on the first finding (ASan's and, compiled in, UBSan's default), leaks included, with the
 # suppressions for Debian's libraries.
 supp="$root/tools/sanitizers"
-export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:suppressions=$supp/asan.supp${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+# alloc_dealloc_mismatch=0: Debian's PCL 1.13 is built as C++14, where Eigen gives its aligned classes
+# (pcl::Supervoxel, ...) an operator new that calls malloc; our C++17 code instantiates the same
+# shared_ptr deleters without it (C++17 over-aligned new), and the dynamic linker binds PCL's calls to
+# ours, so a supervoxel malloc'ed inside libpcl_segmentation is freed by operator delete (glibc's
+# free either way). ASan cannot suppress this check per library; every other check stays on.
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:alloc_dealloc_mismatch=0:suppressions=$supp/asan.supp${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 start=$(date +%s)
