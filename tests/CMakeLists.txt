@@ -90,8 +90,15 @@ endif()
 
 # The installed package works for another project: install into a temporary prefix, build and run
 # tests/install/consumer against it (find_package(declutter), declutter::perception, declutter::pddl).
+# In the sanitizer build the consumer uses the same compiler and links the sanitizers' runtime.
+set(_declutter_consumer_sanitize OFF)
+if(DECLUTTER_SANITIZE)
+  set(_declutter_consumer_sanitize ON)
+endif()
 add_test(NAME "install: a consumer project builds against the installed tree"
          COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DCONSUMER_SANITIZE=${_declutter_consumer_sanitize} -DCONSUMER_CXX=${CMAKE_CXX_COMPILER}
+                 -DCONSUMER_C=${CMAKE_C_COMPILER}
                  -DWORK_DIR=${CMAKE_BINARY_DIR}/test_tmp_install -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
 set_tests_properties("install: a consumer project builds against the installed tree" PROPERTIES TIMEOUT 600)
 

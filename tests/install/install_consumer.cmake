@@ -25,8 +25,15 @@ foreach(f lib/cmake/declutter/declutterConfig.cmake lib/cmake/declutter/declutte
     message(FATAL_ERROR "the install has no ${f}")
   endif()
 endforeach()
+# A sanitizer build (tools/sanitize.sh, -DCONSUMER_SANITIZE=ON) installs instrumented libraries: the
+# consumer is built with the same compiler and links the sanitizers' runtime.
+set(CONSUMER_ARGS "")
+if(CONSUMER_SANITIZE)
+  set(CONSUMER_ARGS "-DCMAKE_CXX_COMPILER=${CONSUMER_CXX}" "-DCMAKE_C_COMPILER=${CONSUMER_C}"
+                    "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
+endif()
 run("configure the consumer" "${CMAKE_COMMAND}" -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/consumer"
-    -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
+    -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}" ${CONSUMER_ARGS})
 run("build the consumer" "${CMAKE_COMMAND}" --build "${WORK_DIR}/consumer")
 run("run the consumer" "${WORK_DIR}/consumer/consumer")
 message(STATUS "${last_output}")

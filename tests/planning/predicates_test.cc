@@ -429,7 +429,10 @@ TEST_CASE("Pushes of tall objects: fingertips low, across the push, so the objec
   // Without the turned pusher, the thesis' one tips the tall box over both ways.
   PredicateConfig thesis;
   thesis.geometry.push_across = false;
-  for (const auto& p : Compute(MakeScene({Box(0, 0.60, 0.0, {0.06, 0.03, 0.11})}), thesis).FindObject("o0")->geometry.push) {
+  // (The state is kept: a range-for over a member reached through the temporary's FindObject() would
+  // read it after its destruction; found by AddressSanitizer.)
+  const SymbolicState thesis_state = Compute(MakeScene({Box(0, 0.60, 0.0, {0.06, 0.03, 0.11})}), thesis);
+  for (const auto& p : thesis_state.FindObject("o0")->geometry.push) {
     CHECK_FALSE(p.across);
     CHECK(p.tips_over);
     CHECK(p.X_BG_start.translation().z() == Approx(0.11 - c.geometry.push_cover_depth_m));
