@@ -25,6 +25,9 @@
 #include "tools/sim_episode.h"
 #ifdef DECLUTTER_WITH_ROS
 #include "control/ros/ros_backend.h"
+#include "control/ros/markers.h"
+#include "control/ros/bag.h"
+#include "control/ros/ros_node.h"
 #endif
 
 namespace declutter::tools {
@@ -72,7 +75,13 @@ constexpr const char* kRunHelp =
     "                        simulation trace at 10 frames per simulated second, the action as a\n"
     "                        caption, the Kinect view inset (H.264; needs ffmpeg; --backend sim only)\n"
     "  --quiet               no per-step progress lines on stderr\n"
-    "  --noise off           clean depth instead of the Kinect noise model\n"
+    "  --noise off           clean depth instead of the Kinect noise model (overrides the Kinect\n"
+    "                        config's noise.enabled)\n"
+    "  --kinect-config FILE  the synthetic Kinect's configuration (intrinsics, renderer, noise model,\n"
+    "                        rgb, labels; the record's \"kinect\" has every field), used by replay too\n"
+    "  --generator-config FILE  with --random: the scene generator's configuration (the fields of\n"
+    "                        `declutter scene generate --config`), over the object set's defaults; N and\n"
+    "                        --too-wide override it\n"
     "  --backend B           sim (default) | ros: the same loop on a real robot (or on `declutter\n"
     "                        sim-bridge`) through RosBackend; needs --config FILE, the RosBackend\n"
     "                        configuration (topics, joint names, limits, tolerances, time-outs, home pose,\n"
@@ -80,7 +89,14 @@ constexpr const char* kRunHelp =
     "                        README \"Running on the real robot\"); no ground truth, so no removal\n"
     "                        metrics; --scene, --random, --seed and --noise belong to the simulator\n"
     "                        (give them to `declutter sim-bridge`)\n"
-    "  --ros-config FILE     with --backend ros: the same as --config\n\n"
+    "  --ros-config FILE     with --backend ros: the same as --config\n"
+    "  --bag FILE.bag        with --backend ros: record the episode's inputs with rosbag (the frames\n"
+    "                        perceived, joint states, arm and gripper commands, CameraInfo, /tf,\n"
+    "                        /tf_static, the markers); `declutter perceive --bag` reads its frames again\n"
+    "  NAME:=VALUE           with --backend ros: ROS arguments for its node (__name:=other, topic\n"
+    "                        remappings /joint_states:=/wam/joint_states, as roslaunch passes them)\n"
+    "  with --backend ros the executor also publishes a visualization_msgs/MarkerArray per step on the\n"
+    "  configuration's markers_topic (default /declutter/markers; launch/declutter.rviz shows it)\n\n"
     "fallback ladder: where the predicates as configured leave no plan (a dense cluster), each step\n"
     "plans again with looser tolerances before it gives up: rung 1 lets a grasp pass a neighbour\n"
     "without clearance and a push drive 1.5 cm deeper into one than it already is, rung 2 3 cm\n"
@@ -174,7 +190,7 @@ control::EpisodeOutcome RunEpisode(const EpisodeSpec& spec, const EpisodeOutputO
 }
 
 // The same loop on a robot behind ROS (RosBackend): no ground truth, so no removal metrics.
-control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const EpisodeSpec& spec,
+control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const std::string& bag_path, const EpisodeSpec& spec,
                                       const EpisodeOutputOptions& output, const std::string& command_line,
                                       control::EpisodeRecord* record) {
 #ifdef DECLUTTER_WITH_ROS
@@ -188,8 +204,24 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const Episo
     control::RosBackend backend(ros);
     const control::Kinematics kinematics;
     control::Executor executor(&backend, nullptr, &kinematics, DefaultWorldSpec(), spec.config);
-    executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) { writer.OnStep(r, a); };
+    std::unique_ptr<control::BagRecorder> bag;
+    if (!bag_path.empty()) {
+      std::vector<std::string> topics = {control::kSensedPointsTopic, control::kSensedCameraInfoTopic,
+                                         ros.joint_states_topic, ros.arm_command_topic, ros.gripper_command_topic,
+                                         ros.camera_info_topic, "/tf", "/tf_static"};
+      if (!ros.markers_topic.empty()) topics.push_back(ros.markers_topic);
+      bag = std::make_unique<control::BagRecorder>(bag_path, topics, control::RosMasterUri(), ros.connect_timeout_s);
+      record->header["bag"] = bag_path;
+    }
+    std::unique_ptr<control::StepMarkerPublisher> markers;
+    if (!ros.markers_topic.empty())
+      markers = std::make_unique<control::StepMarkerPublisher>(ros.markers_topic, ros.base_frame);
+    executor.on_step = [&](const control::EpisodeRecord& r, const control::StepArtifacts& a) {
+      if (markers) markers->OnStep(a);  // before the record is written: RViz sees the step as it ends
+      writer.OnStep(r, a);
+    };
     const control::EpisodeOutcome outcome = executor.Run(record);
+    if (bag) bag->Stop();
     writer.Finish(*record);
     return outcome;
   } catch (const BadInput&) {
@@ -203,7 +235,7 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const Episo
     return control::EpisodeOutcome::kBackendFailure;
   }
 #else
-  (void)ros_config, (void)spec, (void)output, (void)command_line, (void)record;
+  (void)ros_config, (void)bag_path, (void)spec, (void)output, (void)command_line, (void)record;
   throw Error("declutter run --backend ros: built without ROS");  // RunRun checks first
 #endif
 }
@@ -217,11 +249,14 @@ nlohmann::json MergeOptions(nlohmann::json config, const Args& args) {
   return config;
 }
 
-int RunRun(const std::vector<std::string>& tokens) {
+int RunRun(const std::vector<std::string>& all_tokens) {
+  std::vector<std::string> tokens = all_tokens;
+  const std::vector<std::string> ros_args = TakeRosArguments(&tokens);
   Args args(tokens,
             {{"scene"}, {"random"}, {"seed"}, {"planner"}, {"search"}, {"perception"}, {"push"}, {"max-actions"},
              {"config"}, {"executor-config"}, {"out"}, {"images", false}, {"video", false}, {"noise"}, {"backend"},
-             {"ros-config"}, {"too-wide"}, {"object-set"}, {"fast-downward"}, {"quiet", false}},
+             {"ros-config"}, {"too-wide"}, {"object-set"}, {"fast-downward"}, {"quiet", false}, {"kinect-config"},
+             {"generator-config"}, {"bag"}},
             "run");
   args.RequirePositional(0, "no positional arguments");
   const std::string backend = args.Choice("backend", "sim", {"sim", "ros"});
@@ -231,15 +266,23 @@ int RunRun(const std::vector<std::string>& tokens) {
     return static_cast<int>(ExitCode::kUnavailable);
   }
 #endif
+  if (!ros_args.empty() && backend != "ros")
+    throw BadInput("declutter run: '" + ros_args[0] + "' is a ROS argument: it needs --backend ros");
+#ifdef DECLUTTER_WITH_ROS
+  control::SetRosArguments(ros_args);  // remappings and __name for the node RosBackend starts
+#endif
   if (backend == "sim" && args.Has("scene") == args.Has("random"))
     throw BadInput("declutter run: give exactly one of --scene FILE and --random N (see 'declutter run --help')");
   if (args.Has("too-wide") && !args.Has("random"))
     throw BadInput("declutter run: --too-wide shapes a --random scene; give --random N with it");
   if (args.Has("object-set") && !args.Has("random"))
     throw BadInput("declutter run: --object-set chooses the objects of a --random scene; give --random N with it");
-  if (backend == "ros" && (args.Has("scene") || args.Has("random") || args.Has("seed") || args.Has("noise")))
-    throw BadInput("declutter run: --backend ros runs on the robot's table; --scene, --random, --seed and --noise are "
-                   "for the simulator (give them to `declutter sim-bridge`)");
+  if (args.Has("generator-config") && !args.Has("random"))
+    throw BadInput("declutter run: --generator-config shapes a --random scene; give --random N with it");
+  if (backend == "ros" && (args.Has("scene") || args.Has("random") || args.Has("seed") || args.Has("noise") ||
+                           args.Has("kinect-config")))
+    throw BadInput("declutter run: --backend ros runs on the robot's table; --scene, --random, --seed, --noise and "
+                   "--kinect-config are for the simulator (give them to `declutter sim-bridge`)");
   // --config: the executor's config with the simulator, the robot's RosBackend config with ros
   // (issue 9's `declutter run --backend ros --config FILE`); --ros-config is its older name.
   std::string ros_config, executor_config;
@@ -253,13 +296,19 @@ int RunRun(const std::vector<std::string>& tokens) {
     executor_config = args.Str("executor-config", "");
   } else {
     if (args.Has("ros-config")) throw BadInput("declutter run: --ros-config needs --backend ros");
+    if (args.Has("bag")) throw BadInput("declutter run: --bag records a robot's episode over ROS: it needs --backend ros");
     if (args.Has("config") && args.Has("executor-config"))
       throw BadInput("declutter run: with --backend sim --executor-config is another name for --config: give one of them");
     executor_config = args.Has("config") ? args.Str("config", "") : args.Str("executor-config", "");
   }
   EpisodeSpec spec;
   spec.seed = args.Seed("seed", 0);
-  spec.noise = args.Choice("noise", "on", {"on", "off"}) == "on";
+  if (args.Has("kinect-config")) {
+    const std::string path = args.Str("kinect-config", "");
+    spec.kinect = sim::LoadKinectConfig(JsonReader(LoadJsonFile(path), path));
+  }
+  // --noise off wins over the Kinect config's noise.enabled; without it the config's value stands.
+  spec.noise = args.Has("noise") ? args.Choice("noise", "on", {"on", "off"}) == "on" : spec.kinect.noise.enabled;
   std::string name = "ros";
   if (backend == "ros") {
     // The real table: no scene file.
@@ -271,6 +320,10 @@ int RunRun(const std::vector<std::string>& tokens) {
     if (set == sim::ObjectSet::kThesis && args.Has("too-wide"))
       throw BadInput("declutter run: --too-wide shapes the default object set; the thesis set has its own objects");
     sim::GeneratorConfig gen = sim::GeneratorDefaults(set);
+    if (args.Has("generator-config")) {
+      const std::string path = args.Str("generator-config", "");
+      gen = sim::GeneratorConfig::FromJson(LoadJsonFile(path), path, gen);
+    }
     gen.num_objects = static_cast<int>(args.IntInRange("random", 6, 1, 20));
     gen.too_wide_fraction = args.Double("too-wide", gen.too_wide_fraction);
     if (!(gen.too_wide_fraction >= 0 && gen.too_wide_fraction <= 1))
@@ -307,7 +360,7 @@ int RunRun(const std::vector<std::string>& tokens) {
   control::EpisodeRecord record;
   control::EpisodeOutcome outcome;
   if (backend == "ros") {
-    outcome = RunRosEpisode(ros_config, spec, output, command_line, &record);
+    outcome = RunRosEpisode(ros_config, args.Str("bag", ""), spec, output, command_line, &record);
   } else {
     outcome = RunEpisode(spec, output, command_line, &record, quiet);
   }
@@ -343,6 +396,7 @@ int RunReplay(const std::vector<std::string>& tokens) {
   r.Required("seed", &spec.seed);
   r.Required("noise", &spec.noise);
   if (!r.Has("scene") || !r.Has("config")) r.Fail("scene", "the record has no scene or config: not an episode record");
+  if (r.Has("kinect")) spec.kinect = sim::LoadKinectConfig(r.Child("kinect"));
   spec.scene_json = recorded["scene"];
   spec.scene = sim::SceneFromJson(spec.scene_json, path + ": $.scene", DefaultWorldSpec());
   spec.config_json = recorded["config"];

@@ -7,7 +7,8 @@
 //   declutter-scene  scene, info                                       (MuJoCo physics, no renderer)
 //   declutter-core   run, replay, batch, merge, report, perceive, predicates, render, the other benches
 //                    (MuJoCo, the off-screen renderer, PCL without its VTK parts, FCL)
-//   declutter-ros    sim-bridge, bench ros, run --backend ros          (ROS 1)
+//   declutter-ros    sim-bridge, robot-description, bench ros, run --backend ros,
+//                    perceive/predicates --bag                         (ROS 1)
 //
 // The table below must name every command and bench area of those programs with the summary they
 // register; tests/tools/cli_dispatch_test.cc checks it against each program's `--commands`.
@@ -47,6 +48,7 @@ const std::vector<Route>& Commands() {
       {"replay", "core", "re-run a recorded episode and check it reproduces"},
       {"report", "core", "write a static HTML report of an episode or a batch"},
       {"run", "core", "run one clearing episode in the simulator and record it"},
+      {"robot-description", "ros", "print the WAM + gripper + camera URDF for robot_state_publisher and RViz"},
       {"scene", "scene", "generate a random clutter scene, or check a scene file"},
       {"sim-bridge", "ros", "run the simulated world as a ROS node behaving like the real robot's drivers"},
       {"validate", "plan", "check a plan against a PDDL domain and problem"},
@@ -84,7 +86,7 @@ void PrintTopHelp() {
       "(a Barrett WAM with a two-finger gripper, a Kinect looking down, MuJoCo physics).\n\n"
       "usage: declutter <command> [options]    (declutter <command> --help for details)\n\n"
       "commands:\n");
-  for (const Route& r : Commands()) std::printf("  %-12s %s\n", r.name, r.summary);
+  for (const Route& r : Commands()) std::printf("  %-17s %s\n", r.name, r.summary);
   std::printf(
       "\nexit codes: 0 ok, 1 internal error, 2 bad input, 3 no plan / not cleared, 4 time or step budget,\n"
       "            5 backend failure, 6 optional tool unavailable, 7 mismatch (validate, replay),\n"
@@ -132,6 +134,11 @@ std::string ProgramFor(const std::vector<std::string>& args) {
     // `run --backend ros` drives a robot over ROS: only declutter-ros links it.
     for (std::size_t i = 1; i < args.size(); ++i)
       if (args[i] == "--backend=ros" || (args[i] == "--backend" && i + 1 < args.size() && args[i + 1] == "ros")) program = "ros";
+  }
+  if (name == "perceive" || name == "predicates") {
+    // `--bag FILE` reads a rosbag: only declutter-ros links ROS.
+    for (std::size_t i = 1; i < args.size(); ++i)
+      if (args[i] == "--bag" || args[i].rfind("--bag=", 0) == 0) program = "ros";
   }
   return ExeDir() + "/libexec/declutter-" + program;
 }
