@@ -25,6 +25,27 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # Executables record only the shared libraries they call (issue 16: a command loads what it uses).
 add_link_options(-Wl,--as-needed)
 
+# Sanitizers (README "Sanitizers and fuzzing"): AddressSanitizer + UndefinedBehaviorSanitizer over
+# everything built here; undefined behaviour stops the program (no recovery). The CI builds the suite
+# this way in build-asan/ (tools/sanitize.sh) after the Release suite.
+option(DECLUTTER_SANITIZE "Build with -fsanitize=address,undefined (halt on the first finding)" OFF)
+if(DECLUTTER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  # Debug information names paths relative to the source tree, so that ccache (CCACHE_BASEDIR above)
+  # shares the objects of this -g build between clones and worktrees: without a prefix map it hashes
+  # the working directory of every compilation that emits debug information.
+  add_compile_options("-fdebug-prefix-map=${CMAKE_SOURCE_DIR}=.")
+endif()
+# libFuzzer harnesses (fuzz/): needs clang; every library gets libFuzzer's coverage instrumentation.
+option(DECLUTTER_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
+if(DECLUTTER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DECLUTTER_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
@@ -105,3 +126,6 @@ install(FILES "${CMAKE_BINARY_DIR}/declutterConfig.cmake" "${CMAKE_BINARY_DIR}/d
 
 enable_testing()
 add_subdirectory(tests)
+if(DECLUTTER_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,8 +1,11 @@
 #include "common/png_io.h"
 
 #include <png.h>
+#include <sys/stat.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "common/error.h"
@@ -30,7 +33,7 @@ using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 void WritePng(const std::string& path, int width, int height, int bit_depth, int color_type,
               const std::uint8_t* rows, std::size_t row_bytes) {
   FilePtr f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw Error(path + ": cannot open for writing");
+  if (!f) throw OutputError(path + ": cannot open for writing (" + std::strerror(errno) + ")");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
@@ -39,7 +42,7 @@ void WritePng(const std::string& path, int width, int height, int bit_depth, int
   }
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw Error(path + ": PNG write failed");
+    throw OutputError(path + ": PNG write failed");
   }
   png_init_io(png, f.get());
   png_set_IHDR(png, info, width, height, bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
@@ -49,6 +52,16 @@ void WritePng(const std::string& path, int width, int height, int bit_depth, int
   for (int v = 0; v < height; ++v) png_write_row(png, const_cast<png_bytep>(rows + v * row_bytes));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+  // stdio buffers: a full disk shows at the flush or the close, which must not pass unnoticed.
+  const bool flushed = std::fflush(f.get()) == 0 && !std::ferror(f.get());
+  const int flush_errno = errno;
+  const bool closed = std::fclose(f.release()) == 0;
+  if (!flushed || !closed) {
+    const std::string why = std::strerror(flushed ? errno : flush_errno);
+    struct stat st;
+    if (stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) std::remove(path.c_str());  // no partial file
+    throw OutputError(path + ": write error (" + why + ")");
+  }
 }
 
 }  // namespace
@@ -82,7 +95,7 @@ std::vector<std::uint8_t> ReadPng(const std::string& path, bool gray16, int* wid
   }
   // The pixels live in `out`, constructed before setjmp: a libpng error (a truncated or corrupt
   // file) longjmps back here, and the exception thrown from here destroys `out` (a vector
-  // constructed after the setjmp would be skipped by the longjmp and leak: found by fuzzing).
+  // constructed after the setjmp would be skipped by the longjmp and leak: found by fuzz/frame).
   std::vector<std::uint8_t> out;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);

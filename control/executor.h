@@ -254,7 +254,7 @@ class Executor {
   bool Decide();
   void Execute(const Action& action, const MotionResult& motion);
   void RecordStep();
-  void End(EpisodeOutcome outcome);
+  void End(EpisodeOutcome outcome, const std::string& error = "");
   void EndWithBackendFailure(const BackendFailure& e);
   void UpdateMetrics();
 

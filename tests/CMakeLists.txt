@@ -90,7 +90,23 @@ endif()
 
 # The installed package works for another project: install into a temporary prefix, build and run
 # tests/install/consumer against it (find_package(declutter), declutter::perception, declutter::pddl).
+# In the sanitizer build the consumer uses the same compiler and links the sanitizers' runtime.
+set(_declutter_consumer_sanitize OFF)
+if(DECLUTTER_SANITIZE)
+  set(_declutter_consumer_sanitize ON)
+endif()
 add_test(NAME "install: a consumer project builds against the installed tree"
          COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DCONSUMER_SANITIZE=${_declutter_consumer_sanitize} -DCONSUMER_CXX=${CMAKE_CXX_COMPILER}
+                 -DCONSUMER_C=${CMAKE_C_COMPILER}
                  -DWORK_DIR=${CMAKE_BINARY_DIR}/test_tmp_install -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
 set_tests_properties("install: a consumer project builds against the installed tree" PROPERTIES TIMEOUT 600)
+
+# The sanitizer stage runs last in the Release suite (cmake/sanitizers_test.cmake.in, tools/sanitize.sh).
+# There (build-asan/) every test runs except repeats of long end-to-end runs, left to this suite (README
+# "What the sanitizer suite leaves to the Release suite"): the labels "regression" and "slurm" and the
+# tests named "tools:batch: " and "ros:An episode" (tools/sanitize.sh, DECLUTTER_SANITIZE_EXCLUDE).
+if(NOT DECLUTTER_SANITIZE AND NOT DECLUTTER_FUZZ)
+  configure_file("${CMAKE_SOURCE_DIR}/cmake/sanitizers_test.cmake.in" "${CMAKE_CURRENT_BINARY_DIR}/sanitizers_test.cmake" @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_BINARY_DIR}/sanitizers_test.cmake")
+endif()

@@ -60,8 +60,10 @@ constexpr const char* kHelp =
     "writes DIR/frames.json and per frame DIR/frame_K/ with report.json, segmentation_camera.png,\n"
     "segmentation_top.png and object_K.pcd (no ground truth, so no evaluation).\n"
     "\n"
-    "exit codes: 0 done (also when the pipeline reports a status other than ok: see report.json),\n"
-    "            2 bad scene, config or arguments, 1 internal error\n"
+    "exit codes: 0 segmented (with --bag: every frame), 8 the pipeline reported a status other than ok\n"
+    "            (no table in view, no valid depth; with --bag: for at least one frame; report.json and\n"
+    "            the pictures are written all the same), 2 bad scene, bag, config or arguments,\n"
+    "            6 --bag in a build without ROS, 1 internal error\n"
     "\n"
     "examples:\n"
     "  declutter perceive scenes/adjacent_pair.json --out /tmp/perceive\n"
@@ -87,6 +89,7 @@ int PerceiveBag(const Args& args) {
   std::filesystem::remove_all(scratch, ec);
   const long only = args.Has("frame") ? args.IntInRange("frame", 0, 0, static_cast<long>(frames.size()) - 1) : -1;
   nlohmann::json index = nlohmann::json::array();
+  std::size_t not_ok = 0;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     if (only >= 0 && static_cast<long>(k) != only) continue;
     const perception::SegmentationResult r = perception::SegmentTabletop(frames[k], config);
@@ -113,11 +116,14 @@ int PerceiveBag(const Args& args) {
     for (const auto& o : r.scene.objects) std::printf(" [%zu points]", o.points_B.size());
     std::printf("\n");
     index.push_back({{"frame", k}, {"dir", dir}, {"status", perception::ToString(r.status)}, {"objects", r.scene.objects.size()}});
+    if (r.status != perception::PerceptionStatus::kOk) ++not_ok;
   }
   WriteTextFile(out + "/frames.json", index.dump(2) + "\n");
   std::printf("%s: %zu frames; wrote %s/frames.json and %s/frame_K/ (report.json, segmentation images, PCD files)\n",
               bag.c_str(), frames.size(), out.c_str(), out.c_str());
-  return static_cast<int>(ExitCode::kOk);
+  if (not_ok > 0) std::printf("%s: %zu of %zu segmented frames with a status other than ok\n", bag.c_str(), not_ok,
+                                index.size());
+  return static_cast<int>(not_ok == 0 ? ExitCode::kOk : ExitCode::kPerceptionFailed);
 #else
   (void)config;
   std::fprintf(stderr, "perceive: --bag needs a build with ROS (tools/setup.sh installs it)\n");
@@ -185,7 +191,7 @@ int RunPerceive(const std::vector<std::string>& tokens) {
               t.wall_ms, run.render_ms);
   std::printf("wrote %s/report.json, segmentation_camera.png, segmentation_top.png, labels_truth.png, %zu PCD files\n",
               out.c_str(), r.scene.objects.size());
-  return static_cast<int>(ExitCode::kOk);
+  return static_cast<int>(r.status == perception::PerceptionStatus::kOk ? ExitCode::kOk : ExitCode::kPerceptionFailed);
 }
 
 const bool kRegistered =

@@ -102,10 +102,12 @@ constexpr const char* kRunHelp =
     "without clearance and a push drive 1.5 cm deeper into one than it already is, rung 2 3 cm\n"
     "(executor config \"relaxations\"; [] turns the ladder off). Such actions are counted as\n"
     "relaxed_actions and marked in the images.\n\n"
-    "exit codes: 0 table cleared; 3 objects left (no plan, budget, repeated state, missed objects); 4 time budget;\n"
-    "            5 backend failure or perception failure (with --backend ros also: no master, no joint\n"
-    "            states, the master went away); 2 bad input; 6 --backend ros in a build without ROS;\n"
-    "            1 internal error\n\n"
+    "exit codes: 0 table cleared; 3 objects left (no plan, repeated layout, missed objects); 4 a budget\n"
+    "            ran out (action budget --max-actions, wall or simulated time); 5 backend failure (physics\n"
+    "            blow-up; with --backend ros also: no master, no joint states, the master went away, no\n"
+    "            frame); 8 perception failed (no table in view, no valid depth, a malformed frame from the\n"
+    "            sensor: recorded as outcome perception_failed); 2 bad input; 6 --backend ros in a build\n"
+    "            without ROS; 1 internal error\n\n"
     "examples:\n"
     "  declutter run --random 6 --seed 1 --images --out episodes/demo\n"
     "  declutter run --scene scenes/thesis_fig1_5.json --perception ground-truth\n"
@@ -122,10 +124,11 @@ int ExitCodeFor(control::EpisodeOutcome outcome) {
   switch (outcome) {
     case control::EpisodeOutcome::kCleared: return static_cast<int>(ExitCode::kOk);
     case control::EpisodeOutcome::kWallTimeBudget:
-    case control::EpisodeOutcome::kSimTimeBudget: return static_cast<int>(ExitCode::kTimeout);
-    case control::EpisodeOutcome::kBackendFailure:
-    case control::EpisodeOutcome::kPerceptionFailed: return static_cast<int>(ExitCode::kBackendFailure);
-    default: return static_cast<int>(ExitCode::kNoPlan);
+    case control::EpisodeOutcome::kSimTimeBudget:
+    case control::EpisodeOutcome::kActionBudget: return static_cast<int>(ExitCode::kTimeout);
+    case control::EpisodeOutcome::kBackendFailure: return static_cast<int>(ExitCode::kBackendFailure);
+    case control::EpisodeOutcome::kPerceptionFailed: return static_cast<int>(ExitCode::kPerceptionFailed);
+    default: return static_cast<int>(ExitCode::kNoPlan);  // no plan, repeated layout, objects missed
   }
 }
 
@@ -225,8 +228,7 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const std::
     throw;
   } catch (const Error& e) {
     // The robot's side failed (no master, no joint states, the master went away, no frame): a backend
-    // failure, recorded with what happened so far.
-    std::fprintf(stderr, "declutter run: backend ros: %s\n", e.what());
+    // failure, recorded with what happened so far (RunRun prints metrics.error).
     record->outcome = control::ToString(control::EpisodeOutcome::kBackendFailure);
     record->metrics["error"] = e.what();
     writer.Finish(*record);
@@ -378,6 +380,9 @@ int RunRun(const std::vector<std::string>& all_tokens) {
                 m.value("wall_time_s", 0.0));
   }
   std::printf("record: %s/episode.json%s\n", output.dir.c_str(), output.images ? " (images: contact_sheet.png)" : "");
+  // Why a backend or perception failure ended the episode (also in the record's metrics.error).
+  if (m.contains("error") && m["error"].is_string())
+    std::fprintf(stderr, "declutter run: %s: %s\n", record.outcome.c_str(), m["error"].get<std::string>().c_str());
   return ExitCodeFor(outcome);
 }
 

@@ -61,6 +61,7 @@ const std::vector<Route>& Benches() {
       {"episodes", "core", "full clearing episodes over seeded random scenes"},
       {"grasp-width", "core", "physical grasps of boxes near the gripper's opening"},
       {"ik", "core", "IK solve rate and time (TRAC-IK protocol)"},
+      {"memory", "core", "resident memory over many steps in one process (leaks over time)"},
       {"motion", "core", "grasp/push motion build time, sim real-time factor, trial success"},
       {"perception", "core", "segmentation accuracy vs ground truth and per-stage times"},
       {"planner", "plan", "built-in planner on random table-clearing problems"},
@@ -87,8 +88,9 @@ void PrintTopHelp() {
       "commands:\n");
   for (const Route& r : Commands()) std::printf("  %-17s %s\n", r.name, r.summary);
   std::printf(
-      "\nexit codes: 0 ok, 1 internal error, 2 bad input, 3 no plan / not cleared, 4 time-out,\n"
-      "            5 backend failure, 6 optional tool unavailable, 7 mismatch (validate, replay)\n"
+      "\nexit codes: 0 ok, 1 internal error, 2 bad input, 3 no plan / not cleared, 4 time or step budget,\n"
+      "            5 backend failure, 6 optional tool unavailable, 7 mismatch (validate, replay),\n"
+      "            8 perception failed (no table in view, unusable depth frame)\n"
       "data files are read from %s (override with DECLUTTER_DATA_DIR)\n",
       declutter::DataRoot().c_str());
 }

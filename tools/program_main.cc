@@ -83,6 +83,10 @@ int main(int argc, char** argv) {
   } catch (const declutter::BadInput& e) {
     std::fprintf(stderr, "declutter: error: %s\n", e.what());
     return static_cast<int>(ExitCode::kBadInput);
+  } catch (const declutter::OutputError& e) {
+    // Disk full, a read-only or vanished output folder: what was written before stays.
+    std::fprintf(stderr, "declutter: cannot write output: %s\n", e.what());
+    return static_cast<int>(ExitCode::kInternalError);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "declutter: internal error: %s\n", e.what());
     return static_cast<int>(ExitCode::kInternalError);

@@ -1,5 +1,8 @@
 #include "tools/sim_episode.h"
 
+#include <cstdio>
+
+#include "common/error.h"
 #include "common/hash.h"
 #include "common/json_reader.h"
 #include "common/paths.h"
@@ -76,7 +79,13 @@ std::string SimEpisode::Finish() {
 void SimEpisode::FinishCrashed() {
   world_->set_step_observer({});
   record_.outcome = "crashed";
-  if (writer_) writer_->Finish(record_);  // keep what was recorded so far
+  if (!writer_) return;
+  try {
+    writer_->Finish(record_);  // keep what was recorded so far
+  } catch (const OutputError& e) {
+    // The disk is full (or the folder gone): the record of the last step written stays as it was.
+    std::fprintf(stderr, "declutter: could not write the final record: %s\n", e.what());
+  }
 }
 
 }  // namespace declutter::tools

@@ -124,10 +124,11 @@ struct RosBackend::Impl {
                   "\": refusing to start (set camera_frame, or use camera_pose_source \"tf\")");
   }
 
-  /// X_BC for a frame in `frame_id` stamped `stamp`; throws Error on a frame other than the one checked at start.
+  /// X_BC for a frame in `frame_id` stamped `stamp`; throws SensorFailure on a frame other than the
+  /// one checked at start, Error when tf does not know the camera.
   Eigen::Isometry3d CameraPose(const std::string& frame_id, const ros::Time& stamp, const std::string& topic) {
     if (frame_id != camera_frame)
-      throw Error("the depth frame on " + topic + " is in frame \"" + frame_id + "\", not in the camera frame \"" +
+      throw SensorFailure("the depth frame on " + topic + " is in frame \"" + frame_id + "\", not in the camera frame \"" +
                   camera_frame + "\" " +
                   (c.camera_pose_source == RosCameraPoseSource::kTf ? std::string("checked at start")
                                                                     : std::string("of the configuration (camera_frame)")) +
@@ -169,14 +170,14 @@ struct RosBackend::Impl {
   }
 
   void ThrowIfBroken() const {
-    if (broken) throw Error("RosBackend is stopped: " + broken_reason);
+    if (broken) throw BackendFailure("RosBackend is stopped: " + broken_reason);
   }
 
   /// Declares the connection broken after a stop; throws.
   [[noreturn]] void Break(const std::string& reason) {
     broken = true;
     broken_reason = reason;
-    throw Error(reason);
+    throw BackendFailure(reason);
   }
 
   /// Checks the master at most every master_check_period_s; false if it is gone.
@@ -193,7 +194,7 @@ struct RosBackend::Impl {
     while (!(have_arm && SecondsSince(arm_received) <= c.joint_state_timeout_s)) {
       if (cv.wait_until(lock, deadline) == std::cv_status::timeout &&
           !(have_arm && SecondsSince(arm_received) <= c.joint_state_timeout_s)) {
-        throw Error("no joint states for the arm joints (" + c.joint_names[0] + ", ...) on " + c.joint_states_topic +
+        throw BackendFailure("no joint states for the arm joints (" + c.joint_names[0] + ", ...) on " + c.joint_states_topic +
                     " within " + Num(c.connect_timeout_s) + " s");
       }
     }
@@ -358,7 +359,7 @@ JointVector RosBackend::joints() {
 double RosBackend::gripper_opening_m() {
   std::lock_guard<std::mutex> lock(impl_->mu);
   if (!impl_->have_gripper)
-    throw Error("no joint states for the gripper joints (" + impl_->c.gripper_joint_names[0] + ", ...) on " +
+    throw BackendFailure("no joint states for the gripper joints (" + impl_->c.gripper_joint_names[0] + ", ...) on " +
                 impl_->c.joint_states_topic);
   return impl_->opening_m;
 }
@@ -418,7 +419,7 @@ GripperReport RosBackend::gripper(GripperCommand command) {
     if (!m.MasterOk()) {
       m.broken = true;
       m.broken_reason = "the ROS master at " + RosMasterUri() + " went away during a gripper command";
-      throw Error(m.broken_reason);
+      throw BackendFailure(m.broken_reason);
     }
     const double now = m.Elapsed(start_ros, start);
     if (have && age_s <= m.c.joint_state_timeout_s) {
@@ -447,7 +448,7 @@ perception::DepthFrame RosBackend::sense() {
   m.ThrowIfBroken();
   // Like SimBackend: bring the arm home (out of the camera's view) first.
   const ExecutionReport h = home();
-  if (!h.reached) throw Error("sense(): could not bring the arm home: " + h.message);
+  if (!h.reached) throw BackendFailure("sense(): could not bring the arm home: " + h.message);
   // Subscribing to the depth topic needs the master.
   if (!m.MasterOk(/*force=*/true)) m.Break("stopped: the ROS master at " + RosMasterUri() + " is gone; no frame can come");
   ros::Time after;
@@ -501,7 +502,7 @@ perception::DepthFrame RosBackend::sense() {
       lock.unlock();
       a.shutdown();
       b.shutdown();
-      throw Error("no depth frame on " + (points ? m.c.points_topic : m.c.depth_image_topic + " + " + m.c.camera_info_topic) +
+      throw BackendFailure("no depth frame on " + (points ? m.c.points_topic : m.c.depth_image_topic + " + " + m.c.camera_info_topic) +
                   " stamped after " + Num(after.toSec()) + " within sense_timeout_s " + Num(m.c.sense_timeout_s) + " s");
     }
   }
@@ -509,9 +510,24 @@ perception::DepthFrame RosBackend::sense() {
   b.shutdown();
   const std::string& frame_id = points ? cloud->header.frame_id : image->header.frame_id;
   const ros::Time stamp = points ? cloud->header.stamp : image->header.stamp;
-  const Eigen::Isometry3d X_BC = m.CameraPose(frame_id, stamp, points ? m.c.points_topic : m.c.depth_image_topic);
-  perception::DepthFrame frame = points ? DepthFrameFromCloud(*cloud, m.c.intrinsics, X_BC)
-                                        : DepthFrameFromImage(*image, *info, X_BC);
+  const std::string& topic = points ? m.c.points_topic : m.c.depth_image_topic;
+  // A frame that cannot be placed (another frame_id than the one checked at start) or a malformed
+  // message from the camera's driver is the sensor's failure, not the user's bad input; tf that no
+  // longer knows the camera is the backend's.
+  Eigen::Isometry3d X_BC;
+  try {
+    X_BC = m.CameraPose(frame_id, stamp, topic);
+  } catch (const SensorFailure&) {
+    throw;
+  } catch (const Error& e) {
+    throw BackendFailure(e.what());
+  }
+  perception::DepthFrame frame;
+  try {
+    frame = points ? DepthFrameFromCloud(*cloud, m.c.intrinsics, X_BC) : DepthFrameFromImage(*image, *info, X_BC);
+  } catch (const BadInput& e) {
+    throw SensorFailure("unusable frame from " + topic + ": " + e.what());
+  }
   frame.metadata["camera_frame"] = frame_id;
   // What was perceived, for a recorder (nothing is serialized while nobody subscribes).
   if (m.sensed_pub.getNumSubscribers() > 0) {

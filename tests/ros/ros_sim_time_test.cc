@@ -89,9 +89,9 @@ TEST_CASE("declutter run --backend ros publishes a MarkerArray per step with the
 
 TEST_CASE("On simulated time at 2x and at 0.5x real time the episode takes the same actions") {
   // The first two of the episode's three grasps (the 0.5x run takes twice the simulated time in wall-clock
-  // time: the action budget keeps the test near 45 s); exit code 3: the action budget ended it.
-  const nlohmann::json fast = SimTimeEpisode(2.0, "episode_rtf2", nullptr, " --max-actions 2", 3);
-  const nlohmann::json slow = SimTimeEpisode(0.5, "episode_rtf05", nullptr, " --max-actions 2", 3);
+  // time: the action budget keeps the test near 45 s); exit code 4: the action budget ended it.
+  const nlohmann::json fast = SimTimeEpisode(2.0, "episode_rtf2", nullptr, " --max-actions 2", 4);
+  const nlohmann::json slow = SimTimeEpisode(0.5, "episode_rtf05", nullptr, " --max-actions 2", 4);
   CHECK(fast.at("outcome") == "action_budget");
   CHECK(Actions(fast).size() == 2);
   CHECK(Actions(slow) == Actions(fast));
