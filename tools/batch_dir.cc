@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -62,7 +63,35 @@ nlohmann::json BatchConfig(const BatchOptions& options) {
     }
     run["--" + name] = takes_value ? nlohmann::json(value) : nlohmann::json(true);
   }
-  return {{"objects", {options.objects_min, options.objects_max}}, {"run", run}, {"files", files}};
+  if (options.scenes.empty()) return {{"objects", {options.objects_min, options.objects_max}}, {"run", run}, {"files", files}};
+  // A batch over scene files: their contents decide the episodes (a file that cannot be read hashes
+  // as such; its episode is recorded as bad input).
+  nlohmann::json scenes = nlohmann::json::array();
+  for (const std::string& path : options.scenes) {
+    std::string hash = "unreadable";
+    try {
+      hash = HashHex(ReadTextFile(path));
+    } catch (const Error&) {
+    }
+    scenes.push_back({{"file", std::filesystem::path(path).filename().string()}, {"content_hash", hash}});
+  }
+  return {{"scenes", scenes}, {"run", run}, {"files", files}};
+}
+
+std::vector<std::string> SceneFilesIn(const std::string& dir) {
+  std::error_code ec;
+  std::vector<std::string> files;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto ends_with = [&](const std::string& suffix) {
+      return name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    if (ends_with(".json") && !ends_with(".expect.json")) files.push_back(it->path().string());
+  }
+  if (ec) throw BadInput("declutter batch: --scenes " + dir + ": cannot read the folder (" + ec.message() + ")");
+  if (files.empty()) throw BadInput("declutter batch: --scenes " + dir + ": no scene files (*.json) in it");
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 std::vector<std::string> ConfigDifferences(const nlohmann::json& a, const nlohmann::json& b) {

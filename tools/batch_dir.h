@@ -32,7 +32,14 @@ struct BatchOptions {
   double episode_timeout_s = 900.0;       ///< an episode's process is killed after this long
   bool retry_failed = false;              ///< re-run episodes recorded as crashed or killed
   std::vector<std::string> run_options;   ///< extra `declutter run` options, as tokens
+  /// Scene files (batch --scenes): episode i runs scenes[i] with seed + i instead of a random scene
+  /// (count = scenes.size(); objects_min/max unused). Empty: random scenes.
+  std::vector<std::string> scenes;
 };
+
+/// The scene files of `batch --scenes DIR`: DIR's `*.json` files, sorted by name, without the
+/// regression suite's `*.expect.json`. Throws BadInput if DIR cannot be read or holds none.
+std::vector<std::string> SceneFilesIn(const std::string& dir);
 
 /// Runs the batch into options.out (resuming what is there; progress on stderr; out/summary.json at
 /// the end, over every episode of the directory). Throws BadInput for a configuration other than

@@ -219,8 +219,8 @@ std::string FormatSummary(const BatchSummary& s) {
   row("backtracks", std::to_string(s.backtracks));
   row("push loops broken", std::to_string(s.loop_breaks));
   row("actions on a relaxed rung", std::to_string(s.relaxed_actions));
-  row("episodes crashed, killed or lost", std::to_string(s.crashed) +
-                                              (s.crashed > 0 ? " (their objects counted as not removed)" : ""));
+  row("episodes not finished", std::to_string(s.crashed) +
+                                   (s.crashed > 0 ? " (outcomes above; their objects counted as not removed)" : ""));
   row("mean wall time per action", (std::snprintf(buf, sizeof buf, "%.2f s", Ratio(s.wall_time_s, s.actions)), std::string(buf)));
   for (const auto& [name, t] : s.stage_time_s) {
     char v[64];

@@ -32,6 +32,7 @@
 #include "common/rng.h"
 #include "common/stats.h"
 #include "control/executor.h"
+#include "sim/scene_io.h"
 #include "tools/batch_dir.h"
 #include "tools/batch_summary.h"
 #include "tools/cli.h"
@@ -44,13 +45,19 @@ namespace {
 
 constexpr const char* kBatchHelp =
     "usage: declutter batch --count K --objects A..B --seed S --out DIR [--jobs J] [--shard I/N]\n"
-    "                       [--episode-timeout SEC] [--retry-failed] [run options]\n\n"
+    "                       [--episode-timeout SEC] [--retry-failed] [run options]\n"
+    "       declutter batch --scenes SCENE_DIR [--count K] --seed S --out DIR [same options]\n\n"
     "Runs K seeded random clearing episodes (each a `declutter run --random N --seed S_i` in its own\n"
     "process, so a crash ends one episode, not the batch). Episode i (0-based) uses seed S + i and a\n"
     "number of objects drawn from A..B with that seed. Every episode adds one JSON line to\n"
     "DIR/results.jsonl; its record is in DIR/episodes/seed_<S_i>/. DIR/batch.json holds the batch's\n"
     "configuration and its hash. At the end the summary table (rates with 95% intervals) is printed\n"
     "and written to DIR/summary.json.\n\n"
+    "With --scenes SCENE_DIR the episodes run scene files instead: SCENE_DIR's *.json files sorted by\n"
+    "name (not *.expect.json, the regression goldens), episode i the i-th file (`declutter run --scene\n"
+    "FILE --seed S_i`; --count K: only the first K). The files' contents go into the configuration hash.\n"
+    "A file the scene loader refuses is that episode's bad input: its line has outcome bad_input and\n"
+    "the loader's message, no process runs, and the batch goes on.\n\n"
     "Resumable: running the same command into the same DIR again runs only the episodes without a\n"
     "finished record (those never started, or interrupted when the batch itself was killed); an\n"
     "episode that crashed or was killed on its time-out is re-run only with --retry-failed (its old\n"
@@ -68,6 +75,7 @@ constexpr const char* kBatchHelp =
     "                         DIR per shard); combine the shards' outputs with `declutter merge`\n"
     "  --episode-timeout SEC  kill an episode's process after SEC wall seconds (default 900)\n"
     "  --retry-failed         also re-run episodes recorded as crashed or killed\n"
+    "  --scenes SCENE_DIR     run SCENE_DIR's scene files (see above) instead of random scenes\n"
     "run options passed to every episode (see `declutter run --help`): --planner, --search,\n"
     "  --fast-downward (--planner fast-downward where no Fast Downward is found: exit 6 before any\n"
     "  episode starts),\n"
@@ -76,7 +84,8 @@ constexpr const char* kBatchHelp =
     "  Their values (and the config files' contents, validated before the first episode) make the\n"
     "  configuration hash; --images and --video do not change results and are left out of it.\n\n"
     "exit codes: 0 every episode finished (any outcome); 1 some episode crashed or was killed;\n"
-    "            2 bad input (also: an episode rejected the run options; DIR holds another\n"
+    "            2 bad input (also: an episode rejected the run options, or only bad-input\n"
+    "            episodes did not finish: scene files refused; DIR holds another\n"
     "            configuration; another batch is writing DIR); 6 an episode needs a missing tool;\n"
     "            143 the batch was terminated (SIGTERM; re-run to complete it)\n\n"
     "example:\n"
@@ -107,6 +116,8 @@ struct Job {
   std::uint64_t seed = 0;
   int objects = 0;
   std::string dir;  // relative to the batch directory
+  std::string scene;        // batch --scenes: the scene file
+  std::string scene_error;  // batch --scenes: why the scene file was refused (then no process runs)
   pid_t pid = -1;
   std::chrono::steady_clock::time_point start;
 };
@@ -125,6 +136,7 @@ nlohmann::json ResultLine(const Job& job, const std::string& out, const std::str
                           const ProcessStatus& status, bool killed, double wall_s) {
   nlohmann::json line = {{"index", job.index}, {"seed", job.seed}, {"objects", job.objects}, {"dir", job.dir},
                          {"config_hash", config_hash}, {"process_wall_time_s", wall_s}};
+  if (!job.scene.empty()) line["scene"] = job.scene;
   if (killed) {
     line["outcome"] = "killed_timeout";
   } else if (!status.exited) {
@@ -213,7 +225,8 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
   nlohmann::json batch = {{"format", kBatchFormat},
                           {"config", config},
                           {"config_hash", config_hash},
-                          {"objects", {options.objects_min, options.objects_max}},
+                          {"objects", options.scenes.empty() ? nlohmann::json{options.objects_min, options.objects_max}
+                                                             : nlohmann::json()},
                           {"parts", {{{"seed", options.seed}, {"count", options.count}, {"shard", options.shard},
                                       {"shards", options.shards}}}},
                           {"run_options", options.run_options},
@@ -251,7 +264,18 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
     Job job;
     job.index = i;
     job.seed = options.seed + static_cast<std::uint64_t>(i);
-    job.objects = ObjectsForSeed(job.seed, options.objects_min, options.objects_max);
+    if (options.scenes.empty()) {
+      job.objects = ObjectsForSeed(job.seed, options.objects_min, options.objects_max);
+    } else {
+      // Read here with the loader `run --scene` uses: a file it refuses is that episode's bad input,
+      // recorded as such, and the batch goes on.
+      job.scene = options.scenes.at(static_cast<std::size_t>(i));
+      try {
+        job.objects = static_cast<int>(sim::LoadScene(job.scene).objects.size());
+      } catch (const BadInput& e) {
+        job.scene_error = e.what();
+      }
+    }
     job.dir = "episodes/seed_" + std::to_string(job.seed);
     auto it = line_of_seed.find(job.seed);
     if (it != line_of_seed.end()) {
@@ -319,6 +343,22 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
   auto elapsed = [&](std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
   };
+  // Appends an ended episode's line to results.jsonl.
+  auto append = [&](const Job& job, const nlohmann::json& line) {
+    results << line.dump() << "\n" << std::flush;
+    // hardening: a line that cannot be appended (disk full) stops the batch with what is recorded so
+    // far; the episodes still running are stopped (their records stay in their folders).
+    if (!results) {
+      for (const auto& [pid, running_job] : running) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
+      throw OutputError(results_path + ": cannot append the line of episode seed " + std::to_string(job.seed) + " (" +
+                        (FileSystemFull(options.out) ? "disk full" : "write error") + ")");
+    }
+    ++written;
+    PrintProgress("batch", done, pending.size(), elapsed(t0));
+  };
   auto finish = [&](const Job& job, const ProcessStatus& status, bool killed) {
     ++done;
     if (!killed && !status.exited && (status.signal == SIGTERM || status.signal == SIGINT || status.signal == SIGHUP)) {
@@ -339,20 +379,7 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
       }
       return;
     }
-    const nlohmann::json line = ResultLine(job, options.out, config_hash, status, killed, elapsed(job.start));
-    results << line.dump() << "\n" << std::flush;
-    // hardening: a line that cannot be appended (disk full) stops the batch with what is recorded so
-    // far; the episodes still running are stopped (their records stay in their folders).
-    if (!results) {
-      for (const auto& [pid, running_job] : running) {
-        kill(pid, SIGKILL);
-        waitpid(pid, nullptr, 0);
-      }
-      throw OutputError(results_path + ": cannot append the line of episode seed " + std::to_string(job.seed) + " (" +
-                        (FileSystemFull(options.out) ? "disk full" : "write error") + ")");
-    }
-    ++written;
-    PrintProgress("batch", done, pending.size(), elapsed(t0));
+    append(job, ResultLine(job, options.out, config_hash, status, killed, elapsed(job.start)));
   };
   PrintProgress("batch", 0, pending.size(), 0.0);
   while (done < next || next < pending.size()) {
@@ -363,8 +390,23 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
       const std::string dir = options.out + "/" + job.dir;
       MoveAside(dir);
       MakeDirectories(dir);
-      std::vector<std::string> argv = {exe,      "run", "--random", std::to_string(job.objects), "--seed",
-                                       std::to_string(job.seed), "--out", dir};
+      if (!job.scene_error.empty()) {
+        // A scene file the loader refused: no process; its line says why.
+        WriteTextFile(dir + "/log.txt", job.scene_error + "\n");
+        nlohmann::json line = {{"index", job.index}, {"seed", job.seed}, {"objects", 0}, {"dir", job.dir},
+                               {"scene", job.scene}, {"config_hash", config_hash}, {"process_wall_time_s", 0.0},
+                               {"outcome", "bad_input"}, {"error", job.scene_error}};
+        ++done;
+        append(job, line);
+        continue;
+      }
+      std::vector<std::string> argv = {exe, "run"};
+      if (job.scene.empty()) {
+        argv.insert(argv.end(), {"--random", std::to_string(job.objects)});
+      } else {
+        argv.insert(argv.end(), {"--scene", job.scene});
+      }
+      argv.insert(argv.end(), {"--seed", std::to_string(job.seed), "--out", dir});
       argv.insert(argv.end(), options.run_options.begin(), options.run_options.end());
       job.start = std::chrono::steady_clock::now();
       ProcessOptions io;
@@ -446,13 +488,22 @@ namespace {
 
 int RunBatch(const std::vector<std::string>& tokens) {
   std::vector<OptionSpec> spec = {{"count"}, {"objects"}, {"seed"}, {"out"}, {"jobs"}, {"shard"}, {"episode-timeout"},
-                                  {"retry-failed", false}};
+                                  {"retry-failed", false}, {"scenes"}};
   for (const auto& o : RunOptionsForwarded()) spec.push_back({o.name, o.takes_value});
   Args args(tokens, spec, "batch");
   args.RequirePositional(0, "no positional arguments");
-  if (!args.Has("count")) throw BadInput("declutter batch: missing required option --count (see 'declutter batch --help')");
   BatchOptions o;
-  o.count = static_cast<int>(args.IntInRange("count", 1, 1, 100000));
+  if (args.Has("scenes")) {
+    if (args.Has("objects")) throw BadInput("declutter batch: --objects makes random scenes; --scenes runs scene files");
+    o.scenes = SceneFilesIn(args.Str("scenes", ""));
+    const long n = static_cast<long>(o.scenes.size());
+    o.count = static_cast<int>(args.IntInRange("count", n, 1, n));  // the first K files
+    o.scenes.resize(static_cast<std::size_t>(o.count));
+  } else {
+    if (!args.Has("count"))
+      throw BadInput("declutter batch: missing required option --count (see 'declutter batch --help')");
+    o.count = static_cast<int>(args.IntInRange("count", 1, 1, 100000));
+  }
   std::tie(o.objects_min, o.objects_max) = args.Range("objects", {3, 10});
   if (o.objects_min < 1 || o.objects_max > 20 || o.objects_min > o.objects_max)
     throw BadInput("declutter batch: --objects must be A..B with 1 <= A <= B <= 20");
@@ -481,7 +532,11 @@ int RunBatch(const std::vector<std::string>& tokens) {
   }
   const BatchSummary summary = RunEpisodesBatch(o);
   std::printf("%s", FormatSummary(summary).c_str());
-  return summary.crashed > 0 ? static_cast<int>(ExitCode::kInternalError) : 0;
+  // Exit 2 when the only episodes that did not finish had bad input (a scene file refused), 1 when
+  // any crashed, hung or lost its record.
+  const long bad_input = std::count(summary.outcomes.begin(), summary.outcomes.end(), "bad_input");
+  if (summary.crashed > bad_input) return static_cast<int>(ExitCode::kInternalError);
+  return bad_input > 0 ? static_cast<int>(ExitCode::kBadInput) : 0;
 }
 
 // The paired comparison of two arms (`merge --compare A B`).

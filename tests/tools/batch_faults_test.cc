@@ -1,7 +1,7 @@
 // Faults in long batches (README "Faults in long batches"): an episode's process killed with
-// SIGKILL in the middle of its episode, an episode that hangs, and a full disk under the output
-// folder. The batch records each as what it is, goes on with the next episode, and loses nothing
-// already recorded. Every wait is bounded.
+// SIGKILL in the middle of its episode, an episode that hangs, a full disk under the output folder,
+// and unreadable scene files among good ones (batch --scenes). The batch records each as what it is,
+// goes on with the next episode, and loses nothing already recorded. Every wait is bounded.
 
 #include <catch2/catch.hpp>
 
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/json_reader.h"
+#include "common/paths.h"
 #include "tests/tools/declutter_cli.h"
 
 using namespace declutter;
@@ -158,4 +159,51 @@ $UNSHARE bash -c '
   }
   CHECK(write_errors >= 1);
   CHECK(results.at(43).at("outcome") == "write_error");  // the disk was full by the last episode
+}
+
+TEST_CASE("batch --scenes: scene files the loader refuses, among good ones, are recorded as bad_input and the batch "
+          "goes on",
+          "[tools][batch][faults]") {
+  // Four scene files: two good ones, one that is not JSON and one whose object has no size. The
+  // good ones run (ground-truth perception: quick); the bad ones get their lines without a process.
+  const std::string scenes = Tmp("batch_scenes_in");
+  std::filesystem::remove_all(scenes);
+  std::filesystem::create_directories(scenes);
+  std::filesystem::copy_file(DataPath("scenes/isolated_box.json"), scenes + "/a_isolated_box.json");
+  WriteTextFile(scenes + "/b_not_json.json", "{\"objects\": [\n");
+  nlohmann::json bad = LoadJsonFile(DataPath("scenes/isolated_box.json"));
+  bad["objects"][0].erase("size_m");
+  WriteTextFile(scenes + "/c_no_size.json", bad.dump(2));
+  std::filesystem::copy_file(DataPath("scenes/stack.json"), scenes + "/d_stack.json");
+  WriteTextFile(scenes + "/d_stack.expect.json", "{}");  // a regression golden: not a scene
+  const std::string out = Tmp("batch_scenes_out");
+  std::filesystem::remove_all(out);
+  const testing::CliRun run = testing::Declutter("batch --scenes " + scenes + " --seed 7 --jobs 2 --perception "
+                                                 "ground-truth --out " + out);
+  INFO(run.output);
+  CHECK(run.exit_code == 2);  // only bad input kept episodes from finishing
+  const auto results = BySeed(Results(out));
+  REQUIRE(results.size() == 4);
+  CHECK(results.at(7).at("scene").get<std::string>().find("a_isolated_box.json") != std::string::npos);
+  CHECK(results.at(7).at("outcome") == "cleared");
+  CHECK(results.at(10).at("scene").get<std::string>().find("d_stack.json") != std::string::npos);
+  CHECK(results.at(10).contains("metrics"));
+  for (const std::uint64_t seed : {8, 9}) {
+    INFO("seed " << seed << ": " << results.at(seed).dump());
+    CHECK(results.at(seed).at("outcome") == "bad_input");
+    CHECK_THAT(results.at(seed).value("error", ""), Catch::Contains(seed == 8 ? "b_not_json.json" : "c_no_size.json"));
+  }
+  CHECK_THAT(results.at(9).value("error", ""), Catch::Contains("size_m"));
+  CHECK_THAT(run.output, Catch::Contains("bad_input"));
+  // Running it again adds nothing: the bad-input lines are kept, not re-run.
+  const testing::CliRun again = testing::Declutter("batch --scenes " + scenes + " --seed 7 --jobs 2 --perception "
+                                                   "ground-truth --out " + out);
+  CHECK(again.exit_code == 2);
+  CHECK(Results(out).size() == 4);
+  // --objects makes random scenes: refused with --scenes; a folder without scenes is refused.
+  CHECK(testing::Declutter("batch --scenes " + scenes + " --objects 2..3 --out " + out + "_x").exit_code == 2);
+  std::filesystem::create_directories(out + "_empty");
+  const testing::CliRun empty = testing::Declutter("batch --scenes " + out + "_empty --out " + out + "_y");
+  CHECK(empty.exit_code == 2);
+  CHECK_THAT(empty.output, Catch::Contains("no scene files"));
 }
