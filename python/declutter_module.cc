@@ -48,9 +48,38 @@ using namespace declutter;
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// JSON <-> Python (through the json module: exact, and small next to an episode's work).
+// JSON <-> Python. Records go to Python directly (no `json` module: importing it alone cost a
+// process 14 ms of CPU, 1% of a two-step episode), giving what json.loads(j.dump()) gives: dicts in
+// the record's key order, int for integers, float for numbers (the same double: dump round-trips),
+// None for null and for a non-finite number (dump writes those as null, and so does episode.json).
+// Configs and scene dicts come in through json.dumps (once per call, not per step).
 
-py::object ToPy(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+py::object ToPy(const nlohmann::json& j) {
+  using T = nlohmann::json::value_t;
+  switch (j.type()) {
+    case T::null: return py::none();
+    case T::boolean: return py::bool_(j.get<bool>());
+    case T::number_integer: return py::int_(j.get<std::int64_t>());
+    case T::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case T::number_float: {
+      const double x = j.get<double>();
+      return std::isfinite(x) ? py::object(py::float_(x)) : py::object(py::none());
+    }
+    case T::string: return py::str(j.get_ref<const std::string&>());
+    case T::array: {
+      py::list l(j.size());
+      std::size_t i = 0;
+      for (const auto& v : j) l[i++] = ToPy(v);
+      return std::move(l);
+    }
+    case T::object: {
+      py::dict d;
+      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = ToPy(it.value());
+      return std::move(d);
+    }
+    default: throw Error("declutter: a record value of JSON type " + std::string(j.type_name()) + " has no Python form");
+  }
+}
 
 nlohmann::json FromPy(const py::handle& o, const std::string& what) {
   std::string text;
@@ -137,20 +166,35 @@ py::array Pose(const Eigen::Isometry3d& X) {
   return a;
 }
 
-// One segmented (or ground-truth) object, with its footprint: the convex outline of its hull
-// projected on the table plane (counter-clockwise, seen from above).
+// One segmented (or ground-truth) object. Its points, hull vertices and triangles are views of its
+// own copy of the perceived object (Eigen's 3-vectors are packed: N x 3 row-major); the footprint, the
+// convex outline of the hull projected on the table plane (counter-clockwise, seen from above), is
+// computed on first use (under the GIL) and kept, so a step whose caller reads no object pays for none.
+static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "points_B / hull vertices are read as N x 3 doubles");
+static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(std::int32_t), "hull triangles are read as T x 3 int32");
+
 struct Object {
   perception::TabletopObject object;
-  std::vector<double> points, hull_vertices, footprint;
-  std::vector<std::int32_t> hull_triangles;
 
-  explicit Object(perception::TabletopObject o) : object(std::move(o)) {
-    for (const auto& p : object.points_B) points.insert(points.end(), {p.x(), p.y(), p.z()});
-    for (const auto& p : object.hull.vertices) hull_vertices.insert(hull_vertices.end(), {p.x(), p.y(), p.z()});
-    for (const auto& t : object.hull.triangles) hull_triangles.insert(hull_triangles.end(), {t[0], t[1], t[2]});
-    // Andrew's monotone chain over the hull's vertices in the table plane.
+  explicit Object(perception::TabletopObject o) : object(std::move(o)) {}
+  const double* points() const { return object.points_B.empty() ? nullptr : object.points_B.front().data(); }
+  const double* hull_vertices() const { return object.hull.vertices.empty() ? nullptr : object.hull.vertices.front().data(); }
+  const std::int32_t* hull_triangles() const {
+    return object.hull.triangles.empty() ? nullptr : object.hull.triangles.front().data();
+  }
+  const std::vector<double>& footprint() {
+    if (!footprint_built_) {
+      footprint_ = Footprint(object.hull.vertices);
+      footprint_built_ = true;
+    }
+    return footprint_;
+  }
+
+ private:
+  // Andrew's monotone chain over the hull's vertices in the table plane: K x 2, counter-clockwise.
+  static std::vector<double> Footprint(const std::vector<Eigen::Vector3d>& vertices) {
     std::vector<Eigen::Vector2d> q;
-    for (const auto& p : object.hull.vertices) q.emplace_back(p.x(), p.y());
+    for (const auto& p : vertices) q.emplace_back(p.x(), p.y());
     std::sort(q.begin(), q.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
       return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
     });
@@ -168,8 +212,12 @@ struct Object {
       h[k++] = q[i];
     }
     h.resize(k > 1 ? k - 1 : k);
-    for (const auto& p : h) footprint.insert(footprint.end(), {p.x(), p.y()});
+    std::vector<double> out;
+    for (const auto& p : h) out.insert(out.end(), {p.x(), p.y()});
+    return out;
   }
+  bool footprint_built_ = false;
+  std::vector<double> footprint_;
 };
 
 std::vector<std::shared_ptr<Object>> Objects(const perception::TabletopScene& scene) {
@@ -605,19 +653,19 @@ PYBIND11_MODULE(declutter, m) {
       .def_property_readonly("centroid", [](const Object& o) { return Vec(o.object.centroid_B); })
       .def_property_readonly("points", [](py::object self) {
         const auto& o = self.cast<const Object&>();
-        return View<double>({static_cast<ssize_t>(o.points.size() / 3), 3}, o.points.data(), self);
+        return View<double>({static_cast<ssize_t>(o.object.points_B.size()), 3}, o.points(), self);
       }, "float64 N x 3 in B")
       .def_property_readonly("hull_vertices", [](py::object self) {
         const auto& o = self.cast<const Object&>();
-        return View<double>({static_cast<ssize_t>(o.hull_vertices.size() / 3), 3}, o.hull_vertices.data(), self);
+        return View<double>({static_cast<ssize_t>(o.object.hull.vertices.size()), 3}, o.hull_vertices(), self);
       }, "float64 V x 3: the convex hull's vertices in B")
       .def_property_readonly("hull_triangles", [](py::object self) {
         const auto& o = self.cast<const Object&>();
-        return View<std::int32_t>({static_cast<ssize_t>(o.hull_triangles.size() / 3), 3}, o.hull_triangles.data(), self);
+        return View<std::int32_t>({static_cast<ssize_t>(o.object.hull.triangles.size()), 3}, o.hull_triangles(), self);
       }, "int32 T x 3 vertex indices, counter-clockwise seen from outside")
       .def_property_readonly("footprint", [](py::object self) {
-        const auto& o = self.cast<const Object&>();
-        return View<double>({static_cast<ssize_t>(o.footprint.size() / 2), 2}, o.footprint.data(), self);
+        const auto& f = self.cast<Object&>().footprint();
+        return View<double>({static_cast<ssize_t>(f.size() / 2), 2}, f.data(), self);
       }, "float64 K x 2: the hull's outline on the table (x, y in B), counter-clockwise")
       .def_property_readonly("box_center", [](const Object& o) { return Vec(o.object.box.center_B); })
       .def_property_readonly("box_axes", [](const Object& o) { return Matrix(o.object.box.axes_B); })

@@ -128,6 +128,77 @@ def test_observation_arrays_shapes_and_dtypes():
     assert "actions" in info["metrics"] and info["step"]["index"] == 0
 
 
+def convex_outline(xy):
+    """Andrew's monotone chain in Python, counter-clockwise, collinear points dropped."""
+    pts = sorted(map(tuple, xy))
+    cross = lambda o, a, b: (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    lower, upper = [], []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def object_arrays(obs):
+    return [{k: getattr(o, k).copy() for k in ("points", "hull_vertices", "hull_triangles", "footprint")}
+            for o in obs.objects]
+
+
+def test_object_arrays_are_views_read_when_asked_and_survive_later_steps():
+    # Two episodes of the same seed (ground truth: the same objects): one reads the first
+    # observation's arrays at once, the other only after stepping on to the end.
+    args = dict(random=3, seed=5, perception="ground-truth", too_wide=0.0)
+    eager = object_arrays(declutter.Env(**args).reset())
+    env = declutter.Env(**args)
+    first = env.reset()
+    while not env.done:
+        env.step()
+    assert env.metrics["actions"] >= 1
+    late = object_arrays(first)
+    assert len(late) == len(eager) == 3
+    for a, b in zip(eager, late):
+        for k in a:
+            assert a[k].dtype == b[k].dtype and a[k].shape == b[k].shape and np.array_equal(a[k], b[k]), k
+    for o in first.objects:
+        # Views of the object's memory: laid out as N x 3 (the centroid is the points' mean), the same
+        # memory on every access, read-only; the footprint is kept once computed.
+        assert np.allclose(o.points.mean(axis=0), o.centroid, atol=1e-12)
+        for k in ("points", "hull_vertices", "hull_triangles", "footprint"):
+            x, y = getattr(o, k), getattr(o, k)
+            assert x.__array_interface__["data"][0] == y.__array_interface__["data"][0], k
+            assert not x.flags.writeable, k
+        # The footprint is the convex outline of the hull's vertices on the table.
+        assert np.array_equal(o.footprint, convex_outline(o.hull_vertices[:, :2]))
+        fx, fy = o.footprint[:, 0], o.footprint[:, 1]
+        assert 0.5 * np.sum(fx * np.roll(fy, -1) - np.roll(fx, -1) * fy) > 0  # counter-clockwise
+
+
+def test_records_reach_python_as_their_json_text_reads(tmp_path):
+    env = declutter.Env(random=3, seed=5, perception="ground-truth", too_wide=0.0)
+    obs = env.reset()
+    infos = []
+    while not env.done:
+        obs, info = env.step()
+        infos.append(info)
+    env.record(str(tmp_path / "episode.json"))
+    with open(tmp_path / "episode.json") as f:
+        from_file = json.load(f)
+    # Exactly what json.load reads from episode.json: keys, order, ints as int, floats as float.
+    assert env.episode == from_file
+    assert list(env.episode) == list(from_file)
+    assert isinstance(env.metrics["actions"], int) and not isinstance(env.metrics["actions"], bool)
+    assert isinstance(env.metrics["wall_time_s"], float)
+    # Each step's info carries that step's record as it stands in the file.
+    assert 1 <= len(infos) <= len(from_file["steps"])
+    for i, info in enumerate(infos):
+        assert info["step"] == from_file["steps"][i]
+
+
 def test_bad_arguments_raise_with_a_clear_message(tmp_path):
     with pytest.raises(declutter.BadInput, match="exactly one of scene=FILE and random=N"):
         declutter.Env()
