@@ -6,9 +6,11 @@ pairs (the order alternating from pair to pair, so a change of the machine's loa
 Per kind it prints the mean and standard deviation of: the process wall time, its CPU time (user +
 system, from the child's rusage: less sensitive than wall time to other work on a shared machine),
 the episode's own wall_time_s, and the episode's time outside the executor's stages (wall_time_s
-minus the sum of stage_time_s: where building observations and step records for Python would show).
+minus the sum of stage_time_s: where building observations and step records for Python would show),
+and the paired difference of each stage's time.
 Then the overhead of Python against the CLI as the mean of the pairs' relative differences, with its
-standard deviation and a 95% interval of the mean (target: at most +5%). The Python side also reports
+standard deviation, a 95% interval of the mean and the median pair (robust to a
+load spike that hits one run of a pair; target: at most +5%). The Python side also reports
 how long `import declutter` took inside its process.
 
     PYTHONPATH=build/python nice -n 10 python3 tools/bench_python.py --scene scenes/stack.json --repeats 10
@@ -93,6 +95,7 @@ def main():
     env.setdefault("PYTHONPATH", os.path.join(ROOT, "build", "python"))
     keys = ("process", "cpu", "episode", "outside")
     rows = {"cli": {k: [] for k in keys}, "python": {k: [] for k in keys}}
+    stages = {"cli": [], "python": []}  # per episode: {stage: seconds}
     imports = []
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(args.repeats):
@@ -115,6 +118,7 @@ def main():
                     rec = json.load(f)
                 m = rec["metrics"]
                 outside = m["wall_time_s"] - sum(m["stage_time_s"].values())
+                stages[kind].append(dict(m["stage_time_s"]))
                 for k, v in zip(keys, (wall, cpu, m["wall_time_s"], outside)):
                     rows[kind][k].append(v)
                 print(f"  {i}: {kind:6s} {wall:6.2f} s process ({cpu:5.2f} s CPU), {m['wall_time_s']:6.2f} s episode "
@@ -133,10 +137,16 @@ def main():
         d = [100 * (p / c - 1) for p, c in zip(rows["python"][k], rows["cli"][k])]
         mu, sd = mean_sd(d)
         half = t975(n - 1) * sd / math.sqrt(n) if n > 1 else float("nan")
-        print(f"    {k:8s} {mu:+6.1f}% (sd {sd:4.1f}; {mu - half:+.1f}% .. {mu + half:+.1f}%)")
+        print(f"    {k:8s} {mu:+6.1f}% (sd {sd:4.1f}; {mu - half:+.1f}% .. {mu + half:+.1f}%; median {statistics.median(d):+.1f}%)")
     d = [1000 * (p - c) for p, c in zip(rows["python"]["outside"], rows["cli"]["outside"])]
     mu, sd = mean_sd(d)
     print(f"    outside the stages: {mu:+.1f} ms per episode (sd {sd:.1f})")
+    names = sorted(set().union(*stages["cli"], *stages["python"]))
+    parts = []
+    for name in names:
+        d = [1000 * (p.get(name, 0.0) - c.get(name, 0.0)) for p, c in zip(stages["python"], stages["cli"])]
+        parts.append(f"{name} {statistics.mean(d):+.1f}")
+    print("    in the stages, python - cli (mean ms per episode): " + ", ".join(parts))
     print("  target: process and episode wall time at most +5%")
 
 
