@@ -428,13 +428,15 @@ void Executor::UpdateMetrics() {
   e.record->metrics = m;
 }
 
-// Record: the episode ends with `outcome`; the final record goes to on_step.
-void Executor::End(EpisodeOutcome outcome) {
+// Record: the episode ends with `outcome` (and `error` in metrics.error when not empty); the final
+// record goes to on_step.
+void Executor::End(EpisodeOutcome outcome, const std::string& error) {
   Episode& e = *episode_;
   e.outcome = outcome;
   e.done = true;
   e.decided = false;
   UpdateMetrics();
+  if (!error.empty()) e.record->metrics["error"] = error;
   e.record->outcome = ToString(outcome);
   if (on_step) on_step(*e.record, StepArtifacts{});
 }
@@ -476,13 +478,17 @@ bool Executor::Begin(EpisodeRecord* record) {
   // early still says what was on its table.
   UpdateMetrics();
   if (on_step) on_step(*record, StepArtifacts{});
-  const ExecutionReport home = backend_->home();
-  if (!home.reached) {
-    e.outcome = EpisodeOutcome::kBackendFailure;
-    e.done = true;
-    record->outcome = ToString(EpisodeOutcome::kBackendFailure);
-    UpdateMetrics();
-    record->metrics["error"] = "could not reach home: " + home.message;
+  // A home() that is not reached, or a backend that cannot go on (a physics blow-up already at the
+  // start), ends the episode as a backend failure with the reason in the record.
+  std::string failure;
+  try {
+    const ExecutionReport home = backend_->home();
+    if (!home.reached) failure = "could not reach home: " + home.message;
+  } catch (const BackendFailure& f) {
+    failure = f.what();
+  }
+  if (!failure.empty()) {
+    EndWithBackendFailure(BackendFailure(failure));
     return false;
   }
   return true;
@@ -513,14 +519,34 @@ bool Executor::Sense() {
   e.segmentation = perception::SegmentationResult();
   e.scene = perception::TabletopScene();
   auto t0 = Clock::now();
+  // An unusable frame from the sensor, or a check in the segmentation that this frame fails (the
+  // config was validated before the episode), is a perception failure of this step, not bad input.
+  std::string sensor_error;
   if (config_.perception == PerceptionMode::kDepth || on_step) {
-    e.frame = backend_->sense();
-    artifacts.frame = &e.frame;
+    try {
+      e.frame = backend_->sense();
+      artifacts.frame = &e.frame;
+    } catch (const SensorFailure& f) {
+      sensor_error = std::string("sensor: ") + f.what();
+    }
   }
   AddTime("sense", "sense_s", Since(t0), &e.stage_time_s, &sj);
   t0 = Clock::now();
+  if (sensor_error.empty() && config_.perception == PerceptionMode::kDepth) {
+    try {
+      e.segmentation = perception::SegmentTabletop(e.frame, config_.segmentation);
+    } catch (const BadInput& f) {
+      sensor_error = std::string("segmentation: ") + f.what();
+    }
+  }
+  // (With ground-truth perception the frame is only drawn: the step goes on without it.)
+  if (!sensor_error.empty() && config_.perception == PerceptionMode::kDepth) {
+    sj["perception"] = {{"status", "sensor_error"}, {"message", sensor_error}};
+    record->steps.push_back(sj);
+    End(EpisodeOutcome::kPerceptionFailed, sensor_error);
+    return false;
+  }
   if (config_.perception == PerceptionMode::kDepth) {
-    e.segmentation = perception::SegmentTabletop(e.frame, config_.segmentation);
     if (e.segmentation.status != perception::PerceptionStatus::kOk) {
       sj["perception"] = {{"status", perception::ToString(e.segmentation.status)}, {"message", e.segmentation.message}};
       record->steps.push_back(sj);

@@ -35,6 +35,7 @@
 #include "tools/batch_dir.h"
 #include "tools/batch_summary.h"
 #include "tools/cli.h"
+#include "tools/episode_faults.h"
 #include "tools/planner_check.h"
 #include "tools/episode_output.h"
 
@@ -146,6 +147,7 @@ nlohmann::json ResultLine(const Job& job, const std::string& out, const std::str
   } else if (!line.contains("outcome")) {
     line["outcome"] = "no_record";
   }
+  ClassifyUnfinishedEpisode(out + "/" + job.dir, &line);  // hardening: write errors, bad input, crashes (episode_faults.h)
   return line;
 }
 
@@ -339,7 +341,16 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
     }
     const nlohmann::json line = ResultLine(job, options.out, config_hash, status, killed, elapsed(job.start));
     results << line.dump() << "\n" << std::flush;
-    if (!results) throw Error(results_path + ": cannot append the line of episode seed " + std::to_string(job.seed));
+    // hardening: a line that cannot be appended (disk full) stops the batch with what is recorded so
+    // far; the episodes still running are stopped (their records stay in their folders).
+    if (!results) {
+      for (const auto& [pid, running_job] : running) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
+      throw OutputError(results_path + ": cannot append the line of episode seed " + std::to_string(job.seed) + " (" +
+                        (FileSystemFull(options.out) ? "disk full" : "write error") + ")");
+    }
     ++written;
     PrintProgress("batch", done, pending.size(), elapsed(t0));
   };
