@@ -37,7 +37,7 @@ TEST_CASE("SimBackend throws BackendFailure on a physics blow-up, in execute, ho
     sim::SimBackend backend(&world);
     const control::JointVector q = backend.joints();
     BlowUp(&world);
-    CHECK_THROWS_AS(backend.execute(sim::MinimumJerkMove(q, q + control::JointVector::Constant(0.1), 1.0, 1.0)),
+    CHECK_THROWS_AS(backend.execute(control::MinimumJerkMove(q, q + control::JointVector::Constant(0.1), 1.0, 1.0)),
                     control::BackendFailure);
     // Once unstable, every later motion refuses with the same failure rather than a failed report.
     CHECK_THROWS_AS(backend.home(), control::BackendFailure);
