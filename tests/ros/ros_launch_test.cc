@@ -5,6 +5,7 @@
 
 #include <rosgraph_msgs/Log.h>
 #include <tf2_msgs/TFMessage.h>
+#include <trajectory_msgs/JointTrajectory.h>
 
 #include <atomic>
 #include <filesystem>
@@ -34,16 +35,35 @@ TEST_CASE("sim-bridge takes ROS remapping arguments (__name, topics) and logs to
   REQUIRE(ros::master::getNodes(nodes));
   CHECK(std::count(nodes.begin(), nodes.end(), "/other_bridge") == 1);
   CHECK(std::count(nodes.begin(), nodes.end(), "/declutter_sim_bridge") == 0);
-  // Its log lines reach /rosout under its name. roscpp latches only the last line on /rosout, and the
-  // bridge may have logged more than its start line before this node connected (under load a slow
-  // master check says "went away", then "is back"), so any of its lines will do.
+  // Its log lines reach /rosout under its name. Not only the start line: roscpp latches only the
+  // last /rosout line, and twice under load no line of the bridge arrived within 10 s (cause not
+  // pinned down). So the test makes the bridge log while it waits: every 0.5 s an arm command with an
+  // unknown joint, which the bridge rejects with a warning (bounded: 30 s).
+  ros::NodeHandle nh;
+  ros::Publisher bad_command = nh.advertise<trajectory_msgs::JointTrajectory>(c.arm_command_topic, 1);
+  trajectory_msgs::JointTrajectory unknown;
+  unknown.joint_names = {"no_such_joint"};
+  unknown.points.resize(1);
+  unknown.points[0].positions = {0.0};
+  unknown.points[0].time_from_start = ros::Duration(1.0);
   bool logged = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  std::set<std::string> names;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  auto next_command = std::chrono::steady_clock::now();
   while (!logged && std::chrono::steady_clock::now() < deadline) {
-    for (const auto& m : rosout.msgs())
+    if (std::chrono::steady_clock::now() >= next_command) {
+      bad_command.publish(unknown);
+      next_command += std::chrono::milliseconds(500);
+    }
+    for (const auto& m : rosout.msgs()) {
+      names.insert(m.name);
       if (m.name == "/other_bridge" && m.msg.rfind("sim-bridge: ", 0) == 0) logged = true;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  std::string seen;
+  for (const auto& n : names) seen += " " + n;
+  INFO("/rosout lines came from:" << seen << "; bridge log: " << testing::Slurp(test::TestMaster::Get().dir() + "/sim_bridge.log"));
   CHECK(logged);
   // A malformed one is bad input.
   const testing::CliRun bad = testing::Declutter("sim-bridge --scene " + DataPath("scenes/isolated_box.json") + " :=x");
