@@ -4,7 +4,8 @@
 /// limits and an optional Cartesian (TCP) speed limit: the path parameter's speed profile is the
 /// largest one that respects all limits, found by a forward and a backward pass over the waypoints
 /// (the classical phase-plane bang-bang construction, e.g. Kunz & Stilman 2012, restricted to
-/// piecewise-constant path acceleration). The trajectory starts and ends at rest.
+/// piecewise-constant path acceleration). The trajectory starts and ends at rest. Also the house's one
+/// rest-to-rest move between two joint poses (MinimumJerkMove).
 
 #include <vector>
 
