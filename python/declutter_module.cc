@@ -29,6 +29,7 @@
 #include "pddl/parser.h"
 #include "pddl/plan.h"
 #include "pddl/planner.h"
+#include "perception/polygon_2d.h"
 #include "perception/tabletop.h"
 #include "planning/backtracking.h"
 #include "planning/gripper_model.h"
@@ -191,29 +192,12 @@ struct Object {
   }
 
  private:
-  // Andrew's monotone chain over the hull's vertices in the table plane: K x 2, counter-clockwise.
+  // The convex outline of the hull's vertices in the table plane: K x 2, counter-clockwise.
   static std::vector<double> Footprint(const std::vector<Eigen::Vector3d>& vertices) {
     std::vector<Eigen::Vector2d> q;
     for (const auto& p : vertices) q.emplace_back(p.x(), p.y());
-    std::sort(q.begin(), q.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-      return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-    });
-    auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-      return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-    };
-    std::vector<Eigen::Vector2d> h(2 * q.size());
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      while (k >= 2 && cross(h[k - 2], h[k - 1], q[i]) <= 0) --k;
-      h[k++] = q[i];
-    }
-    for (std::size_t i = q.size() > 0 ? q.size() - 1 : 0, t = k + 1; i-- > 0;) {
-      while (k >= t && cross(h[k - 2], h[k - 1], q[i]) <= 0) --k;
-      h[k++] = q[i];
-    }
-    h.resize(k > 1 ? k - 1 : k);
     std::vector<double> out;
-    for (const auto& p : h) out.insert(out.end(), {p.x(), p.y()});
+    for (const auto& p : perception::ConvexHull2d(std::move(q))) out.insert(out.end(), {p.x(), p.y()});
     return out;
   }
   bool footprint_built_ = false;
