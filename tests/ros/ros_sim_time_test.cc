@@ -28,29 +28,16 @@ TEST_CASE("declutter run --backend ros publishes a MarkerArray per step with the
           "and the chosen action") {
   test::TestMaster::Get();
   const control::RosBackendConfig defaults;
-  std::mutex mu;
-  std::vector<visualization_msgs::MarkerArray> arrays;
-  ros::NodeHandle nh;
-  ros::CallbackQueue queue;
-  nh.setCallbackQueue(&queue);
-  ros::Subscriber sub = nh.subscribe<visualization_msgs::MarkerArray>(
-      defaults.markers_topic, 100,
-      boost::function<void(const visualization_msgs::MarkerArrayConstPtr&)>([&](const visualization_msgs::MarkerArrayConstPtr& m) {
-        std::lock_guard<std::mutex> lock(mu);
-        arrays.push_back(*m);
-      }));
-  ros::AsyncSpinner spinner(1, &queue);
-  spinner.start();
+  test::Collector<visualization_msgs::MarkerArray> collector(defaults.markers_topic);
   const nlohmann::json e = SimTimeEpisode(2.0, "episode_markers");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  spinner.stop();
+  const std::vector<visualization_msgs::MarkerArray> arrays = collector.msgs();
   REQUIRE(e.at("outcome") == "cleared");
   // One array per step that had a symbolic state (every step but the last, which saw a clear table).
   std::vector<nlohmann::json> steps;
   for (const auto& s : e.at("steps"))
     if (s.contains("action")) steps.push_back(s);
   REQUIRE(steps.size() == 3);
-  std::lock_guard<std::mutex> lock(mu);
   REQUIRE(arrays.size() == steps.size());
   for (std::size_t i = 0; i < steps.size(); ++i) {
     INFO("step " << i);
