@@ -11,7 +11,7 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, const
     : width_(width), height_(height) {
   DECLUTTER_THROW_UNLESS(width > 0 && height > 0 && width % 2 == 0 && height % 2 == 0,
                          "VideoEncoder: width and height must be positive and even (yuv420p)", width, height);
-  DECLUTTER_THROW_UNLESS(config.fps > 0 && config.fps <= 240, "VideoEncoder: fps", config.fps);
+  ValidateConfig(config, "VideoEncoderConfig");
   char fps[32];
   std::snprintf(fps, sizeof fps, "%g", config.fps);
   const std::vector<std::string> argv = {config.ffmpeg, "-hide_banner", "-loglevel", "error", "-y",

@@ -7,17 +7,24 @@
 #include <memory>
 #include <string>
 
+#include "common/config_fields.h"
 #include "common/png_io.h"
 #include "common/process.h"
 
 namespace declutter {
 
+/// The fields of VideoEncoderConfig (common/config_fields.h).
+#define DECLUTTER_VIDEO_ENCODER_CONFIG_FIELDS(FIELD)                                                                   \
+  FIELD(double, fps, 10.0, InRangeAboveLow(0, 240), "frames per second of the video")                                  \
+  FIELD(std::string, preset, "ultrafast",                                                                              \
+        OneOf("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower", "veryslow"),         \
+        "libx264 preset (speed against file size)")                                                                    \
+  FIELD(int, crf, 23, InRange(0, 51), "libx264 constant rate factor (quality; 18 = near lossless)")                    \
+  FIELD(std::string, ffmpeg, "ffmpeg", Any(), "the program (a name on PATH or a path)")
+
 /// Settings of a VideoEncoder.
 struct VideoEncoderConfig {
-  double fps = 10.0;                  ///< frames per second of the video
-  std::string preset = "ultrafast";   ///< libx264 preset (speed against file size)
-  int crf = 23;                       ///< libx264 constant rate factor (quality; 18 = near lossless)
-  std::string ffmpeg = "ffmpeg";      ///< the program (a name on PATH or a path)
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_VIDEO_ENCODER_CONFIG_FIELDS)
 };
 
 /// Writes one MP4 through one ffmpeg process (libx264 on one thread: at these frame sizes more

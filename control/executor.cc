@@ -23,16 +23,9 @@
 
 namespace declutter::control {
 
-const char* ToString(PushMode mode) {
-  switch (mode) {
-    case PushMode::kUntilGraspable: return "until-graspable";
-    case PushMode::kFixed: return "fixed";
-    case PushMode::kOff: return "off";
-  }
-  return "?";
-}
+const char* ToString(PushMode mode) { return EnumName(mode); }
 
-const char* ToString(PerceptionMode mode) { return mode == PerceptionMode::kDepth ? "depth" : "ground-truth"; }
+const char* ToString(PerceptionMode mode) { return EnumName(mode); }
 
 const char* ToString(EpisodeOutcome outcome) {
   switch (outcome) {
@@ -49,108 +42,18 @@ const char* ToString(EpisodeOutcome outcome) {
   return "?";
 }
 
-void ExecutorConfig::Validate() const {
-  auto fail = [](const std::string& field, const std::string& what) {
-    throw BadInput("executor config: " + field + ": " + what);
-  };
-  if (planner != "builtin" && planner != "fast-downward") fail("planner", "must be builtin or fast-downward, got " + planner);
-  if (search != "astar" && search != "gbfs" && search != "anytime") fail("search", "must be astar, gbfs or anytime, got " + search);
-  if (!(planner_time_limit_s > 0)) fail("planner_time_limit_s", "must be > 0");
-  if (max_actions < 0) fail("max_actions", "must be >= 0 (0 = 3 x objects + 5)");
-  if (!(wall_time_budget_s > 0)) fail("wall_time_budget_s", "must be > 0");
-  if (!(sim_time_budget_s > 0)) fail("sim_time_budget_s", "must be > 0");
-  if (max_state_repeats < 1) fail("max_state_repeats", "must be >= 1");
-  if (!(loop_return_distance_m > 0)) fail("loop_return_distance_m", "must be > 0");
-  if (!(disturbance_translation_m > 0)) fail("disturbance_translation_m", "must be > 0");
-  if (!(disturbance_rotation_rad > 0)) fail("disturbance_rotation_rad", "must be > 0");
-  perception::ValidateSegmentationConfig(segmentation, "executor config: segmentation");
-  planning::Validate(predicates);
-  motion.Validate();
-  double tolerance = predicates.contact_tolerance_m, clearance = predicates.grasp_clearance_m;
-  for (std::size_t i = 0; i < relaxations.size(); ++i) {
-    const Relaxation& r = relaxations[i];
-    const std::string field = "relaxations[" + std::to_string(i) + "]";
+void ExecutorConfig::CheckRelations(const ExecutorConfig& c, const ConfigPath& where) {
+  double tolerance = c.predicates.contact_tolerance_m, clearance = c.predicates.grasp_clearance_m;
+  const ConfigPath rungs = where.Field("relaxations");
+  for (std::size_t i = 0; i < c.relaxations.size(); ++i) {
+    const Relaxation& r = c.relaxations[i];
     if (!(r.contact_tolerance_m >= tolerance))
-      fail(field + ".contact_tolerance_m", "must be >= the rung before (" + std::to_string(tolerance) + " m)");
+      rungs.Index(i).Fail("contact_tolerance_m", "must be >= the rung before (" + std::to_string(tolerance) + " m)");
     if (!(r.grasp_clearance_m >= 0 && r.grasp_clearance_m <= clearance))
-      fail(field + ".grasp_clearance_m", "must be in [0, the rung before (" + std::to_string(clearance) + " m)]");
+      rungs.Index(i).Fail("grasp_clearance_m", "must be in [0, the rung before (" + std::to_string(clearance) + " m)]");
     tolerance = r.contact_tolerance_m;
     clearance = r.grasp_clearance_m;
   }
-}
-
-ExecutorConfig ExecutorConfig::FromJson(const nlohmann::json& json, const std::string& source) {
-  ExecutorConfig c;
-  c.source_json = json;
-  JsonReader r(json, source);
-  std::string s;
-  if (r.Has("perception")) {
-    r.Required("perception", &s);
-    if (s == "depth") c.perception = PerceptionMode::kDepth;
-    else if (s == "ground-truth") c.perception = PerceptionMode::kGroundTruth;
-    else r.Fail("perception", "must be \"depth\" or \"ground-truth\", got \"" + s + "\"");
-  }
-  if (r.Has("push")) {
-    r.Required("push", &s);
-    if (s == "until-graspable") c.push = PushMode::kUntilGraspable;
-    else if (s == "fixed") c.push = PushMode::kFixed;
-    else if (s == "off") c.push = PushMode::kOff;
-    else r.Fail("push", "must be \"until-graspable\", \"fixed\" or \"off\", got \"" + s + "\"");
-  }
-  r.Optional("planner", &c.planner);
-  r.Optional("search", &c.search);
-  r.Optional("planner_time_limit_s", &c.planner_time_limit_s);
-  r.Optional("fast_downward_path", &c.fast_downward_path);
-  r.Optional("max_actions", &c.max_actions);
-  r.Optional("wall_time_budget_s", &c.wall_time_budget_s);
-  r.Optional("sim_time_budget_s", &c.sim_time_budget_s);
-  r.Optional("max_state_repeats", &c.max_state_repeats);
-  r.Optional("loop_return_distance_m", &c.loop_return_distance_m);
-  r.Optional("disturbance_translation_m", &c.disturbance_translation_m);
-  r.Optional("disturbance_rotation_rad", &c.disturbance_rotation_rad);
-  if (r.Has("segmentation")) c.segmentation = perception::SegmentationConfigFromJson(json["segmentation"], source + ": $.segmentation");
-  if (r.Has("predicates"))
-    c.predicates = planning::PredicateConfigFromJson(json["predicates"], source + ": $.predicates", ExecutorPredicateDefaults());
-  if (r.Has("motion")) c.motion = MotionConfig::FromJson(r.Child("motion"));
-  if (r.Has("relaxations")) {
-    c.relaxations.clear();
-    for (const JsonReader& e : r.Elements("relaxations")) {
-      Relaxation x;
-      e.Required("contact_tolerance_m", &x.contact_tolerance_m);
-      e.Required("grasp_clearance_m", &x.grasp_clearance_m);
-      e.RejectUnknownKeys();
-      c.relaxations.push_back(x);
-    }
-  }
-  r.RejectUnknownKeys();
-  c.Validate();
-  return c;
-}
-
-nlohmann::json ExecutorConfig::ToJson() const {
-  nlohmann::json j = {{"perception", control::ToString(perception)},
-                      {"push", control::ToString(push)},
-                      {"planner", planner},
-                      {"search", search},
-                      {"planner_time_limit_s", planner_time_limit_s},
-                      {"fast_downward_path", fast_downward_path},
-                      {"max_actions", max_actions},
-                      {"wall_time_budget_s", wall_time_budget_s},
-                      {"sim_time_budget_s", sim_time_budget_s},
-                      {"max_state_repeats", max_state_repeats},
-                      {"loop_return_distance_m", loop_return_distance_m},
-                      {"disturbance_translation_m", disturbance_translation_m},
-                      {"disturbance_rotation_rad", disturbance_rotation_rad},
-                      {"segmentation", perception::ToJson(segmentation)}};
-  nlohmann::json rungs = nlohmann::json::array();
-  for (const Relaxation& x : relaxations)
-    rungs.push_back({{"contact_tolerance_m", x.contact_tolerance_m}, {"grasp_clearance_m", x.grasp_clearance_m}});
-  j["relaxations"] = rungs;
-  // Components without a ToJson are stored as the JSON they were read from (their defaults apply
-  // to every field not listed there).
-  for (const char* key : {"predicates", "motion"})
-    j[key] = source_json.contains(key) ? source_json[key] : nlohmann::json::object();
-  return j;
 }
 
 nlohmann::json EpisodeRecord::ToJson() const {
@@ -171,7 +74,7 @@ Executor::Executor(Backend* backend, const GroundTruth* ground_truth, const Kine
   DECLUTTER_THROW_UNLESS(kinematics_ != nullptr);
   if (config_.perception == PerceptionMode::kGroundTruth && !ground_truth_)
     throw BadInput("executor: perception mode ground-truth needs a backend with ground truth (the simulator)");
-  config_.Validate();
+  ValidateConfig(config_, "executor config");
 }
 
 namespace {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config_fields.h"
 #include "common/world_spec.h"
 #include "control/backend.h"
 #include "control/ground_truth.h"
@@ -27,10 +28,6 @@
 #include "planning/object_geometry.h"
 #include "planning/predicates.h"
 #include "planning/symbolic_state.h"
-
-namespace declutter {
-class JsonReader;
-}
 
 namespace declutter::control {
 
@@ -54,9 +51,13 @@ inline planning::PredicateConfig ExecutorPredicateDefaults() {
 /// permissive as the one before. The predicates' collisions at the grasp pose and at the push start
 /// (and on its descent) are never relaxed; only how close a grasp may come to a neighbour and how
 /// much deeper a push may drive into one than it already is.
+#define DECLUTTER_RELAXATION_FIELDS(FIELD)                                                                             \
+  FIELD(double, contact_tolerance_m, 0.015, NonNegative().Required(),                                                  \
+        "replaces PredicateConfig::contact_tolerance_m (>= the rung before)")                                          \
+  FIELD(double, grasp_clearance_m, 0.0, NonNegative().Required(),                                                      \
+        "replaces PredicateConfig::grasp_clearance_m (<= the rung before)")
 struct Relaxation {
-  double contact_tolerance_m = 0.015;  ///< replaces PredicateConfig::contact_tolerance_m
-  double grasp_clearance_m = 0.0;      ///< replaces PredicateConfig::grasp_clearance_m
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_RELAXATION_FIELDS)
 };
 
 /// How pushes are used (issue 8, the thesis' planned experiments).
@@ -70,38 +71,47 @@ enum class PerceptionMode {
   kDepth,        ///< segment the backend's depth frame (the real loop)
   kGroundTruth,  ///< the simulator's true object shapes (separates perception from planning errors)
 };
+/// The modes' names in configs and on the command line.
+inline const EnumNames<PushMode>& ConfigEnumNames(PushMode) {
+  static const EnumNames<PushMode> k = {
+      {PushMode::kUntilGraspable, "until-graspable"}, {PushMode::kFixed, "fixed"}, {PushMode::kOff, "off"}};
+  return k;
+}
+inline const EnumNames<PerceptionMode>& ConfigEnumNames(PerceptionMode) {
+  static const EnumNames<PerceptionMode> k = {{PerceptionMode::kDepth, "depth"},
+                                              {PerceptionMode::kGroundTruth, "ground-truth"}};
+  return k;
+}
+
+/// The fields of ExecutorConfig (common/config_fields.h).
+#define DECLUTTER_EXECUTOR_CONFIG_FIELDS(FIELD)                                                                        \
+  FIELD(PerceptionMode, perception, PerceptionMode::kDepth, Any(), "where the objects come from")                     \
+  FIELD(PushMode, push, PushMode::kUntilGraspable, Any(), "how pushes are used (off: grasp only)")                    \
+  FIELD(std::string, planner, "builtin", OneOf("builtin", "fast-downward"), "the PDDL planner")                       \
+  FIELD(std::string, search, "astar", OneOf("astar", "gbfs", "anytime"), "the built-in planner's search")             \
+  FIELD(double, planner_time_limit_s, 10.0, Positive(), "per planner call")                                           \
+  FIELD(std::string, fast_downward_path, "", Any(), "fast-downward.py (empty: PATH / DECLUTTER_FAST_DOWNWARD)")       \
+  FIELD(int, max_actions, 0, NonNegative(), "action budget; 0 = 3 x objects perceived at the first frame + 5")        \
+  FIELD(double, wall_time_budget_s, 900.0, Positive(), "stop after this much wall time")                              \
+  FIELD(double, sim_time_budget_s, 3600.0, Positive(), "stop after this much backend (simulated) time")               \
+  FIELD(int, max_state_repeats, 3, AtLeast(1), "stop when the same object layout is seen this often")                 \
+  FIELD(double, loop_return_distance_m, 0.03, Positive(), "push loop: the object came back within this of an earlier pose") \
+  FIELD(double, disturbance_translation_m, 0.02, Positive(), "a non-target object moved farther than this is disturbed") \
+  FIELD(double, disturbance_rotation_rad, 0.2617993877991494, Positive(), "... or turned more than this (15 deg)")     \
+  FIELD(perception::SegmentationConfig, segmentation, {}, Any(), "the tabletop pipeline")                             \
+  /* The executor's default differs from the thesis' in one value, the grasp clearance: 1 cm instead of                \
+     2 cm (see ExecutorPredicateDefaults). */                                                                          \
+  FIELD(planning::PredicateConfig, predicates, ExecutorPredicateDefaults(), Any(), "the predicates and push costs")    \
+  FIELD(MotionConfig, motion, {}, Any(), "the grasp and push motions")                                                \
+  /* [] = plan with the predicates as configured only (the thesis' behaviour). */                                     \
+  FIELD(std::vector<Relaxation>, relaxations, (std::vector<Relaxation>{{0.015, 0.0}, {0.03, 0.0}}), Any(),            \
+        "the fallback ladder's rungs, tried in order where no plan exists")
 
 /// Configuration of an episode: every component's config plus the executor's own stop rules.
 struct ExecutorConfig {
-  PerceptionMode perception = PerceptionMode::kDepth;  ///< JSON "perception": "depth" | "ground-truth"
-  PushMode push = PushMode::kUntilGraspable;           ///< JSON "push": "until-graspable" | "fixed" | "off"
-  std::string planner = "builtin";                     ///< "builtin" | "fast-downward"
-  std::string search = "astar";                        ///< built-in search: "astar" | "gbfs" | "anytime"
-  double planner_time_limit_s = 10.0;                  ///< per planner call
-  std::string fast_downward_path;                      ///< fast-downward.py (empty: PATH / DECLUTTER_FAST_DOWNWARD)
-  int max_actions = 0;                                 ///< action budget; 0 = 3 x objects perceived at the first frame + 5
-  double wall_time_budget_s = 900.0;                   ///< stop after this much wall time
-  double sim_time_budget_s = 3600.0;                   ///< stop after this much backend (simulated) time
-  int max_state_repeats = 3;                           ///< stop when the same object layout is seen this often
-  double loop_return_distance_m = 0.03;                ///< push loop: the object came back within this of an earlier pose
-  double disturbance_translation_m = 0.02;             ///< a non-target object moved farther than this is disturbed
-  double disturbance_rotation_rad = 0.2617993877991494;///< ... or turned more than this (15 deg)
-  perception::SegmentationConfig segmentation;         ///< JSON "segmentation"
-  /// JSON "predicates" (with its "geometry"). The executor's default differs from the thesis' in one
-  /// value, the grasp clearance: 1 cm instead of 2 cm (see ExecutorPredicateDefaults).
-  planning::PredicateConfig predicates = ExecutorPredicateDefaults();
-  MotionConfig motion;                                 ///< JSON "motion"
-  /// JSON "relaxations": [{"contact_tolerance_m": .., "grasp_clearance_m": ..}, ...]; [] = plan
-  /// with the predicates as configured only (the thesis' behaviour).
-  std::vector<Relaxation> relaxations = {{0.015, 0.0}, {0.03, 0.0}};
-  nlohmann::json source_json = nlohmann::json::object();  ///< the JSON this config was read from
-
-  /// Throws BadInput naming the bad field.
-  void Validate() const;
-  /// Reads the fields present (unknown ones rejected), then validates.
-  static ExecutorConfig FromJson(const nlohmann::json& json, const std::string& source);
-  /// Every field, as FromJson reads them (stored with its hash in each episode record).
-  nlohmann::json ToJson() const;
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_EXECUTOR_CONFIG_FIELDS)
+  /// Each rung of the ladder at least as permissive as the one before (the first: than the predicates).
+  static void CheckRelations(const ExecutorConfig& c, const ConfigPath& where);
 };
 
 const char* ToString(PushMode mode);

@@ -88,39 +88,6 @@ Attempt Descend(const Kinematics& kin, const JointLimits& lim, const Eigen::Isom
 
 }  // namespace
 
-void IkConfig::Validate() const {
-  DECLUTTER_THROW_UNLESS(position_tolerance_m > 0, "IkConfig.position_tolerance_m must be > 0", position_tolerance_m);
-  DECLUTTER_THROW_UNLESS(orientation_tolerance_rad > 0, "IkConfig.orientation_tolerance_rad must be > 0",
-                         orientation_tolerance_rad);
-  DECLUTTER_THROW_UNLESS(max_iterations >= 1 && max_iterations <= 100000, "IkConfig.max_iterations must be in [1, 1e5]",
-                         max_iterations);
-  DECLUTTER_THROW_UNLESS(max_attempts >= 1 && max_attempts <= 1000000, "IkConfig.max_attempts must be in [1, 1e6]",
-                         max_attempts);
-  DECLUTTER_THROW_UNLESS(timeout_s >= 0, "IkConfig.timeout_s must be >= 0", timeout_s);
-  DECLUTTER_THROW_UNLESS(initial_damping > 0, "IkConfig.initial_damping must be > 0", initial_damping);
-  DECLUTTER_THROW_UNLESS(max_step_rad > 0, "IkConfig.max_step_rad must be > 0", max_step_rad);
-}
-
-IkConfig IkConfig::FromJson(const JsonReader& r) {
-  IkConfig c;
-  r.Optional("position_tolerance_m", &c.position_tolerance_m);
-  r.Optional("orientation_tolerance_rad", &c.orientation_tolerance_rad);
-  r.Optional("max_iterations", &c.max_iterations);
-  r.Optional("max_attempts", &c.max_attempts);
-  r.Optional("timeout_s", &c.timeout_s);
-  r.Optional("initial_damping", &c.initial_damping);
-  r.Optional("max_step_rad", &c.max_step_rad);
-  r.Optional("restart_seed", &c.restart_seed);
-  r.Optional("seed_only", &c.seed_only);
-  r.RejectUnknownKeys();
-  try {
-    c.Validate();
-  } catch (const BadInput& e) {
-    r.Fail(e.what());
-  }
-  return c;
-}
-
 const char* ToString(IkStatus status) {
   switch (status) {
     case IkStatus::kSolved: return "solved";
@@ -136,7 +103,7 @@ IkResult SolveIk(const Kinematics& kin, const Eigen::Isometry3d& X_BG, const Joi
 
 IkResult SolveIkWithin(const Kinematics& kin, const JointLimits& lim, const Eigen::Isometry3d& X_BG,
                        const JointVector& seed, const IkConfig& config) {
-  config.Validate();
+  ValidateConfig(config, "IkConfig");
   DECLUTTER_THROW_UNLESS(seed.allFinite(), "SolveIk: seed must be finite", seed.transpose());
   DECLUTTER_THROW_UNLESS(X_BG.matrix().allFinite(), "SolveIk: target pose must be finite");
   DECLUTTER_THROW_UNLESS((lim.upper_rad.array() > lim.lower_rad.array()).all(), "SolveIk: empty joint limits");

@@ -14,30 +14,27 @@
 #include <cstdint>
 #include <string>
 
+#include "common/config_fields.h"
 #include "control/kinematics.h"
-
-namespace declutter {
-class JsonReader;
-}
 
 namespace declutter::control {
 
-/// Parameters of `SolveIk`.
-struct IkConfig {
-  double position_tolerance_m = 1e-5;       ///< largest accepted TCP position error
-  double orientation_tolerance_rad = 1e-5;  ///< largest accepted TCP orientation error (rotation angle)
-  int max_iterations = 60;                  ///< iterations per attempt (seed or restart)
-  int max_attempts = 200;                   ///< attempts: the seed first, then random restarts
-  double timeout_s = 0.0;                   ///< wall-clock budget over all attempts; 0 = none (deterministic)
-  double initial_damping = 1e-4;            ///< Levenberg-Marquardt lambda at the start of an attempt
-  double max_step_rad = 0.4;                ///< largest joint-space step norm per iteration
-  std::uint64_t restart_seed = 7;           ///< seed of the restart generator
-  bool seed_only = false;                   ///< true: no restarts (only the seed's basin; for path following)
+/// The fields of IkConfig (common/config_fields.h).
+#define DECLUTTER_IK_CONFIG_FIELDS(FIELD)                                                                              \
+  FIELD(double, position_tolerance_m, 1e-5, Positive(), "largest accepted TCP position error")                         \
+  FIELD(double, orientation_tolerance_rad, 1e-5, Positive(),                                                           \
+        "largest accepted TCP orientation error (rotation angle)")                                                     \
+  FIELD(int, max_iterations, 60, InRange(1, 100000), "iterations per attempt (seed or restart)")                       \
+  FIELD(int, max_attempts, 200, InRange(1, 1000000), "attempts: the seed first, then random restarts")                 \
+  FIELD(double, timeout_s, 0.0, NonNegative(), "wall-clock budget over all attempts; 0 = none (deterministic)")        \
+  FIELD(double, initial_damping, 1e-4, Positive(), "Levenberg-Marquardt lambda at the start of an attempt")            \
+  FIELD(double, max_step_rad, 0.4, Positive(), "largest joint-space step norm per iteration")                          \
+  FIELD(std::uint64_t, restart_seed, 7, Any(), "seed of the restart generator")                                        \
+  FIELD(bool, seed_only, false, Any(), "true: no restarts (only the seed's basin; for path following)")
 
-  /// Throws BadInput naming the bad field.
-  void Validate() const;
-  /// Reads the fields present in `r` (unknown fields are rejected), then validates.
-  static IkConfig FromJson(const JsonReader& r);
+/// Parameters of `SolveIk` (JSON "ik" of a motion config).
+struct IkConfig {
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_IK_CONFIG_FIELDS)
 };
 
 /// Outcome of `SolveIk`.

@@ -35,11 +35,6 @@ Eigen::Matrix3d AxisRotation(const Eigen::Vector3d& a, double angle) {
 
 }  // namespace
 
-void KinematicsConfig::Validate() const {
-  DECLUTTER_THROW_UNLESS(limit_margin_rad >= 0.0 && limit_margin_rad < 0.5,
-                         "KinematicsConfig.limit_margin_rad must be in [0, 0.5)", limit_margin_rad);
-}
-
 bool JointLimits::Contains(const JointVector& q, double tol_rad) const {
   return ((q - lower_rad).array() >= -tol_rad).all() && ((upper_rad - q).array() >= -tol_rad).all();
 }
@@ -47,7 +42,7 @@ bool JointLimits::Contains(const JointVector& q, double tol_rad) const {
 JointVector JointLimits::Clamp(const JointVector& q) const { return q.cwiseMax(lower_rad).cwiseMin(upper_rad); }
 
 Kinematics::Kinematics(const KinematicsConfig& config) {
-  config.Validate();
+  ValidateConfig(config, "KinematicsConfig");
   const std::string urdf_path = config.urdf_path.empty() ? DataPath("models/wam.urdf") : config.urdf_path;
   const std::string gripper_path =
       config.gripper_path.empty() ? DataPath("models/gripper.json") : config.gripper_path;

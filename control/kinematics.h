@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config_fields.h"
 #include "control/joint_trajectory.h"
 
 namespace declutter::control {
@@ -22,13 +23,13 @@ namespace declutter::control {
 using Jacobian = Eigen::Matrix<double, 6, kNumJoints>;
 
 /// Where the kinematic model comes from.
+#define DECLUTTER_KINEMATICS_CONFIG_FIELDS(FIELD)                                                                      \
+  FIELD(std::string, urdf_path, "", Any(), "URDF file; empty = DataPath(\"models/wam.urdf\")")                           \
+  FIELD(std::string, gripper_path, "", Any(), "gripper file; empty = DataPath(\"models/gripper.json\")")                 \
+  FIELD(double, limit_margin_rad, 0.02, InRangeBelowHigh(0, 0.5),                                                      \
+        "safety margin kept inside each URDF position limit (both ends)")
 struct KinematicsConfig {
-  std::string urdf_path;             ///< URDF file; empty = DataPath("models/wam.urdf")
-  std::string gripper_path;          ///< gripper file; empty = DataPath("models/gripper.json")
-  double limit_margin_rad = 0.02;    ///< safety margin kept inside each URDF position limit (both ends)
-
-  /// Throws BadInput naming the bad field.
-  void Validate() const;
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_KINEMATICS_CONFIG_FIELDS)
 };
 
 /// Position limits of the arm (already shrunk by the margin), velocity and effort limits (URDF).

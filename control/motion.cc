@@ -175,69 +175,6 @@ const char* ToString(MotionStatus status) {
   return "?";
 }
 
-void MotionConfig::Validate() const {
-  const std::pair<const char*, double> positive[] = {
-      {"cartesian_step_m", cartesian_step_m},
-      {"cartesian_step_rad", cartesian_step_rad},
-      {"max_joint_step_rad", max_joint_step_rad},
-      {"joint_move_step_rad", joint_move_step_rad},
-      {"joint_velocity_rad_per_s", joint_velocity_rad_per_s},
-      {"joint_acceleration_rad_per_s2", joint_acceleration_rad_per_s2},
-      {"cartesian_speed_m_per_s", cartesian_speed_m_per_s},
-      {"lift_speed_m_per_s", lift_speed_m_per_s},
-      {"lift_height_m", lift_height_m},
-      {"push_above_m", push_above_m},
-      {"push_retreat_m", push_retreat_m}};
-  for (const auto& [name, value] : positive) {
-    if (!(value > 0)) throw BadInput(std::string("MotionConfig.") + name + " must be > 0 (got " + std::to_string(value) + ")");
-  }
-  if (!(grasp_above_m >= 0 && grasp_above_m <= 1.0)) {
-    throw BadInput("MotionConfig.grasp_above_m must be in [0, 1] (got " + std::to_string(grasp_above_m) + ")");
-  }
-  if (!(limit_nudge >= 0 && limit_nudge <= 0.2)) {
-    throw BadInput("MotionConfig.limit_nudge must be in [0, 0.2] (got " + std::to_string(limit_nudge) + ")");
-  }
-  if (max_bisections < 0 || max_bisections > 10) {
-    throw BadInput("MotionConfig.max_bisections must be in [0, 10] (got " + std::to_string(max_bisections) + ")");
-  }
-  if (start_candidates < 1 || start_candidates > 100) {
-    throw BadInput("MotionConfig.start_candidates must be in [1, 100] (got " + std::to_string(start_candidates) + ")");
-  }
-  if (bin_yaw_candidates < 1 || bin_yaw_candidates > 360) {
-    throw BadInput("MotionConfig.bin_yaw_candidates must be in [1, 360] (got " + std::to_string(bin_yaw_candidates) + ")");
-  }
-  ik.Validate();
-}
-
-MotionConfig MotionConfig::FromJson(const JsonReader& r) {
-  MotionConfig c;
-  r.Optional("cartesian_step_m", &c.cartesian_step_m);
-  r.Optional("cartesian_step_rad", &c.cartesian_step_rad);
-  r.Optional("max_joint_step_rad", &c.max_joint_step_rad);
-  r.Optional("max_bisections", &c.max_bisections);
-  r.Optional("limit_nudge", &c.limit_nudge);
-  r.Optional("joint_move_step_rad", &c.joint_move_step_rad);
-  r.Optional("joint_velocity_rad_per_s", &c.joint_velocity_rad_per_s);
-  r.Optional("joint_acceleration_rad_per_s2", &c.joint_acceleration_rad_per_s2);
-  r.Optional("cartesian_speed_m_per_s", &c.cartesian_speed_m_per_s);
-  r.Optional("lift_speed_m_per_s", &c.lift_speed_m_per_s);
-  r.Optional("lift_height_m", &c.lift_height_m);
-  r.Optional("grasp_above_m", &c.grasp_above_m);
-  r.Optional("push_above_m", &c.push_above_m);
-  r.Optional("push_retreat_m", &c.push_retreat_m);
-  r.Optional("start_candidates", &c.start_candidates);
-  r.Optional("bin_yaw_candidates", &c.bin_yaw_candidates);
-  r.Optional("min_tcp_height_m", &c.min_tcp_height_m);
-  if (r.Has("ik")) c.ik = IkConfig::FromJson(r.Child("ik"));
-  r.RejectUnknownKeys();
-  try {
-    c.Validate();
-  } catch (const BadInput& e) {
-    r.Fail(e.what());
-  }
-  return c;
-}
-
 TimingLimits MotionConfig::JointTiming() const {
   TimingLimits t;
   t.velocity_rad_per_s = JointVector::Constant(joint_velocity_rad_per_s);
@@ -361,7 +298,7 @@ MotionStatus CartesianSegment(const Kinematics& kin, const JointVector& q_start,
 
 MotionResult PlanGrasp(const Kinematics& kin, const WorldSpec& world, const GraspTarget& grasp,
                        const JointVector& q_now, const MotionConfig& config) {
-  config.Validate();
+  ValidateConfig(config, "MotionConfig");
   CheckPose(grasp.X_BG, "PlanGrasp: grasp.X_BG");
   DECLUTTER_THROW_UNLESS(grasp.pregrasp_distance_m >= 0, "PlanGrasp: pregrasp_distance_m", grasp.pregrasp_distance_m);
   DECLUTTER_THROW_UNLESS(q_now.allFinite(), "PlanGrasp: q_now", q_now.transpose());
@@ -458,7 +395,7 @@ MotionResult PlanGrasp(const Kinematics& kin, const WorldSpec& world, const Gras
 
 MotionResult PlanPush(const Kinematics& kin, const WorldSpec& world, const PushTarget& push, const JointVector& q_now,
                       const MotionConfig& config) {
-  config.Validate();
+  ValidateConfig(config, "MotionConfig");
   CheckPose(push.X_BG_start, "PlanPush: push.X_BG_start");
   DECLUTTER_THROW_UNLESS(push.direction_B.allFinite() && push.direction_B.norm() > 1e-6, "PlanPush: direction_B",
                          push.direction_B.transpose());

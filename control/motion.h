@@ -30,10 +30,6 @@
 #include "control/kinematics.h"
 #include "control/time_parameterization.h"
 
-namespace declutter {
-class JsonReader;
-}
-
 namespace declutter::control {
 
 /// A grasp to execute: where the TCP closes the fingers.
@@ -55,31 +51,34 @@ struct PushTarget {
   std::optional<GraspTarget> future_grasp;  ///< the object's grasp where the push leaves it (checked by IK)
 };
 
-/// Parameters of the motion builders.
-struct MotionConfig {
-  double cartesian_step_m = 0.01;               ///< largest TCP step between Cartesian waypoints
-  double cartesian_step_rad = 0.05;             ///< largest TCP rotation between Cartesian waypoints
-  double max_joint_step_rad = 0.15;             ///< largest per-joint change between Cartesian waypoints (no flips)
-  double limit_nudge = 0.03;                    ///< per Cartesian step: seed pulled from the limits by this x h^3 x half-range
-  int max_bisections = 4;                       ///< a too-large joint change is bisected up to this often
-  double joint_move_step_rad = 0.05;            ///< sampling of joint-space moves
-  double joint_velocity_rad_per_s = 1.0;        ///< per-joint speed limit (all joints)
-  double joint_acceleration_rad_per_s2 = 1.0;   ///< per-joint acceleration limit (all joints)
-  double cartesian_speed_m_per_s = 0.05;        ///< TCP speed limit during approaches and pushes
-  double lift_speed_m_per_s = 0.10;             ///< TCP speed limit during lifts, descents and retreats
-  double lift_height_m = 0.30;                  ///< grasp: straight lift after closing
-  double grasp_above_m = 0.20;                  ///< grasp: the joint move ends this far above the pre-grasp (0: at it)
-  double push_above_m = 0.20;                   ///< push: start this far above the push start
-  double push_retreat_m = 0.20;                 ///< push: straight retreat up at the end
-  int start_candidates = 8;                     ///< IK solutions tried for a motion's first pose
-  int bin_yaw_candidates = 12;                  ///< TCP yaws tried over the bin
-  double min_tcp_height_m = 0.005;              ///< lowest TCP height over the table during joint moves
-  IkConfig ik;                                  ///< IK for the first pose of each motion and the bin pose
+/// The fields of MotionConfig (common/config_fields.h).
+#define DECLUTTER_MOTION_CONFIG_FIELDS(FIELD)                                                                          \
+  FIELD(double, cartesian_step_m, 0.01, Positive(), "largest TCP step between Cartesian waypoints")                    \
+  FIELD(double, cartesian_step_rad, 0.05, Positive(), "largest TCP rotation between Cartesian waypoints")              \
+  FIELD(double, max_joint_step_rad, 0.15, Positive(),                                                                  \
+        "largest per-joint change between Cartesian waypoints (no flips)")                                             \
+  FIELD(double, limit_nudge, 0.03, InRange(0, 0.2),                                                                    \
+        "per Cartesian step: seed pulled from the limits by this x h^3 x half-range")                                  \
+  FIELD(int, max_bisections, 4, InRange(0, 10), "a too-large joint change is bisected up to this often")               \
+  FIELD(double, joint_move_step_rad, 0.05, Positive(), "sampling of joint-space moves")                                \
+  FIELD(double, joint_velocity_rad_per_s, 1.0, Positive(), "per-joint speed limit (all joints)")                       \
+  FIELD(double, joint_acceleration_rad_per_s2, 1.0, Positive(), "per-joint acceleration limit (all joints)")           \
+  FIELD(double, cartesian_speed_m_per_s, 0.05, Positive(), "TCP speed limit during approaches and pushes")             \
+  FIELD(double, lift_speed_m_per_s, 0.10, Positive(), "TCP speed limit during lifts, descents and retreats")           \
+  FIELD(double, lift_height_m, 0.30, Positive(), "grasp: straight lift after closing")                                 \
+  FIELD(double, grasp_above_m, 0.20, InRange(0, 1),                                                                    \
+        "grasp: the joint move ends this far above the pre-grasp (0: at it)")                                          \
+  FIELD(double, push_above_m, 0.20, Positive(), "push: start this far above the push start")                           \
+  FIELD(double, push_retreat_m, 0.20, Positive(), "push: straight retreat up at the end")                              \
+  FIELD(int, start_candidates, 8, InRange(1, 100), "IK solutions tried for a motion's first pose")                     \
+  FIELD(int, bin_yaw_candidates, 12, InRange(1, 360), "TCP yaws tried over the bin")                                   \
+  FIELD(double, min_tcp_height_m, 0.005, Any(), "lowest TCP height over the table during joint moves")                 \
+  FIELD(IkConfig, ik, {}, Any(), "IK for the first pose of each motion and the bin pose")
 
-  /// Throws BadInput naming the bad field.
-  void Validate() const;
-  /// Reads the fields present in `r` (unknown ones are rejected; "ik" is an IkConfig object), then validates.
-  static MotionConfig FromJson(const JsonReader& r);
+/// Parameters of the motion builders (JSON "motion" of the executor config).
+struct MotionConfig {
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_MOTION_CONFIG_FIELDS)
+
   /// The timing limits for joint moves (no Cartesian limit).
   TimingLimits JointTiming() const;
 };

@@ -9,19 +9,22 @@
 #include <map>
 #include <vector>
 
+#include "common/config_fields.h"
 #include "common/ids.h"
 
 namespace declutter::control {
 
 /// Parameters of the tracker.
+#define DECLUTTER_TRACKER_CONFIG_FIELDS(FIELD)                                                                         \
+  FIELD(double, max_match_distance_m, 0.08, Positive(), "a detection farther than this from every prediction is new")
 struct TrackerConfig {
-  double max_match_distance_m = 0.08;  ///< a detection farther than this from every prediction is new
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_TRACKER_CONFIG_FIELDS)
 };
 
 /// Tracks objects frame to frame. State: the last known centroid of every live object.
 class ObjectTracker {
  public:
-  explicit ObjectTracker(TrackerConfig config = {}) : config_(config) {}
+  explicit ObjectTracker(TrackerConfig config = {}) : config_((ValidateConfig(config, "TrackerConfig"), config)) {}
 
   /// Assigns ids to `centroids_B` (one per detection, in detection order) and returns them. Matching
   /// is greedy by increasing distance between predictions and detections (deterministic; ties broken

@@ -39,21 +39,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const std::string src = "fuzz.json";
   fuzz::ExpectAcceptOrBadInput("executor config", [&] {
-    const control::ExecutorConfig c = control::ExecutorConfig::FromJson(j, src);
-    control::ExecutorConfig::FromJson(c.ToJson(), "round trip");  // what is accepted reads back
+    const auto c = ConfigFromJson<control::ExecutorConfig>(j, src);
+    ConfigFromJson<control::ExecutorConfig>(ConfigToJson(c), "round trip");  // what is accepted reads back
   });
-  fuzz::ExpectAcceptOrBadInput("segmentation config", [&] { perception::SegmentationConfigFromJson(j, src); });
-  fuzz::ExpectAcceptOrBadInput("predicate config", [&] { planning::PredicateConfigFromJson(j, src); });
-  fuzz::ExpectAcceptOrBadInput("geometry config", [&] { planning::ObjectGeometryConfigFromJson(j, src); });
-  fuzz::ExpectAcceptOrBadInput("generator config", [&] { sim::GeneratorConfig::FromJson(j, src); });
-  fuzz::ExpectAcceptOrBadInput("controller config", [&] { sim::ControllerConfig::FromJson(j, src); });
-  fuzz::ExpectAcceptOrBadInput("kinect config", [&] { sim::LoadKinectConfig(JsonReader(j, src)); });
-  fuzz::ExpectAcceptOrBadInput("camera intrinsics", [&] { perception::LoadCameraIntrinsics(JsonReader(j, src)); });
-  fuzz::ExpectAcceptOrBadInput("ik config", [&] { control::IkConfig::FromJson(JsonReader(j, src)); });
-  fuzz::ExpectAcceptOrBadInput("motion config", [&] { control::MotionConfig::FromJson(JsonReader(j, src)); });
-  fuzz::ExpectAcceptOrBadInput("search limits", [&] { pddl::LoadSearchLimits(JsonReader(j, src)); });
-  fuzz::ExpectAcceptOrBadInput("fast downward config", [&] { pddl::LoadFastDownwardConfig(JsonReader(j, src)); });
-  fuzz::ExpectAcceptOrBadInput("random problem config", [&] { planning::LoadRandomProblemConfig(JsonReader(j, src)); });
+  fuzz::ExpectAcceptOrBadInput("segmentation config", [&] { ConfigFromJson<perception::SegmentationConfig>(j, src); });
+  fuzz::ExpectAcceptOrBadInput("predicate config", [&] { ConfigFromJson<planning::PredicateConfig>(j, src); });
+  fuzz::ExpectAcceptOrBadInput("geometry config", [&] { ConfigFromJson<planning::ObjectGeometryConfig>(j, src); });
+  fuzz::ExpectAcceptOrBadInput("generator config", [&] { sim::GeneratorConfigOverSet(j, src); });
+  fuzz::ExpectAcceptOrBadInput("controller config", [&] { ConfigFromJson<sim::ControllerConfig>(j, src); });
+  fuzz::ExpectAcceptOrBadInput("kinect config", [&] { ConfigFromJson<sim::KinectConfig>(j, src); });
+  fuzz::ExpectAcceptOrBadInput("camera intrinsics", [&] { ConfigFromJson<perception::CameraIntrinsics>(j, src); });
+  fuzz::ExpectAcceptOrBadInput("ik config", [&] { ConfigFromJson<control::IkConfig>(j, src); });
+  fuzz::ExpectAcceptOrBadInput("motion config", [&] { ConfigFromJson<control::MotionConfig>(j, src); });
+  fuzz::ExpectAcceptOrBadInput("search limits", [&] { ConfigFromJson<pddl::SearchLimits>(j, src); });
+  fuzz::ExpectAcceptOrBadInput("fast downward config", [&] { ConfigFromJson<pddl::FastDownwardConfig>(j, src); });
+  fuzz::ExpectAcceptOrBadInput("random problem config", [&] { ConfigFromJson<planning::RandomProblemConfig>(j, src); });
   // File loaders read a path: the input goes through a scratch file.
   const std::string path = fuzz::ScratchPath("config.json");
   fuzz::WriteBytes(path, data, size);
@@ -61,8 +61,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::ExpectAcceptOrBadInput("gripper dimensions", [&] { LoadGripperDimensions(path); });
 #ifdef DECLUTTER_WITH_ROS
   fuzz::ExpectAcceptOrBadInput("ros backend config", [&] {
-    const control::RosBackendConfig c = control::RosBackendConfigFromJson(j, src);
-    control::RosBackendConfigFromJson(control::RosBackendConfigToJson(c), "round trip");
+    const control::RosBackendConfig c = ConfigFromJson<control::RosBackendConfig>(j, src);
+    ConfigFromJson<control::RosBackendConfig>(ConfigToJson(c), "round trip");
   });
 #endif
   return 0;

@@ -22,26 +22,6 @@ namespace declutter::pddl {
 
 namespace fs = std::filesystem;
 
-FastDownwardConfig LoadFastDownwardConfig(const JsonReader& json) {
-  FastDownwardConfig c;
-  json.Optional("program", &c.program);
-  std::string mode = "optimal";
-  json.Optional("mode", &mode);
-  json.Optional("kill_grace_s", &c.kill_grace_s);
-  json.RejectUnknownKeys();
-  if (mode == "optimal") {
-    c.mode = FastDownwardMode::kOptimal;
-  } else if (mode == "satisficing") {
-    c.mode = FastDownwardMode::kSatisficing;
-  } else if (mode == "anytime") {
-    c.mode = FastDownwardMode::kAnytime;
-  } else {
-    json.Fail("mode", "expected \"optimal\", \"satisficing\" or \"anytime\", got \"" + mode + "\"");
-  }
-  json.RequireRange("kill_grace_s", c.kill_grace_s, 0, 3600);
-  return c;
-}
-
 std::string FindFastDownward(const std::string& explicit_path) {
   auto usable = [](const std::string& p) { return !p.empty() && ::access(p.c_str(), X_OK) == 0 && fs::is_regular_file(p); };
   if (!explicit_path.empty()) return usable(explicit_path) ? explicit_path : "";
@@ -258,7 +238,7 @@ PlanResult FastDownwardPlanner::Solve(const PlanningInput& input, const SearchLi
                          : "Fast Downward not found at '" + config_.program + "' (not an executable file)";
     return result;
   }
-  ValidateSearchLimits(limits);
+  ValidateConfig(limits, "SearchLimits");
   std::string domain = input.domain_text, problem = input.problem_text;
   try {
     const PddlDomain d = ParseDomain(input.domain_text, input.domain_file);

@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config_fields.h"
 #include "pddl/plan.h"
 #include "pddl/planner.h"
 
@@ -39,17 +40,24 @@ namespace declutter::pddl {
 
 /// How Fast Downward is asked to plan.
 enum class FastDownwardMode { kOptimal, kSatisficing, kAnytime };
+/// The modes' names in configs.
+inline const EnumNames<FastDownwardMode>& ConfigEnumNames(FastDownwardMode) {
+  static const EnumNames<FastDownwardMode> k = {{FastDownwardMode::kOptimal, "optimal"},
+                                                {FastDownwardMode::kSatisficing, "satisficing"},
+                                                {FastDownwardMode::kAnytime, "anytime"}};
+  return k;
+}
+
+/// The fields of FastDownwardConfig (common/config_fields.h).
+#define DECLUTTER_FAST_DOWNWARD_CONFIG_FIELDS(FIELD)                                                                   \
+  FIELD(std::string, program, "", Any(), "path of fast-downward.py; empty: DECLUTTER_FAST_DOWNWARD, then PATH")        \
+  FIELD(FastDownwardMode, mode, FastDownwardMode::kOptimal, Any(), "search configuration")                             \
+  FIELD(double, kill_grace_s, 5.0, InRange(0, 3600), "extra wall time after the limit before the process group is killed")
 
 /// Configuration of FastDownwardPlanner (house rule 7).
 struct FastDownwardConfig {
-  std::string program;  ///< path of fast-downward.py; empty: DECLUTTER_FAST_DOWNWARD, then PATH
-  FastDownwardMode mode = FastDownwardMode::kOptimal;  ///< search configuration
-  double kill_grace_s = 5.0;  ///< extra wall time after the limit before the process group is killed (s)
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_FAST_DOWNWARD_CONFIG_FIELDS)
 };
-
-/// Reads FastDownwardConfig: "program" (string), "mode" ("optimal" | "satisficing" | "anytime"),
-/// "kill_grace_s" (>= 0); unknown keys rejected.
-FastDownwardConfig LoadFastDownwardConfig(const JsonReader& json);
 
 /// The Fast Downward program to run: `explicit_path` if non-empty (it must exist), else
 /// $DECLUTTER_FAST_DOWNWARD, else fast-downward.py / fast-downward on PATH; "" if none is found.

@@ -39,29 +39,6 @@ const char* ToString(SearchAlgorithm a) {
   return "?";
 }
 
-SearchLimits LoadSearchLimits(const JsonReader& json) {
-  SearchLimits l;
-  json.Optional("time_limit_s", &l.time_limit_s);
-  std::int64_t mb = static_cast<std::int64_t>(l.memory_limit_mb);
-  json.Optional("memory_limit_mb", &mb);
-  json.Optional("improve_evaluations_x", &l.improve_evaluations_x);
-  json.RejectUnknownKeys();
-  if (mb <= 0) json.Fail("memory_limit_mb", "must be > 0");
-  l.memory_limit_mb = static_cast<std::size_t>(mb);
-  if (!(l.time_limit_s > 0)) json.Fail("time_limit_s", "must be > 0");
-  if (!(l.improve_evaluations_x >= 0) || !std::isfinite(l.improve_evaluations_x))
-    json.Fail("improve_evaluations_x", "must be finite and >= 0");
-  return l;
-}
-
-void ValidateSearchLimits(const SearchLimits& l) {
-  if (!(l.time_limit_s > 0)) throw BadInput("SearchLimits.time_limit_s must be > 0, got " + std::to_string(l.time_limit_s));
-  if (l.memory_limit_mb == 0) throw BadInput("SearchLimits.memory_limit_mb must be > 0");
-  if (!(l.improve_evaluations_x >= 0) || !std::isfinite(l.improve_evaluations_x))
-    throw BadInput("SearchLimits.improve_evaluations_x must be finite and >= 0, got " +
-                   std::to_string(l.improve_evaluations_x));
-}
-
 namespace {
 
 int Words(const GroundTask& task) { return std::max(1, (task.num_atoms() + 63) / 64); }
@@ -616,7 +593,7 @@ void ImproveByRestartingWeightedAstar(const GroundTask& task, Clock::time_point 
 }  // namespace
 
 SearchResult Search(const GroundTask& task, SearchAlgorithm algorithm, const SearchLimits& limits) {
-  ValidateSearchLimits(limits);
+  ValidateConfig(limits, "SearchLimits");
   const Clock::time_point start = Clock::now();
   if (task.goal.empty()) {  // the goal simplified to false
     SearchResult r;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config_fields.h"
 #include "pddl/heuristic.h"
 #include "pddl/grounder.h"
 
@@ -34,20 +35,18 @@ enum class PlanStatus {
 /// "failed".
 const char* ToString(PlanStatus status);
 
+/// The fields of SearchLimits (common/config_fields.h).
+#define DECLUTTER_SEARCH_LIMITS_FIELDS(FIELD)                                                                          \
+  FIELD(double, time_limit_s, 60.0, Positive(), "wall-clock limit of the whole call")                                  \
+  FIELD(std::size_t, memory_limit_mb, 2048, Positive(), "limit on the search's own data structures (MiB)")             \
+  /* A count, not a time, so that the plan does not depend on the machine's load. */                                   \
+  FIELD(double, improve_evaluations_x, 4.0, NonNegative(),                                                             \
+        "gbfs: evaluations of the improvement phase after the first plan, x the first search's (0: first plan only)")
+
 /// Limits of one planning call (house rule 7).
 struct SearchLimits {
-  double time_limit_s = 60.0;       ///< wall-clock limit of the whole call (s), > 0
-  std::size_t memory_limit_mb = 2048;  ///< limit on the search's own data structures (MiB), > 0
-  /// gbfs: heuristic evaluations the improvement phase after the first plan may spend, as a multiple
-  /// of the first search's evaluations (>= 0; 0 = the first plan only). A count, not a time, so that
-  /// the plan does not depend on the machine's load.
-  double improve_evaluations_x = 4.0;
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_SEARCH_LIMITS_FIELDS)
 };
-/// Reads SearchLimits fields "time_limit_s", "memory_limit_mb", "improve_evaluations_x" (unknown keys
-/// rejected).
-SearchLimits LoadSearchLimits(const JsonReader& json);
-/// Throws BadInput naming the first bad field.
-void ValidateSearchLimits(const SearchLimits& limits);
 
 /// The search algorithms of the built-in planner.
 enum class SearchAlgorithm {

@@ -10,17 +10,22 @@
 #include <string>
 #include <vector>
 
+#include "common/config_fields.h"
+
 namespace declutter::perception {
 
 /// Pinhole intrinsics of a depth camera, in pixels (Kinect v1 depth defaults, docs/facts/kinect.md §3.1).
 /// Pixel (u, v) has its centre at integer coordinates; u grows to the right, v downward.
+/// JSON {"width", "height", "fx", "fy", "cx", "cy"} (frame files, the Kinect config).
+#define DECLUTTER_CAMERA_INTRINSICS_FIELDS(FIELD)                                                                      \
+  FIELD(int, width, 640, InRange(1, 8192), "image width [px]")                                                         \
+  FIELD(int, height, 480, InRange(1, 8192), "image height [px]")                                                       \
+  FIELD(double, fx, 575.8157, Positive(), "focal length along u [px]")                                                 \
+  FIELD(double, fy, 575.8157, Positive(), "focal length along v [px]")                                                 \
+  FIELD(double, cx, 314.5, Any(), "principal point u [px]")                                                            \
+  FIELD(double, cy, 235.5, Any(), "principal point v [px]")
 struct CameraIntrinsics {
-  int width = 640;        ///< image width [px]
-  int height = 480;       ///< image height [px]
-  double fx = 575.8157;   ///< focal length along u [px]
-  double fy = 575.8157;   ///< focal length along v [px]
-  double cx = 314.5;      ///< principal point u [px]
-  double cy = 235.5;      ///< principal point v [px]
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_CAMERA_INTRINSICS_FIELDS)
 };
 
 /// Label values of the ground-truth object-id image (`DepthFrame::labels`). Scene objects carry their

@@ -11,6 +11,7 @@ namespace declutter::perception {
 
 SegmentationEvaluation EvaluateSegmentation(const DepthFrame& frame, const SegmentationResult& result,
                                             const EvaluationConfig& config) {
+  ValidateConfig(config, "EvaluationConfig");
   DECLUTTER_THROW_UNLESS(!frame.labels.empty(), "the frame has no ground-truth labels");
   DECLUTTER_THROW_UNLESS(frame.labels.size() == frame.size(), frame.labels.size(), frame.size());
   DECLUTTER_THROW_UNLESS(result.object_pixels.size() == result.scene.objects.size(), result.object_pixels.size(),

@@ -15,11 +15,15 @@
 namespace declutter::perception {
 
 /// Thresholds of the evaluation.
+#define DECLUTTER_EVALUATION_CONFIG_FIELDS(FIELD)                                                                      \
+  FIELD(double, match_iou, 0.7, InRange(0, 1), "an object is matched if its best segment's IoU reaches this")          \
+  FIELD(double, majority_fraction, 0.5, InRange(0, 1),                                                                 \
+        "a segment belongs to the object holding more than this share of its points")                                  \
+  FIELD(double, merge_fraction, 0.2, InRange(0, 1),                                                                    \
+        "a segment merges objects if it holds at least this share of each of two or more")                             \
+  FIELD(int, min_true_points, 1, NonNegative(), "objects with fewer visible points are listed but not counted")
 struct EvaluationConfig {
-  double match_iou = 0.7;        ///< an object is matched if its best segment's IoU reaches this
-  double majority_fraction = 0.5;  ///< a segment belongs to the object holding more than this share of its points
-  double merge_fraction = 0.2;   ///< a segment merges objects if it holds at least this share of each of two or more
-  int min_true_points = 1;       ///< objects with fewer visible points are listed but not counted
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_EVALUATION_CONFIG_FIELDS)
 };
 
 /// How one true object was segmented.

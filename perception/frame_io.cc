@@ -6,26 +6,6 @@
 
 namespace declutter::perception {
 
-nlohmann::json ToJson(const CameraIntrinsics& K) {
-  return {{"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy}, {"cx", K.cx}, {"cy", K.cy}};
-}
-
-CameraIntrinsics LoadCameraIntrinsics(const JsonReader& r) {
-  CameraIntrinsics K;
-  r.Optional("width", &K.width);
-  r.Optional("height", &K.height);
-  r.Optional("fx", &K.fx);
-  r.Optional("fy", &K.fy);
-  r.Optional("cx", &K.cx);
-  r.Optional("cy", &K.cy);
-  r.RejectUnknownKeys();
-  if (K.width <= 0 || K.width > 8192) r.Fail("width", "must be in [1, 8192] (got " + std::to_string(K.width) + ")");
-  if (K.height <= 0 || K.height > 8192) r.Fail("height", "must be in [1, 8192] (got " + std::to_string(K.height) + ")");
-  r.RequirePositive("fx", K.fx);
-  r.RequirePositive("fy", K.fy);
-  return K;
-}
-
 std::vector<std::uint16_t> DepthToMillimetres(const DepthFrame& frame) {
   DECLUTTER_THROW_UNLESS(frame.depth_m.size() == frame.size(), "DepthFrame: depth size", frame.depth_m.size(), frame.size());
   std::vector<std::uint16_t> mm(frame.depth_m.size(), 0);
@@ -93,7 +73,7 @@ nlohmann::json FrameJson(const DepthFrame& frame) {
   const Eigen::Vector3d t = frame.X_BC.translation();
   return {{"width", frame.intrinsics.width},
           {"height", frame.intrinsics.height},
-          {"intrinsics", ToJson(frame.intrinsics)},
+          {"intrinsics", ConfigToJson(frame.intrinsics)},
           {"X_BC", {{"rotation", rotation}, {"translation", {t.x(), t.y(), t.z()}}}},
           {"timestamp_s", frame.timestamp_s},
           {"depth_png", "millimetres, 16-bit, 0 = invalid"},
@@ -104,7 +84,7 @@ DepthFrame ReadFrame(const std::string& frame_json_path, const std::string& dept
   const nlohmann::json j = LoadJsonFile(frame_json_path);
   const JsonReader r(j, frame_json_path);
   DepthFrame frame;
-  frame.intrinsics = LoadCameraIntrinsics(r.Child("intrinsics"));
+  ReadConfig(r.Child("intrinsics"), &frame.intrinsics);
   r.Optional("timestamp_s", &frame.timestamp_s);
   const JsonReader pose = r.Child("X_BC");
   Eigen::Vector3d t;

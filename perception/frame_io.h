@@ -16,12 +16,6 @@
 
 namespace declutter::perception {
 
-/// Intrinsics as JSON {"width", "height", "fx", "fy", "cx", "cy"}.
-nlohmann::json ToJson(const CameraIntrinsics& K);
-/// Reads intrinsics (every key optional, defaults as in CameraIntrinsics; unknown keys rejected);
-/// throws BadInput naming a bad field.
-CameraIntrinsics LoadCameraIntrinsics(const JsonReader& reader);
-
 /// Depth [m] -> millimetres, rounded; 0 where the depth is NaN, non-positive or beyond 65.535 m.
 std::vector<std::uint16_t> DepthToMillimetres(const DepthFrame& frame);
 /// Writes the depth as a 16-bit grayscale PNG in millimetres (0 = invalid).

@@ -38,172 +38,17 @@ namespace declutter::perception {
 // Config
 // ---------------------------------------------------------------------------------------------------
 
-void ValidateSegmentationConfig(const SegmentationConfig& c, const std::string& source) {
-  const auto fail = [&](const std::string& field, const std::string& what, double value) {
-    throw BadInput(source + ": " + field + ": " + what + " (got " + std::to_string(value) + ")");
+void SegmentationConfig::CheckRelations(const SegmentationConfig& c, const ConfigPath& where) {
+  const auto fail = [&](const char* field, const std::string& what, double value) {
+    where.Fail(field, what + " (got " + std::to_string(value) + ")");
   };
-  const auto positive = [&](const std::string& field, double v) {
-    if (!(v > 0) || !std::isfinite(v)) fail(field, "must be > 0", v);
-  };
-  const auto non_negative = [&](const std::string& field, double v) {
-    if (!(v >= 0) || !std::isfinite(v)) fail(field, "must be >= 0", v);
-  };
-  positive("min_range_m", c.min_range_m);
   if (!(c.max_range_m > c.min_range_m)) fail("max_range_m", "must exceed min_range_m", c.max_range_m);
-  non_negative("input_voxel_m", c.input_voxel_m);
   if (c.input_voxel_m > c.voxel_resolution_m)
     fail("input_voxel_m", "must not exceed voxel_resolution_m (sparser points break VCCS adjacency)", c.input_voxel_m);
-  positive("table_distance_m", c.table_distance_m);
-  if (c.table_ransac_iterations < 1 || c.table_ransac_iterations > 100000)
-    fail("table_ransac_iterations", "must be in [1, 100000]", c.table_ransac_iterations);
-  if (c.table_ransac_max_points < 100) fail("table_ransac_max_points", "must be >= 100", c.table_ransac_max_points);
-  if (!(c.table_up_B.norm() > 1e-9) || !c.table_up_B.allFinite())
-    fail("table_up_B", "must be a non-zero vector", c.table_up_B.norm());
-  if (!(c.table_max_tilt_rad > 0 && c.table_max_tilt_rad <= M_PI / 2))
-    fail("table_max_tilt_rad", "must be in (0, pi/2]", c.table_max_tilt_rad);
-  if (!(c.table_min_fraction >= 0 && c.table_min_fraction <= 1))
-    fail("table_min_fraction", "must be in [0, 1]", c.table_min_fraction);
-  non_negative("min_object_height_m", c.min_object_height_m);
   if (!(c.max_object_height_m > c.min_object_height_m))
     fail("max_object_height_m", "must exceed min_object_height_m", c.max_object_height_m);
-  positive("voxel_resolution_m", c.voxel_resolution_m);
   if (!(c.seed_resolution_m > c.voxel_resolution_m))
     fail("seed_resolution_m", "must exceed voxel_resolution_m", c.seed_resolution_m);
-  non_negative("color_importance", c.color_importance);
-  non_negative("spatial_importance", c.spatial_importance);
-  non_negative("normal_importance", c.normal_importance);
-  if (!(c.concavity_tolerance_rad >= 0 && c.concavity_tolerance_rad < M_PI / 2))
-    fail("concavity_tolerance_rad", "must be in [0, pi/2)", c.concavity_tolerance_rad);
-  non_negative("smoothness_threshold", c.smoothness_threshold);
-  if (c.k_factor < 0 || c.k_factor > 10) fail("k_factor", "must be in [0, 10]", c.k_factor);
-  if (c.min_segment_size < 0) fail("min_segment_size", "must be >= 0", c.min_segment_size);
-  if (!(c.top_max_tilt_rad > 0 && c.top_max_tilt_rad < M_PI / 2))
-    fail("top_max_tilt_rad", "must be in (0, pi/2)", c.top_max_tilt_rad);
-  positive("top_step_m", c.top_step_m);
-  if (c.top_min_points < 1) fail("top_min_points", "must be >= 1", c.top_min_points);
-  non_negative("top_height_tolerance_m", c.top_height_tolerance_m);
-  non_negative("top_gap_m", c.top_gap_m);
-  positive("ledge_tolerance_m", c.ledge_tolerance_m);
-  positive("occluded_top_max_distance_m", c.occluded_top_max_distance_m);
-  non_negative("occluded_top_max_step_m", c.occluded_top_max_step_m);
-  if (c.top_gap_min_pixels < 1) fail("top_gap_min_pixels", "must be >= 1", c.top_gap_min_pixels);
-  positive("fragment_band_m", c.fragment_band_m);
-  if (!(c.fragment_min_share > 0 && c.fragment_min_share <= 1)) fail("fragment_min_share", "must be in (0, 1]", c.fragment_min_share);
-  non_negative("fragment_max_rise_m", c.fragment_max_rise_m);
-  if (!(c.edge_min_same_share >= 0 && c.edge_min_same_share <= 1))
-    fail("edge_min_same_share", "must be in [0, 1]", c.edge_min_same_share);
-  non_negative("top_band_m", c.top_band_m);
-  if (!(c.top_min_same_share >= 0 && c.top_min_same_share <= 1))
-    fail("top_min_same_share", "must be in [0, 1]", c.top_min_same_share);
-  if (!(c.footprint_min_top_share >= 0 && c.footprint_min_top_share <= 1))
-    fail("footprint_min_top_share", "must be in [0, 1]", c.footprint_min_top_share);
-  if (c.min_points_per_object < 1) fail("min_points_per_object", "must be >= 1", c.min_points_per_object);
-}
-
-SegmentationConfig SegmentationConfigFromJson(const nlohmann::json& json, const std::string& source) {
-  JsonReader r(json, source);
-  SegmentationConfig c;
-  r.Has("_comment");
-  r.Optional("min_range_m", &c.min_range_m);
-  r.Optional("max_range_m", &c.max_range_m);
-  r.Optional("input_voxel_m", &c.input_voxel_m);
-  r.Optional("table_distance_m", &c.table_distance_m);
-  r.Optional("table_ransac_iterations", &c.table_ransac_iterations);
-  r.Optional("table_ransac_max_points", &c.table_ransac_max_points);
-  r.Optional("table_up_B", &c.table_up_B);
-  r.Optional("table_max_tilt_rad", &c.table_max_tilt_rad);
-  r.Optional("table_min_fraction", &c.table_min_fraction);
-  r.Optional("min_object_height_m", &c.min_object_height_m);
-  r.Optional("max_object_height_m", &c.max_object_height_m);
-  r.Optional("voxel_resolution_m", &c.voxel_resolution_m);
-  r.Optional("seed_resolution_m", &c.seed_resolution_m);
-  r.Optional("color_importance", &c.color_importance);
-  r.Optional("spatial_importance", &c.spatial_importance);
-  r.Optional("normal_importance", &c.normal_importance);
-  r.Optional("concavity_tolerance_rad", &c.concavity_tolerance_rad);
-  r.Optional("smoothness_check", &c.smoothness_check);
-  r.Optional("smoothness_threshold", &c.smoothness_threshold);
-  r.Optional("sanity_check", &c.sanity_check);
-  r.Optional("k_factor", &c.k_factor);
-  r.Optional("min_segment_size", &c.min_segment_size);
-  r.Optional("split_multi_top", &c.split_multi_top);
-  r.Optional("top_max_tilt_rad", &c.top_max_tilt_rad);
-  r.Optional("top_step_m", &c.top_step_m);
-  r.Optional("top_min_points", &c.top_min_points);
-  r.Optional("top_height_tolerance_m", &c.top_height_tolerance_m);
-  r.Optional("top_gap_m", &c.top_gap_m);
-  r.Optional("top_gap_min_pixels", &c.top_gap_min_pixels);
-  r.Optional("find_ledges", &c.find_ledges);
-  r.Optional("ledge_tolerance_m", &c.ledge_tolerance_m);
-  r.Optional("merge_occluded_tops", &c.merge_occluded_tops);
-  r.Optional("occluded_top_max_distance_m", &c.occluded_top_max_distance_m);
-  r.Optional("occluded_top_max_step_m", &c.occluded_top_max_step_m);
-  r.Optional("merge_side_fragments", &c.merge_side_fragments);
-  r.Optional("fragment_band_m", &c.fragment_band_m);
-  r.Optional("fragment_min_share", &c.fragment_min_share);
-  r.Optional("fragment_max_rise_m", &c.fragment_max_rise_m);
-  r.Optional("clean_edges", &c.clean_edges);
-  r.Optional("edge_min_same_share", &c.edge_min_same_share);
-  r.Optional("snap_side_points", &c.snap_side_points);
-  r.Optional("top_band_m", &c.top_band_m);
-  r.Optional("top_min_same_share", &c.top_min_same_share);
-  r.Optional("footprint_min_top_share", &c.footprint_min_top_share);
-  r.Optional("min_points_per_object", &c.min_points_per_object);
-  r.RejectUnknownKeys();
-  ValidateSegmentationConfig(c, source);
-  return c;
-}
-
-SegmentationConfig LoadSegmentationConfig(const std::string& path) {
-  return SegmentationConfigFromJson(LoadJsonFile(path), path);
-}
-
-nlohmann::json ToJson(const SegmentationConfig& c) {
-  return {{"min_range_m", c.min_range_m},
-          {"max_range_m", c.max_range_m},
-          {"input_voxel_m", c.input_voxel_m},
-          {"table_distance_m", c.table_distance_m},
-          {"table_ransac_iterations", c.table_ransac_iterations},
-          {"table_ransac_max_points", c.table_ransac_max_points},
-          {"table_up_B", declutter::ToJson(c.table_up_B)},
-          {"table_max_tilt_rad", c.table_max_tilt_rad},
-          {"table_min_fraction", c.table_min_fraction},
-          {"min_object_height_m", c.min_object_height_m},
-          {"max_object_height_m", c.max_object_height_m},
-          {"voxel_resolution_m", c.voxel_resolution_m},
-          {"seed_resolution_m", c.seed_resolution_m},
-          {"color_importance", c.color_importance},
-          {"spatial_importance", c.spatial_importance},
-          {"normal_importance", c.normal_importance},
-          {"concavity_tolerance_rad", c.concavity_tolerance_rad},
-          {"smoothness_check", c.smoothness_check},
-          {"smoothness_threshold", c.smoothness_threshold},
-          {"sanity_check", c.sanity_check},
-          {"k_factor", c.k_factor},
-          {"min_segment_size", c.min_segment_size},
-          {"split_multi_top", c.split_multi_top},
-          {"top_max_tilt_rad", c.top_max_tilt_rad},
-          {"top_step_m", c.top_step_m},
-          {"top_min_points", c.top_min_points},
-          {"top_height_tolerance_m", c.top_height_tolerance_m},
-          {"top_gap_m", c.top_gap_m},
-          {"top_gap_min_pixels", c.top_gap_min_pixels},
-          {"find_ledges", c.find_ledges},
-          {"ledge_tolerance_m", c.ledge_tolerance_m},
-          {"merge_occluded_tops", c.merge_occluded_tops},
-          {"occluded_top_max_distance_m", c.occluded_top_max_distance_m},
-          {"occluded_top_max_step_m", c.occluded_top_max_step_m},
-          {"merge_side_fragments", c.merge_side_fragments},
-          {"fragment_band_m", c.fragment_band_m},
-          {"fragment_min_share", c.fragment_min_share},
-          {"fragment_max_rise_m", c.fragment_max_rise_m},
-          {"clean_edges", c.clean_edges},
-          {"edge_min_same_share", c.edge_min_same_share},
-          {"snap_side_points", c.snap_side_points},
-          {"top_band_m", c.top_band_m},
-          {"top_min_same_share", c.top_min_same_share},
-          {"footprint_min_top_share", c.footprint_min_top_share},
-          {"min_points_per_object", c.min_points_per_object}};
 }
 
 const char* ToString(PerceptionStatus status) {
@@ -1260,7 +1105,7 @@ std::optional<std::pair<PerceptionStatus, std::string>> CheckFrame(const DepthFr
 }  // namespace
 
 SegmentationResult SegmentTabletop(const DepthFrame& frame, const SegmentationConfig& config) {
-  ValidateSegmentationConfig(config);
+  ValidateConfig(config, "SegmentationConfig");
   const double t_start = ThreadCpuMs();
   const auto wall_start = std::chrono::steady_clock::now();
   SegmentationResult r;

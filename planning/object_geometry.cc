@@ -48,75 +48,11 @@ Eigen::Matrix3d VerticalGripperRotation(const Eigen::Vector3d& x, const Eigen::V
 
 }  // namespace
 
-ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, const std::string& source,
-                                                  const ObjectGeometryConfig& base) {
-  ObjectGeometryConfig c = base;
-  JsonReader r(json, source);
-  r.Optional("grasp_depth_below_top_m", &c.grasp_depth_below_top_m);
-  r.Optional("grasp_min_tcp_height_m", &c.grasp_min_tcp_height_m);
-  r.Optional("pregrasp_distance_m", &c.pregrasp_distance_m);
-  r.Optional("grasp_width_margin_m", &c.grasp_width_margin_m);
-  r.Optional("min_pinch_depth_m", &c.min_pinch_depth_m);
-  r.Optional("push_gap_m", &c.push_gap_m);
-  r.Optional("push_min_gap_m", &c.push_min_gap_m);
-  r.Optional("push_across", &c.push_across);
-  r.Optional("push_wrist_clearance_m", &c.push_wrist_clearance_m);
-  r.Optional("push_topple_friction", &c.push_topple_friction);
-  r.Optional("push_cover_depth_m", &c.push_cover_depth_m);
-  r.Optional("push_min_tcp_height_m", &c.push_min_tcp_height_m);
-  r.Optional("push_step_m", &c.push_step_m);
-  r.Optional("push_max_offset_m", &c.push_max_offset_m);
-  r.Optional("grasp_max_slide_m", &c.grasp_max_slide_m);
-  r.Optional("push_limit_m", &c.push_limit_m);
-  std::string rule = c.push_length_rule == PushLengthRule::kUntilGraspable ? "until_graspable" : "fixed_multiple";
-  r.Optional("push_length_rule", &rule);
-  if (rule == "until_graspable") {
-    c.push_length_rule = PushLengthRule::kUntilGraspable;
-  } else if (rule == "fixed_multiple") {
-    c.push_length_rule = PushLengthRule::kFixedMultiple;
-  } else {
-    r.Fail("push_length_rule", "must be \"until_graspable\" or \"fixed_multiple\" (got \"" + rule + "\")");
-  }
-  r.Optional("push_fixed_multiple", &c.push_fixed_multiple);
-  r.Optional("push_table_margin_m", &c.push_table_margin_m);
-  r.Optional("pca_min_anisotropy", &c.pca_min_anisotropy);
-  r.Optional("round_fill_ratio", &c.round_fill_ratio);
-  r.RejectUnknownKeys();
-  try {
-    Validate(c);
-  } catch (const BadInput& e) {
-    throw BadInput(r.Where() + ": " + e.what());
-  }
-  return c;
-}
-
-void Validate(const ObjectGeometryConfig& c) {
-  auto need = [](bool ok, const char* field, double value, const char* rule) {
-    if (!ok) throw BadInput(std::string(field) + ": " + rule + " (got " + std::to_string(value) + ")");
-  };
-  need(c.grasp_depth_below_top_m >= 0, "grasp_depth_below_top_m", c.grasp_depth_below_top_m, "must be >= 0");
-  need(c.grasp_min_tcp_height_m >= 0, "grasp_min_tcp_height_m", c.grasp_min_tcp_height_m, "must be >= 0");
-  need(c.pregrasp_distance_m > 0, "pregrasp_distance_m", c.pregrasp_distance_m, "must be > 0");
-  need(c.grasp_width_margin_m >= -0.05 && c.grasp_width_margin_m < 0.05, "grasp_width_margin_m", c.grasp_width_margin_m,
-       "must be in [-0.05, 0.05) (negative: accept closing extents wider than the opening)");
-  need(c.min_pinch_depth_m >= 0, "min_pinch_depth_m", c.min_pinch_depth_m, "must be >= 0");
-  need(c.push_gap_m >= 0, "push_gap_m", c.push_gap_m, "must be >= 0");
-  need(c.push_min_gap_m >= 0 && c.push_min_gap_m <= c.push_gap_m, "push_min_gap_m", c.push_min_gap_m,
-       "must be in [0, push_gap_m]");
-  need(c.push_wrist_clearance_m >= 0, "push_wrist_clearance_m", c.push_wrist_clearance_m, "must be >= 0");
-  need(c.push_topple_friction > 0, "push_topple_friction", c.push_topple_friction, "must be > 0");
-  need(c.push_cover_depth_m >= 0, "push_cover_depth_m", c.push_cover_depth_m, "must be >= 0");
-  need(c.push_min_tcp_height_m >= 0, "push_min_tcp_height_m", c.push_min_tcp_height_m, "must be >= 0");
-  need(c.push_step_m >= 1e-3, "push_step_m", c.push_step_m, "must be >= 0.001");
-  need(c.push_max_offset_m >= 0 && c.push_max_offset_m <= 0.05, "push_max_offset_m", c.push_max_offset_m, "must be in [0, 0.05]");
-  need(c.grasp_max_slide_m >= 0 && c.grasp_max_slide_m <= 0.05, "grasp_max_slide_m", c.grasp_max_slide_m, "must be in [0, 0.05]");
-  need(c.push_limit_m > 0 && c.push_limit_m <= 5.0, "push_limit_m", c.push_limit_m, "must be in (0, 5]");
-  need(c.push_limit_m / c.push_step_m <= 10000, "push_step_m", c.push_step_m, "gives more than 10000 steps");
-  need(c.push_fixed_multiple > 0, "push_fixed_multiple", c.push_fixed_multiple, "must be > 0");
-  need(c.push_table_margin_m >= 0, "push_table_margin_m", c.push_table_margin_m, "must be >= 0");
-  need(c.pca_min_anisotropy >= 0 && c.pca_min_anisotropy < 1, "pca_min_anisotropy", c.pca_min_anisotropy,
-       "must be in [0, 1)");
-  need(c.round_fill_ratio >= 0 && c.round_fill_ratio <= 1, "round_fill_ratio", c.round_fill_ratio, "must be in [0, 1]");
+void ObjectGeometryConfig::CheckRelations(const ObjectGeometryConfig& c, const ConfigPath& where) {
+  if (!(c.push_min_gap_m <= c.push_gap_m))
+    where.Fail("push_min_gap_m", "must be in [0, push_gap_m] (got " + std::to_string(c.push_min_gap_m) + ")");
+  if (!(c.push_limit_m / c.push_step_m <= 10000))
+    where.Fail("push_step_m", "gives more than 10000 steps (got " + std::to_string(c.push_step_m) + ")");
 }
 
 TableFrame::TableFrame(const perception::TablePlane& plane) : normal_B(plane.normal_B.normalized()), offset_m(plane.offset_m) {

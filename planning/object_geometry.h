@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config_fields.h"
 #include "common/ids.h"
 #include "perception/tabletop_scene.h"
 #include "planning/gripper_model.h"
@@ -23,43 +24,59 @@ enum class PushLengthRule {
   kUntilGraspable,  ///< smallest step after which the object's grasp and the grasps it blocked are clear (thesis' final rule, extended)
   kFixedMultiple,   ///< push_fixed_multiple times the object's extent along the push (thesis' Dogar mode)
 };
+/// The rules' names in configs.
+inline const EnumNames<PushLengthRule>& ConfigEnumNames(PushLengthRule) {
+  static const EnumNames<PushLengthRule> k = {{PushLengthRule::kUntilGraspable, "until_graspable"},
+                                              {PushLengthRule::kFixedMultiple, "fixed_multiple"}};
+  return k;
+}
 
-/// Parameters of the grasp and push geometry (defaults: the thesis' launch files, facts §2.0).
+/// The fields of ObjectGeometryConfig (common/config_fields.h). Defaults: the thesis' launch files
+/// (facts §2.0).
+#define DECLUTTER_OBJECT_GEOMETRY_CONFIG_FIELDS(FIELD)                                                                 \
+  FIELD(double, grasp_depth_below_top_m, 0.0225, NonNegative(), "TCP below the object's top (half the finger length)") \
+  FIELD(double, grasp_min_tcp_height_m, 0.01, NonNegative(), "lowest TCP height above the table for a grasp")          \
+  FIELD(double, pregrasp_distance_m, 0.10, Positive(), "pre-grasp offset back along the approach axis")                \
+  /* Graspable only if the closing extent <= opening - margin. Calibrated (README "Grasp width"): the                  \
+     perceived closing extent runs 0.2-2.8 mm (median) over the truth, and the simulated fingers hold                  \
+     boxes up to 2 mm narrower than the opening at their perceived pose anywhere on the table, so the                  \
+     perception's own overestimate is the margin and none is added (the thesis' 1 cm rejected its                      \
+     own 6 cm boxes, measured at 6.0-6.3 cm). */                                                                       \
+  FIELD(double, grasp_width_margin_m, 0.0, InRangeBelowHigh(-0.05, 0.05),                                              \
+        "graspable only if the closing extent <= opening - this (negative: accept wider extents)")                     \
+  FIELD(double, min_pinch_depth_m, 0.01, NonNegative(), "graspable only if the fingers overlap the object this much")  \
+  FIELD(double, push_gap_m, 0.03, NonNegative(), "gap between the pusher and the object at the push start")            \
+  FIELD(double, push_min_gap_m, 0.01, NonNegative(),                                                                   \
+        "smallest such gap (<= push_gap_m), taken where a neighbour behind blocks the pusher at push_gap_m")           \
+  FIELD(bool, push_across, true, Any(),                                                                                \
+        "the pusher may also stand with its closed fingers side by side across the push")                              \
+  FIELD(double, push_wrist_clearance_m, 0.01, NonNegative(),                                                           \
+        "fingers across the push: the tool plate at least this far above the object's top")                            \
+  FIELD(double, push_topple_friction, 1.0, Positive(),                                                                 \
+        "friction assumed when judging whether a push tips its object over")                                           \
+  FIELD(double, push_cover_depth_m, 0.045, NonNegative(), "fingertips this far below the object's top when pushing")   \
+  FIELD(double, push_min_tcp_height_m, 0.015, NonNegative(), "lowest fingertip height above the table when pushing")   \
+  FIELD(double, push_step_m, 0.03, AtLeast(1e-3), "step of the push-length search (largest step)")                     \
+  FIELD(double, push_max_offset_m, 0.02, InRange(0, 0.05), "largest sideways offset of the pusher from the push line") \
+  FIELD(double, grasp_max_slide_m, 0.02, InRange(0, 0.05),                                                             \
+        "alternative grasps: largest slide along the fingers' depth")                                                  \
+  FIELD(double, push_limit_m, 0.6, InRangeAboveLow(0, 5), "longest push (at most 10000 push_step_m)")                  \
+  FIELD(PushLengthRule, push_length_rule, PushLengthRule::kUntilGraspable, Any(), "how the push length is chosen")     \
+  FIELD(double, push_fixed_multiple, 1.0, Positive(),                                                                  \
+        "fixed_multiple: push length = multiple x extent along the push")                                              \
+  FIELD(double, push_table_margin_m, 0.0, NonNegative(),                                                               \
+        "the pushed object's footprint must end this far inside the table hull")                                       \
+  FIELD(double, pca_min_anisotropy, 0.1, InRangeBelowHigh(0, 1),                                                       \
+        "(l1 - l2) / l1 of the 2-D PCA below this: axes from the min-area rectangle")                                  \
+  FIELD(double, round_fill_ratio, 0.9, InRange(0, 1),                                                                  \
+        "footprint area / min-area rectangle below this (and isotropic): round top")
+
+/// Parameters of the grasp and push geometry (JSON "geometry" of the predicate config).
 struct ObjectGeometryConfig {
-  double grasp_depth_below_top_m = 0.0225;  ///< TCP below the object's top (half the finger length)
-  double grasp_min_tcp_height_m = 0.01;     ///< lowest TCP height above the table for a grasp
-  double pregrasp_distance_m = 0.10;        ///< pre-grasp offset back along the approach axis
-  /// Graspable only if the closing extent <= opening - margin. Calibrated (README "Grasp width"): the
-  /// perceived closing extent runs 0.2-2.8 mm (median) over the truth, and the simulated fingers hold
-  /// boxes up to 2 mm narrower than the opening at their perceived pose anywhere on the table, so the
-  /// perception's own overestimate is the margin and none is added (the thesis' 1 cm rejected its
-  /// own 6 cm boxes, measured at 6.0-6.3 cm).
-  double grasp_width_margin_m = 0.0;
-  double min_pinch_depth_m = 0.01;          ///< graspable only if the fingers overlap the object this much
-  double push_gap_m = 0.03;                 ///< gap between the pusher and the object at the push start
-  double push_min_gap_m = 0.01;             ///< smallest such gap, taken where a neighbour behind blocks the pusher at push_gap_m
-  bool push_across = true;                  ///< the pusher may also stand with its closed fingers side by side across the push
-  double push_wrist_clearance_m = 0.01;     ///< fingers across the push: the tool plate at least this far above the object's top
-  double push_topple_friction = 1.0;        ///< friction assumed when judging whether a push tips its object over
-  double push_cover_depth_m = 0.045;        ///< fingertips this far below the object's top when pushing
-  double push_min_tcp_height_m = 0.015;     ///< lowest fingertip height above the table when pushing
-  double push_step_m = 0.03;                ///< step of the push-length search (largest step)
-  double push_max_offset_m = 0.02;          ///< largest sideways offset of the pusher from the push line
-  double grasp_max_slide_m = 0.02;          ///< alternative grasps: largest slide along the fingers' depth
-  double push_limit_m = 0.6;                ///< longest push
-  PushLengthRule push_length_rule = PushLengthRule::kUntilGraspable;  ///< JSON: "until_graspable" | "fixed_multiple"
-  double push_fixed_multiple = 1.0;         ///< kFixedMultiple: push length = multiple x extent along the push
-  double push_table_margin_m = 0.0;         ///< the pushed object's footprint must end this far inside the table hull
-  double pca_min_anisotropy = 0.1;          ///< (l1 - l2) / l1 of the 2-D PCA below this: axes from the min-area rectangle
-  double round_fill_ratio = 0.9;            ///< footprint area / min-area rectangle below this (and isotropic): round top
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_OBJECT_GEOMETRY_CONFIG_FIELDS)
+  /// push_min_gap_m <= push_gap_m; push_limit_m / push_step_m <= 10000.
+  static void CheckRelations(const ObjectGeometryConfig& c, const ConfigPath& where);
 };
-
-/// Reads a config from JSON (every field optional, taken from `base` when absent; unknown keys
-/// rejected); `source` names it in errors.
-ObjectGeometryConfig ObjectGeometryConfigFromJson(const nlohmann::json& json, const std::string& source,
-                                                  const ObjectGeometryConfig& base = {});
-/// Throws BadInput naming the first field out of range.
-void Validate(const ObjectGeometryConfig& config);
 
 /// The table plane with an in-plane 2-D frame: e1 is the base x axis projected on the plane (y if x
 /// is nearly normal to it), e2 = n x e1.

@@ -59,45 +59,9 @@ double TableViolation(const FrameGeometry& f, int j, int k, double s, double mar
 
 }  // namespace
 
-PredicateConfig PredicateConfigFromJson(const nlohmann::json& json, const std::string& source,
-                                        const PredicateConfig& base) {
-  PredicateConfig c = base;
-  JsonReader r(json, source);
-  if (r.Has("geometry")) c.geometry = ObjectGeometryConfigFromJson(r.Child("geometry").json(), r.Where("geometry"), base.geometry);
-  r.Optional("grasp_clearance_m", &c.grasp_clearance_m);
-  r.Optional("contact_tolerance_m", &c.contact_tolerance_m);
-  r.Optional("push_descent_height_m", &c.push_descent_height_m);
-  r.Optional("on_min_overlap_fraction", &c.on_min_overlap_fraction);
-  r.Optional("on_height_tolerance_m", &c.on_height_tolerance_m);
-  r.Optional("on_min_height_step_m", &c.on_min_height_step_m);
-  r.Optional("cost_free_clearance_m", &c.cost_free_clearance_m);
-  r.Optional("cost_gain_per_m", &c.cost_gain_per_m);
-  r.Optional("tip_over_cost", &c.tip_over_cost);
-  r.RejectUnknownKeys();
-  try {
-    Validate(c);
-  } catch (const BadInput& e) {
-    throw BadInput(r.Where() + ": " + e.what());
-  }
-  return c;
-}
-
-void Validate(const PredicateConfig& c) {
-  Validate(c.geometry);
-  auto need = [](bool ok, const char* field, double value, const char* rule) {
-    if (!ok) throw BadInput(std::string(field) + ": " + rule + " (got " + std::to_string(value) + ")");
-  };
-  need(c.grasp_clearance_m >= 0, "grasp_clearance_m", c.grasp_clearance_m, "must be >= 0");
-  need(c.contact_tolerance_m >= 0, "contact_tolerance_m", c.contact_tolerance_m, "must be >= 0");
-  need(c.push_descent_height_m >= 0, "push_descent_height_m", c.push_descent_height_m, "must be >= 0");
-  need(c.on_min_overlap_fraction > 0 && c.on_min_overlap_fraction <= 1, "on_min_overlap_fraction",
-       c.on_min_overlap_fraction, "must be in (0, 1]");
-  need(c.on_height_tolerance_m >= 0, "on_height_tolerance_m", c.on_height_tolerance_m, "must be >= 0");
-  need(c.on_min_height_step_m >= 0, "on_min_height_step_m", c.on_min_height_step_m, "must be >= 0");
-  need(c.cost_free_clearance_m >= 0, "cost_free_clearance_m", c.cost_free_clearance_m, "must be >= 0");
-  need(c.tip_over_cost >= 0 && c.tip_over_cost <= 1000, "tip_over_cost", c.tip_over_cost, "must be in [0, 1000]");
-  need(c.cost_gain_per_m >= 0 && c.cost_gain_per_m * c.cost_free_clearance_m <= 20, "cost_gain_per_m",
-       c.cost_gain_per_m, "must be >= 0 with gain x free clearance <= 20");
+void PredicateConfig::CheckRelations(const PredicateConfig& c, const ConfigPath& where) {
+  if (!(c.cost_gain_per_m * c.cost_free_clearance_m <= 20))
+    where.Fail("cost_gain_per_m", "must be >= 0 with gain x free clearance <= 20 (got " + std::to_string(c.cost_gain_per_m) + ")");
 }
 
 int PushCost(double d, const PredicateConfig& c) {

@@ -29,25 +29,29 @@
 
 namespace declutter::planning {
 
-/// Parameters of the predicates and costs (defaults: facts §2.0 where the thesis had a value).
-struct PredicateConfig {
-  ObjectGeometryConfig geometry;          ///< grasp and push geometry (JSON: "geometry")
-  double grasp_clearance_m = 0.02;        ///< open gripper closer than this to another object blocks the grasp
-  double contact_tolerance_m = 0.003;     ///< push sweep and pusher path must penetrate this much deeper than the object at the start to block
-  double push_descent_height_m = 0.20;    ///< the pusher descends from this far above the push start
-  double on_min_overlap_fraction = 0.3;   ///< on(o1, o2): overlap >= this fraction of o1's projected area
-  double on_height_tolerance_m = 0.02;    ///< on(o1, o2): o1's lowest point >= o2's top - this
-  double on_min_height_step_m = 0.01;     ///< on(o1, o2): o1's top >= o2's top + this
-  double cost_free_clearance_m = 0.05;    ///< push cost 1 at or beyond this clearance
-  double cost_gain_per_m = 100.0;         ///< push cost ceil(exp(gain (free - d))) below it
-  int tip_over_cost = 100;                ///< added to the cost of a push that may tip its object over
-};
+/// The fields of PredicateConfig (common/config_fields.h). Defaults: facts §2.0 where the thesis had a value.
+#define DECLUTTER_PREDICATE_CONFIG_FIELDS(FIELD)                                                                       \
+  FIELD(ObjectGeometryConfig, geometry, {}, Any(), "grasp and push geometry")                                          \
+  FIELD(double, grasp_clearance_m, 0.02, NonNegative(),                                                                \
+        "open gripper closer than this to another object blocks the grasp")                                            \
+  FIELD(double, contact_tolerance_m, 0.003, NonNegative(),                                                             \
+        "push sweep and pusher path must penetrate this much deeper than the object at the start to block")            \
+  FIELD(double, push_descent_height_m, 0.20, NonNegative(), "the pusher descends from this far above the push start")  \
+  FIELD(double, on_min_overlap_fraction, 0.3, InRangeAboveLow(0, 1),                                                   \
+        "on(o1, o2): overlap >= this fraction of o1's projected area")                                                 \
+  FIELD(double, on_height_tolerance_m, 0.02, NonNegative(), "on(o1, o2): o1's lowest point >= o2's top - this")        \
+  FIELD(double, on_min_height_step_m, 0.01, NonNegative(), "on(o1, o2): o1's top >= o2's top + this")                  \
+  FIELD(double, cost_free_clearance_m, 0.05, NonNegative(), "push cost 1 at or beyond this clearance")                 \
+  FIELD(double, cost_gain_per_m, 100.0, NonNegative(),                                                                 \
+        "push cost ceil(exp(gain (free - d))) below it (gain x free clearance <= 20)")                                 \
+  FIELD(int, tip_over_cost, 100, InRange(0, 1000), "added to the cost of a push that may tip its object over")
 
-/// Reads a config from JSON (every field optional, taken from `base` when absent; unknown keys rejected).
-PredicateConfig PredicateConfigFromJson(const nlohmann::json& json, const std::string& source,
-                                        const PredicateConfig& base = {});
-/// Throws BadInput naming the first field out of range.
-void Validate(const PredicateConfig& config);
+/// Parameters of the predicates and costs (JSON "predicates" of the executor config).
+struct PredicateConfig {
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_PREDICATE_CONFIG_FIELDS)
+  /// cost_gain_per_m x cost_free_clearance_m <= 20 (push costs stay representable).
+  static void CheckRelations(const PredicateConfig& c, const ConfigPath& where);
+};
 
 /// The push cost for clearance d [m]: 1 if d >= free, else ceil(exp(gain (free - max(d, 0)))).
 int PushCost(double clearance_m, const PredicateConfig& config);

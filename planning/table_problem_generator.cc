@@ -13,39 +13,9 @@ const std::vector<int>& ThesisPushCosts() {
   return k;
 }
 
-void ValidateRandomProblemConfig(const RandomProblemConfig& c) {
-  if (!(c.mean_neighbours >= 0)) throw BadInput("RandomProblemConfig.mean_neighbours must be >= 0");
-  const std::pair<const char*, double> probabilities[] = {{"stack_probability", c.stack_probability},
-                                                          {"block_grasp_probability", c.block_grasp_probability},
-                                                          {"mutual_probability", c.mutual_probability},
-                                                          {"block_dir_probability", c.block_dir_probability},
-                                                          {"costly_push_probability", c.costly_push_probability}};
-  for (const auto& [name, p] : probabilities)
-    if (!(p >= 0 && p <= 1)) throw BadInput(std::string("RandomProblemConfig.") + name + " must be in [0, 1], got " + std::to_string(p));
-}
-
-RandomProblemConfig LoadRandomProblemConfig(const JsonReader& json) {
-  RandomProblemConfig c;
-  json.Optional("mean_neighbours", &c.mean_neighbours);
-  json.Optional("stack_probability", &c.stack_probability);
-  json.Optional("block_grasp_probability", &c.block_grasp_probability);
-  json.Optional("mutual_probability", &c.mutual_probability);
-  json.Optional("block_dir_probability", &c.block_dir_probability);
-  json.Optional("costly_push_probability", &c.costly_push_probability);
-  json.RejectUnknownKeys();
-  json.RequireRange("mean_neighbours", c.mean_neighbours, 0, 1000);
-  for (const char* key : {"stack_probability", "block_grasp_probability", "mutual_probability", "block_dir_probability",
-                          "costly_push_probability"}) {
-    double v = 0;
-    json.Optional(key, &v);
-    json.RequireRange(key, v, 0, 1);
-  }
-  return c;
-}
-
 TableClearingProblem RandomTableClearingProblem(int n, Rng* rng, const RandomProblemConfig& c) {
   DECLUTTER_THROW_UNLESS(n >= 1 && n <= 200, n);
-  ValidateRandomProblemConfig(c);
+  ValidateConfig(c, "RandomProblemConfig");
   TableClearingProblem prob;
   prob.name = "random_" + std::to_string(n);
   std::vector<double> x(n), y(n);

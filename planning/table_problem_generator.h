@@ -11,6 +11,7 @@
 
 #include <cstdint>
 
+#include "common/config_fields.h"
 #include "common/rng.h"
 #include "planning/table_problem.h"
 
@@ -21,19 +22,16 @@ class JsonReader;
 namespace declutter::planning {
 
 /// Parameters of the random problem generator (house rule 7).
+#define DECLUTTER_RANDOM_PROBLEM_CONFIG_FIELDS(FIELD)                                                                  \
+  FIELD(double, mean_neighbours, 2.0, InRange(0, 1000), "expected neighbours per object")                              \
+  FIELD(double, stack_probability, 0.15, InRange(0, 1), "an object is put on a free neighbour")                        \
+  FIELD(double, block_grasp_probability, 0.35, InRange(0, 1), "a neighbour blocks the object's grasp")                 \
+  FIELD(double, mutual_probability, 0.3, InRange(0, 1), "a grasp-blocking pair blocks both ways")                      \
+  FIELD(double, block_dir_probability, 0.25, InRange(0, 1), "a neighbour blocks a push direction (per direction)")     \
+  FIELD(double, costly_push_probability, 0.4, InRange(0, 1), "a push has a cost above 1")
 struct RandomProblemConfig {
-  double mean_neighbours = 2.0;     ///< expected neighbours per object
-  double stack_probability = 0.15;  ///< an object is put on a free neighbour
-  double block_grasp_probability = 0.35;  ///< a neighbour blocks the object's grasp
-  double mutual_probability = 0.3;  ///< a grasp-blocking pair blocks both ways
-  double block_dir_probability = 0.25;    ///< a neighbour blocks a push direction (per direction)
-  double costly_push_probability = 0.4;   ///< a push has a cost above 1
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_RANDOM_PROBLEM_CONFIG_FIELDS)
 };
-
-/// Reads the fields of RandomProblemConfig (same names; unknown keys rejected) and validates them.
-RandomProblemConfig LoadRandomProblemConfig(const JsonReader& json);
-/// Throws BadInput naming the first field out of range (probabilities in [0, 1], mean_neighbours >= 0).
-void ValidateRandomProblemConfig(const RandomProblemConfig& config);
 
 /// The thesis' push-cost values (docs/facts/thesis-implementation.md §1.2, getCost), ascending.
 const std::vector<int>& ThesisPushCosts();

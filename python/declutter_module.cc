@@ -329,7 +329,7 @@ class Env {
       config_json_["max_actions"] = *max_actions;
       options_ += " --max-actions " + std::to_string(*max_actions);
     }
-    config_ = control::ExecutorConfig::FromJson(config_json_, config_source);
+    config_ = ConfigFromJson<control::ExecutorConfig>(config_json_, config_source);
     if (out) output_.dir = *out;
     output_.images = images;
   }
@@ -478,7 +478,7 @@ struct Segmentation {
 
 std::shared_ptr<Segmentation> Segment(const Frame& frame, const py::object& config) {
   perception::SegmentationConfig c;
-  if (!config.is_none()) c = perception::SegmentationConfigFromJson(FromPy(config, "declutter.segment config"), "declutter.segment config");
+  if (!config.is_none()) c = ConfigFromJson<perception::SegmentationConfig>(FromPy(config, "declutter.segment config"), "declutter.segment config");
   auto s = std::make_shared<Segmentation>();
   s->result = perception::SegmentTabletop(frame.frame, c);
   s->objects = Objects(s->result.scene);
@@ -507,8 +507,8 @@ std::shared_ptr<State> Predicates(const py::object& objects, const py::object& c
   (void)have_table;
   planning::PredicateConfig c = control::ExecutorPredicateDefaults();
   if (!config.is_none())
-    c = planning::PredicateConfigFromJson(FromPy(config, "declutter.predicates config"), "declutter.predicates config",
-                                          control::ExecutorPredicateDefaults());
+    c = ConfigFromJson(FromPy(config, "declutter.predicates config"), "declutter.predicates config",
+                       control::ExecutorPredicateDefaults());
   const planning::GripperModel gripper(DefaultGripperDimensions());
   auto st = std::make_shared<State>();
   st->state = planning::ComputeSymbolicState(scene, gripper, c);

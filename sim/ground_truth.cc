@@ -69,13 +69,6 @@ std::vector<std::vector<Eigen::Vector3d>> Faces(const SceneObject& o, int sides)
 
 }  // namespace
 
-void Validate(const GroundTruthConfig& c) {
-  if (!(c.point_spacing_m >= 1e-4 && c.point_spacing_m <= 0.1))
-    throw BadInput("point_spacing_m: must be in [0.0001, 0.1] (got " + std::to_string(c.point_spacing_m) + ")");
-  if (c.cylinder_sides < 6 || c.cylinder_sides > 256)
-    throw BadInput("cylinder_sides: must be in [6, 256] (got " + std::to_string(c.cylinder_sides) + ")");
-}
-
 perception::TriangleMesh TrueObjectMesh(const SceneObject& o, int sides) {
   perception::TriangleMesh mesh;
   for (const auto& face : Faces(o, sides)) {
@@ -101,7 +94,7 @@ perception::TriangleMesh TrueObjectMesh(const SceneObject& o, int sides) {
 }
 
 perception::TabletopScene GroundTruthTabletopScene(const Scene& scene, const GroundTruthConfig& config) {
-  Validate(config);
+  ValidateConfig(config, "GroundTruthConfig");
   const TableSpec& t = scene.world.table;
   perception::TabletopScene out;
   out.table.normal_B = Eigen::Vector3d::UnitZ();

@@ -7,19 +7,21 @@
 
 #include <vector>
 
+#include "common/config_fields.h"
 #include "perception/tabletop_scene.h"
 #include "sim/scene.h"
 
 namespace declutter::sim {
 
+/// The fields of GroundTruthConfig (common/config_fields.h).
+#define DECLUTTER_GROUND_TRUTH_CONFIG_FIELDS(FIELD)                                                                    \
+  FIELD(double, point_spacing_m, 0.005, InRange(1e-4, 0.1), "grid spacing of the points sampled on the visible faces") \
+  FIELD(int, cylinder_sides, 24, InRange(6, 256), "cylinders become prisms with this many sides")
+
 /// Parameters of the ground-truth scene.
 struct GroundTruthConfig {
-  double point_spacing_m = 0.005;  ///< grid spacing of the points sampled on the visible faces
-  int cylinder_sides = 24;         ///< cylinders become prisms with this many sides
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_GROUND_TRUTH_CONFIG_FIELDS)
 };
-
-/// Throws BadInput naming the first field out of range.
-void Validate(const GroundTruthConfig& config);
 
 /// The true surface mesh of `object` in B: a box's 8 corners (12 triangles) or a cylinder's
 /// polygonal prism, triangles counter-clockwise seen from outside.

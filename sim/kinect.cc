@@ -7,46 +7,15 @@
 
 namespace declutter::sim {
 
-void Validate(const KinectConfig& config, const std::string& where) {
-  const perception::CameraIntrinsics& K = config.intrinsics;
-  if (K.width <= 0 || K.height <= 0)
-    throw BadInput(where + ": intrinsics: width and height must be > 0 (got " + std::to_string(K.width) + "x" +
-                   std::to_string(K.height) + ")");
-  if (!(K.fx > 0) || std::abs(K.fx - K.fy) > 1e-9 * K.fx)
-    throw BadInput(where + ": intrinsics.fy: the MuJoCo renderer needs fx == fy > 0 (got fx " + std::to_string(K.fx) +
-                   ", fy " + std::to_string(K.fy) + ")");
-  Validate(config.renderer, where + ": renderer");
-  Validate(config.noise, where + ": noise");
-}
-
-KinectConfig LoadKinectConfig(const JsonReader& r) {
-  KinectConfig c;
-  if (r.Has("intrinsics")) c.intrinsics = perception::LoadCameraIntrinsics(r.Child("intrinsics"));
-  if (r.Has("renderer")) {
-    const JsonReader rr = r.Child("renderer");
-    rr.Optional("camera_name", &c.renderer.camera_name);
-    rr.Optional("znear_m", &c.renderer.znear_m);
-    rr.Optional("zfar_m", &c.renderer.zfar_m);
-    rr.RejectUnknownKeys();
-  }
-  if (r.Has("noise")) c.noise = LoadKinectNoiseConfig(r.Child("noise"));
-  r.Optional("rgb", &c.rgb);
-  r.Optional("labels", &c.labels);
-  r.RejectUnknownKeys();
-  Validate(c, r.Where());
-  return c;
-}
-
-nlohmann::json ToJson(const KinectConfig& c) {
-  return {{"intrinsics", perception::ToJson(c.intrinsics)},
-          {"renderer", {{"camera_name", c.renderer.camera_name}, {"znear_m", c.renderer.znear_m}, {"zfar_m", c.renderer.zfar_m}}},
-          {"noise", ToJson(c.noise)},
-          {"rgb", c.rgb},
-          {"labels", c.labels}};
+void KinectConfig::CheckRelations(const KinectConfig& c, const ConfigPath& where) {
+  const perception::CameraIntrinsics& K = c.intrinsics;
+  if (std::abs(K.fx - K.fy) > 1e-9 * K.fx)
+    where.Field("intrinsics").Fail("fy", "the MuJoCo renderer needs fx == fy > 0 (got fx " + std::to_string(K.fx) + ", fy " +
+                                             std::to_string(K.fy) + ")");
 }
 
 SyntheticKinect::SyntheticKinect(const mjModel* model, const KinectConfig& config, std::uint64_t seed)
-    : config_((Validate(config), config)), renderer_(model, config.renderer), seed_(seed), rng_(seed) {}
+    : config_((ValidateConfig(config, "kinect config"), config)), renderer_(model, config.renderer), seed_(seed), rng_(seed) {}
 
 perception::DepthFrame SyntheticKinect::Capture(mjData* data) {
   DECLUTTER_THROW_UNLESS(data != nullptr, "SyntheticKinect::Capture: null data");
@@ -75,7 +44,7 @@ perception::DepthFrame SyntheticKinect::Capture(mjData* data) {
                     {"gl_renderer", renderer_.gl_renderer()},
                     {"gl_version", renderer_.gl_version()},
                     {"camera", config_.renderer.camera_name},
-                    {"config", ToJson(config_)},
+                    {"config", ConfigToJson(config_)},
                     {"seed", seed_},
                     {"frame_index", frame_index_},
                     {"valid_pixels", valid},

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <string>
 
+#include "common/config_fields.h"
 #include "common/json_reader.h"
 #include "common/rng.h"
 #include "perception/depth_frame.h"
@@ -24,22 +25,21 @@
 
 namespace declutter::sim {
 
-/// Everything that defines the synthetic sensor. JSON: {"intrinsics": {...}, "renderer": {...},
-/// "noise": {...}, "rgb": true, "labels": true}, every key optional.
-struct KinectConfig {
-  perception::CameraIntrinsics intrinsics;  ///< Kinect v1 depth defaults (docs/facts/kinect.md §3.1); fx == fy
-  RendererConfig renderer;                  ///< camera name and clipping planes
-  KinectNoiseConfig noise;                  ///< the noise model; `noise.enabled = false` gives clean depth
-  bool rgb = true;                          ///< also fill DepthFrame::rgb (same render pass as depth)
-  bool labels = true;                       ///< also fill DepthFrame::labels (one extra render pass)
-};
+/// The fields of KinectConfig (common/config_fields.h).
+#define DECLUTTER_KINECT_CONFIG_FIELDS(FIELD)                                                                          \
+  FIELD(perception::CameraIntrinsics, intrinsics, {}, Any(),                                                           \
+        "Kinect v1 depth defaults (docs/facts/kinect.md §3.1); fx == fy")                                              \
+  FIELD(RendererConfig, renderer, {}, Any(), "camera name and clipping planes")                                        \
+  FIELD(KinectNoiseConfig, noise, {}, Any(), "the noise model; noise.enabled = false gives clean depth")               \
+  FIELD(bool, rgb, true, Any(), "also fill DepthFrame::rgb (same render pass as depth)")                               \
+  FIELD(bool, labels, true, Any(), "also fill DepthFrame::labels (one extra render pass)")
 
-/// Throws BadInput naming the bad field.
-void Validate(const KinectConfig& config, const std::string& where = "kinect config");
-/// Reads a Kinect config from JSON (keys as in the struct; unknown keys rejected) and validates it.
-KinectConfig LoadKinectConfig(const JsonReader& reader);
-/// All settings as JSON (intrinsics, renderer, noise, rgb, labels).
-nlohmann::json ToJson(const KinectConfig& config);
+/// Everything that defines the synthetic sensor (`run --kinect-config`, the record's "kinect").
+struct KinectConfig {
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_KINECT_CONFIG_FIELDS)
+  /// intrinsics.fx == intrinsics.fy (the MuJoCo renderer's square pixels).
+  static void CheckRelations(const KinectConfig& c, const ConfigPath& where);
+};
 
 /// A synthetic Kinect bound to one model. Owns its renderer (one OSMesa context) and its noise
 /// generator, seeded once: the k-th capture of two sensors with the same seed and config on the same

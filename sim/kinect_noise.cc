@@ -34,55 +34,6 @@ inline double AxialSigmaFast(double z, double theta, bool steep) {
 
 }  // namespace
 
-void Validate(const KinectNoiseConfig& c, const std::string& where) {
-  const auto fail = [&](const std::string& field, const std::string& what, double value) {
-    throw BadInput(where + ": " + field + ": " + what + " (got " + std::to_string(value) + ")");
-  };
-  if (!(c.baseline_m > 0 && c.baseline_m < 1)) fail("baseline_m", "must be in (0, 1) m", c.baseline_m);
-  if (!(std::abs(c.projector_x_m) < 1)) fail("projector_x_m", "must be in (-1, 1) m", c.projector_x_m);
-  if (!(c.subpixel_steps >= 1 && c.subpixel_steps <= 1024)) fail("subpixel_steps", "must be in [1, 1024]", c.subpixel_steps);
-  if (!(c.shadow_tolerance_m >= 0 && c.shadow_tolerance_m < 1))
-    fail("shadow_tolerance_m", "must be in [0, 1) m", c.shadow_tolerance_m);
-  if (!(c.max_incidence_rad > 0 && c.max_incidence_rad <= M_PI / 2))
-    fail("max_incidence_rad", "must be in (0, pi/2]", c.max_incidence_rad);
-}
-
-KinectNoiseConfig LoadKinectNoiseConfig(const JsonReader& r) {
-  KinectNoiseConfig c;
-  r.Optional("enabled", &c.enabled);
-  r.Optional("baseline_m", &c.baseline_m);
-  r.Optional("projector_x_m", &c.projector_x_m);
-  r.Optional("quantise_disparity", &c.quantise_disparity);
-  r.Optional("subpixel_steps", &c.subpixel_steps);
-  r.Optional("axial_noise", &c.axial_noise);
-  r.Optional("steep_angle_noise", &c.steep_angle_noise);
-  r.Optional("lateral_noise", &c.lateral_noise);
-  r.Optional("projector_shadows", &c.projector_shadows);
-  r.Optional("shadow_tolerance_m", &c.shadow_tolerance_m);
-  r.Optional("range_limits", &c.range_limits);
-  r.Optional("near_mode", &c.near_mode);
-  r.Optional("max_incidence_rad", &c.max_incidence_rad);
-  r.RejectUnknownKeys();
-  Validate(c, r.Where());
-  return c;
-}
-
-nlohmann::json ToJson(const KinectNoiseConfig& c) {
-  return {{"enabled", c.enabled},
-          {"baseline_m", c.baseline_m},
-          {"projector_x_m", c.projector_x_m},
-          {"quantise_disparity", c.quantise_disparity},
-          {"subpixel_steps", c.subpixel_steps},
-          {"axial_noise", c.axial_noise},
-          {"steep_angle_noise", c.steep_angle_noise},
-          {"lateral_noise", c.lateral_noise},
-          {"projector_shadows", c.projector_shadows},
-          {"shadow_tolerance_m", c.shadow_tolerance_m},
-          {"range_limits", c.range_limits},
-          {"near_mode", c.near_mode},
-          {"max_incidence_rad", c.max_incidence_rad}};
-}
-
 double AxialSigma(double z_m, double theta_rad, bool steep_angle) { return AxialSigmaFast(z_m, theta_rad, steep_angle); }
 
 double LateralSigmaPx(double theta_rad) { return 0.8 + 0.035 * theta_rad / (kHalfPi - theta_rad); }

@@ -26,40 +26,41 @@
 #include <string>
 #include <vector>
 
+#include "common/config_fields.h"
 #include "common/json_reader.h"
 #include "common/rng.h"
 #include "perception/depth_frame.h"
 
 namespace declutter::sim {
 
-/// Settings of the Kinect v1 noise model. Loadable from JSON (same keys), see `LoadKinectNoiseConfig`.
+/// The fields of KinectNoiseConfig (common/config_fields.h).
+#define DECLUTTER_KINECT_NOISE_CONFIG_FIELDS(FIELD)                                                                    \
+  FIELD(bool, enabled, true, Any(), "false: \"noise: off\", the clean rendered depth, every part below off")           \
+  FIELD(double, baseline_m, 0.075, InOpenRange(0, 1), "IR camera to projector distance: the disparity baseline")      \
+  FIELD(double, projector_x_m, 0.075, InOpenRange(-1, 1),                                                              \
+        "projector position on the camera's optical x axis (+: right in the image)")                                   \
+  FIELD(bool, quantise_disparity, true, Any(), "round disparity to 1/subpixel_steps px")                               \
+  FIELD(int, subpixel_steps, 8, InRange(1, 1024), "disparity resolution: 1/8 px")                                      \
+  FIELD(bool, axial_noise, true, Any(), "Nguyen axial noise sigma_z(z), applied to disparity")                         \
+  FIELD(bool, steep_angle_noise, true, Any(), "Nguyen's extra axial term for incidence angles above 60 deg")           \
+  FIELD(bool, lateral_noise, true, Any(), "Nguyen lateral noise sigma_L(theta) [px]")                                  \
+  FIELD(bool, projector_shadows, true, Any(), "pixels the projector cannot light are invalid")                         \
+  FIELD(double, shadow_tolerance_m, 0.005, InRangeBelowHigh(0, 1),                                                     \
+        "a point this much behind the projector's surface is in shadow")                                               \
+  FIELD(bool, range_limits, true, Any(), "pixels outside the sensor's range are invalid")                              \
+  FIELD(bool, near_mode, false, Any(), "Kinect for Windows near mode: 0.4-3.0 m instead of 0.8-4.0 m")                 \
+  FIELD(double, max_incidence_rad, 85.0 * M_PI / 180.0, InRangeAboveLow(0, M_PI / 2),                                  \
+        "surfaces seen more obliquely than this are invalid (85 deg)")
+
+/// Settings of the Kinect v1 noise model (JSON "noise" of the Kinect config).
 struct KinectNoiseConfig {
-  bool enabled = true;               ///< false: "noise: off", the clean rendered depth, every part below off
-  double baseline_m = 0.075;         ///< IR camera to projector distance: the disparity baseline
-  double projector_x_m = 0.075;      ///< projector position on the camera's optical x axis (+: right in the image)
-  bool quantise_disparity = true;    ///< round disparity to 1/`subpixel_steps` px
-  int subpixel_steps = 8;            ///< disparity resolution: 1/8 px
-  bool axial_noise = true;           ///< Nguyen axial noise sigma_z(z), applied to disparity
-  bool steep_angle_noise = true;     ///< Nguyen's extra axial term for incidence angles above 60 deg
-  bool lateral_noise = true;         ///< Nguyen lateral noise sigma_L(theta) [px]
-  bool projector_shadows = true;     ///< pixels the projector cannot light are invalid
-  double shadow_tolerance_m = 0.005; ///< a point this much behind the projector's surface is in shadow
-  bool range_limits = true;          ///< pixels outside the sensor's range are invalid
-  bool near_mode = false;            ///< Kinect for Windows near mode: 0.4-3.0 m instead of 0.8-4.0 m
-  double max_incidence_rad = 85.0 * M_PI / 180.0;  ///< surfaces seen more obliquely than this are invalid (85 deg)
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_KINECT_NOISE_CONFIG_FIELDS)
 
   /// Nearest valid depth [m] (0.8 m, near mode 0.4 m).
   double min_range_m() const { return near_mode ? 0.4 : 0.8; }
   /// Farthest valid depth [m] (4.0 m, near mode 3.0 m).
   double max_range_m() const { return near_mode ? 3.0 : 4.0; }
 };
-
-/// Throws BadInput naming the first bad field (`where` prefixes the message).
-void Validate(const KinectNoiseConfig& config, const std::string& where = "kinect noise config");
-/// Reads a noise config from JSON (every key optional, unknown keys rejected) and validates it.
-KinectNoiseConfig LoadKinectNoiseConfig(const JsonReader& reader);
-/// All fields as JSON (for frame metadata and records).
-nlohmann::json ToJson(const KinectNoiseConfig& config);
 
 /// Nguyen axial standard deviation sigma_z [m] at depth `z_m` and incidence `theta_rad` (the steep-angle
 /// term only if `steep_angle` and theta > 60 deg).

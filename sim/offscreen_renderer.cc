@@ -52,11 +52,9 @@ void CheckIntrinsics(const CameraIntrinsics& K, int buffer_width, int buffer_hei
 
 }  // namespace
 
-void Validate(const RendererConfig& config, const std::string& where) {
-  if (config.camera_name.empty()) throw BadInput(where + ": camera_name: must not be empty");
-  if (!(config.znear_m > 0)) throw BadInput(where + ": znear_m: must be > 0 (got " + std::to_string(config.znear_m) + ")");
-  if (!(config.zfar_m > config.znear_m) || !std::isfinite(config.zfar_m))
-    throw BadInput(where + ": zfar_m: must be finite and > znear_m (got " + std::to_string(config.zfar_m) + ")");
+void RendererConfig::CheckRelations(const RendererConfig& c, const ConfigPath& where) {
+  if (c.camera_name.empty()) where.Fail("camera_name", "must not be empty");
+  if (!(c.zfar_m > c.znear_m)) where.Fail("zfar_m", "must be finite and > znear_m (got " + std::to_string(c.zfar_m) + ")");
 }
 
 std::int32_t GeomLabel(const mjModel* m, int geom_id) {
@@ -96,7 +94,7 @@ struct OffscreenRenderer::Gl {
 OffscreenRenderer::OffscreenRenderer(const mjModel* model, const RendererConfig& config)
     : model_(model), config_(config), gl_(std::make_unique<Gl>()) {
   DECLUTTER_THROW_UNLESS(model != nullptr, "OffscreenRenderer: null model");
-  Validate(config_);
+  ValidateConfig(config_, "renderer config");
   camera_id_ = mj_name2id(model, mjOBJ_CAMERA, config_.camera_name.c_str());
   if (camera_id_ < 0) throw BadInput("OffscreenRenderer: the model has no camera named '" + config_.camera_name + "'");
   buffer_width_ = model->vis.global.offwidth;

@@ -30,19 +30,23 @@
 #include <string>
 #include <vector>
 
+#include "common/config_fields.h"
 #include "perception/depth_frame.h"
 
 namespace declutter::sim {
 
+/// The fields of RendererConfig (common/config_fields.h).
+#define DECLUTTER_RENDERER_CONFIG_FIELDS(FIELD)                                                                        \
+  FIELD(std::string, camera_name, "kinect", Any(), "model camera whose pose is rendered (CameraPose; not empty)")     \
+  FIELD(double, znear_m, 0.05, Positive(), "near clipping plane; geometry closer is not seen")                         \
+  FIELD(double, zfar_m, 20.0, Positive(), "far clipping plane (> znear_m); beyond it depth is NaN")
+
 /// Settings of the off-screen renderer.
 struct RendererConfig {
-  std::string camera_name = "kinect";    ///< model camera whose pose is rendered (`CameraPose`)
-  double znear_m = 0.05;                 ///< near clipping plane [m]; geometry closer is not seen
-  double zfar_m = 20.0;                  ///< far clipping plane [m]; beyond it depth is NaN
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_RENDERER_CONFIG_FIELDS)
+  /// camera_name not empty, zfar_m > znear_m.
+  static void CheckRelations(const RendererConfig& c, const ConfigPath& where);
 };
-
-/// Throws BadInput naming the bad field of `config` (`where` prefixes the message, e.g. a file name).
-void Validate(const RendererConfig& config, const std::string& where = "renderer config");
 
 /// Ground-truth label of geom `geom_id` by the MJCF naming contract: geom or body `object_K` -> K;
 /// `table_top` -> kLabelTable; `bin_*` -> kLabelBin; a body whose name ends in `_link` or starts with

@@ -411,11 +411,11 @@ class Generator {
 
 }  // namespace
 
-const char* ToString(ObjectSet set) { return set == ObjectSet::kThesis ? "thesis" : "default"; }
+const char* ToString(ObjectSet set) { return EnumName(set); }
 
 ObjectSet ObjectSetFromString(const std::string& name, const std::string& where) {
-  if (name == "default") return ObjectSet::kDefault;
-  if (name == "thesis") return ObjectSet::kThesis;
+  for (const auto& [set, set_name] : ConfigEnumNames(ObjectSet{}))
+    if (name == set_name) return set;
   throw BadInput(where + ": object set must be \"default\" or \"thesis\" (got \"" + name + "\")");
 }
 
@@ -445,92 +445,36 @@ GeneratorConfig GeneratorDefaults(ObjectSet set) {
   return c;
 }
 
-GeneratorConfig GeneratorConfig::FromJson(const nlohmann::json& json, const std::string& source, const GeneratorConfig& base) {
-  JsonReader r(json, source);
+GeneratorConfig GeneratorConfigOverSet(const nlohmann::json& json, const std::string& source, const GeneratorConfig& base) {
+  const JsonReader r(json, source);
   GeneratorConfig c = base;
   if (r.Has("object_set")) {
     std::string set;
     r.Required("object_set", &set);
-    const int n = c.num_objects;
-    c = GeneratorDefaults(ObjectSetFromString(set, r.Where() + ".object_set"));  // the set's defaults, then the fields given
-    c.num_objects = n;
+    c = GeneratorDefaults(ObjectSetFromString(set, r.Where("object_set")));  // the set's defaults, then the fields given
+    c.num_objects = base.num_objects;
   }
-  r.Optional("num_objects", &c.num_objects);
-  r.Optional("num_unreachable", &c.num_unreachable);
-  r.Optional("box_side_min_m", &c.box_side_min_m);
-  r.Optional("box_side_max_m", &c.box_side_max_m);
-  r.Optional("cylinder_radius_min_m", &c.cylinder_radius_min_m);
-  r.Optional("cylinder_radius_max_m", &c.cylinder_radius_max_m);
-  r.Optional("cylinder_height_min_m", &c.cylinder_height_min_m);
-  r.Optional("cylinder_height_max_m", &c.cylinder_height_max_m);
-  r.Optional("cylinder_fraction", &c.cylinder_fraction);
-  r.Optional("too_wide_fraction", &c.too_wide_fraction);
-  r.Optional("stacked_fraction", &c.stacked_fraction);
-  r.Optional("adjacent_probability", &c.adjacent_probability);
-  r.Optional("adjacent_gap_max_m", &c.adjacent_gap_max_m);
-  r.Optional("touching_probability", &c.touching_probability);
-  r.Optional("side_face_probability", &c.side_face_probability);
-  r.Optional("reach_min_m", &c.reach_min_m);
-  r.Optional("reach_max_m", &c.reach_max_m);
-  r.Optional("unreachable_min_m", &c.unreachable_min_m);
-  r.Optional("table_margin_m", &c.table_margin_m);
-  r.Optional("density_min_kg_m3", &c.density_min_kg_m3);
-  r.Optional("density_max_kg_m3", &c.density_max_kg_m3);
-  r.Optional("mass_min_kg", &c.mass_min_kg);
-  r.Optional("mass_max_kg", &c.mass_max_kg);
-  r.Optional("friction_min", &c.friction_min);
-  r.Optional("friction_max", &c.friction_max);
-  r.Optional("settle_time_s", &c.settle_time_s);
-  r.Optional("settle_speed_mps", &c.settle_speed_mps);
-  r.Optional("max_tilt_rad", &c.max_tilt_rad);
-  r.Optional("max_rounds", &c.max_rounds);
-  r.Optional("max_placement_tries", &c.max_placement_tries);
-  r.RejectUnknownKeys();
-  try {
-    c.Validate();
-  } catch (const BadInput& e) {
-    throw BadInput(source + ": " + e.what());
-  }
+  ReadConfig(r, &c);
   return c;
 }
 
-GeneratorConfig GeneratorConfig::FromJson(const nlohmann::json& json, const std::string& source) {
-  return FromJson(json, source, GeneratorConfig{});
-}
-
-void GeneratorConfig::Validate() const {
-  auto fail = [](const std::string& field, const std::string& why) { throw BadInput("generator." + field + ": " + why); };
-  if (num_objects < 1 || num_objects > 20) fail("num_objects", "must be in [1, 20] (got " + std::to_string(num_objects) + ")");
-  if (num_unreachable < 0 || num_unreachable > num_objects) fail("num_unreachable", "must be in [0, num_objects]");
-  auto range = [&](const char* lo_name, double lo, const char* hi_name, double hi) {
-    if (!(lo > 0)) fail(lo_name, "must be > 0");
-    if (!(hi >= lo)) fail(hi_name, std::string("must be >= ") + lo_name);
+void GeneratorConfig::CheckRelations(const GeneratorConfig& c, const ConfigPath& where) {
+  if (c.num_unreachable > c.num_objects) where.Fail("num_unreachable", "must be in [0, num_objects]");
+  const auto range = [&](const char* lo_name, double lo, const char* hi_name, double hi) {
+    if (!(hi >= lo)) where.Fail(hi_name, std::string("must be >= ") + lo_name);
   };
-  range("box_side_min_m", box_side_min_m, "box_side_max_m", box_side_max_m);
-  range("cylinder_radius_min_m", cylinder_radius_min_m, "cylinder_radius_max_m", cylinder_radius_max_m);
-  range("cylinder_height_min_m", cylinder_height_min_m, "cylinder_height_max_m", cylinder_height_max_m);
-  range("reach_min_m", reach_min_m, "reach_max_m", reach_max_m);
-  range("density_min_kg_m3", density_min_kg_m3, "density_max_kg_m3", density_max_kg_m3);
-  range("mass_min_kg", mass_min_kg, "mass_max_kg", mass_max_kg);
-  range("friction_min", friction_min, "friction_max", friction_max);
-  for (const auto& [name, p] : {std::make_pair("cylinder_fraction", cylinder_fraction), std::make_pair("too_wide_fraction", too_wide_fraction),
-                                std::make_pair("stacked_fraction", stacked_fraction), std::make_pair("adjacent_probability", adjacent_probability),
-                                std::make_pair("touching_probability", touching_probability),
-                                std::make_pair("side_face_probability", side_face_probability)}) {
-    if (!(p >= 0 && p <= 1)) fail(name, "must be in [0, 1]");
-  }
-  if (!(adjacent_gap_max_m >= 0)) fail("adjacent_gap_max_m", "must be >= 0");
-  if (!(unreachable_min_m > reach_max_m)) fail("unreachable_min_m", "must be > reach_max_m");
-  if (!(table_margin_m >= 0)) fail("table_margin_m", "must be >= 0");
-  if (!(settle_time_s > 0)) fail("settle_time_s", "must be > 0");
-  if (!(settle_speed_mps > 0)) fail("settle_speed_mps", "must be > 0");
-  if (!(max_tilt_rad > 0)) fail("max_tilt_rad", "must be > 0");
-  if (max_rounds < 1) fail("max_rounds", "must be >= 1");
-  if (max_placement_tries < 1) fail("max_placement_tries", "must be >= 1");
+  range("box_side_min_m", c.box_side_min_m, "box_side_max_m", c.box_side_max_m);
+  range("cylinder_radius_min_m", c.cylinder_radius_min_m, "cylinder_radius_max_m", c.cylinder_radius_max_m);
+  range("cylinder_height_min_m", c.cylinder_height_min_m, "cylinder_height_max_m", c.cylinder_height_max_m);
+  range("reach_min_m", c.reach_min_m, "reach_max_m", c.reach_max_m);
+  range("density_min_kg_m3", c.density_min_kg_m3, "density_max_kg_m3", c.density_max_kg_m3);
+  range("mass_min_kg", c.mass_min_kg, "mass_max_kg", c.mass_max_kg);
+  range("friction_min", c.friction_min, "friction_max", c.friction_max);
+  if (!(c.unreachable_min_m > c.reach_max_m)) where.Fail("unreachable_min_m", "must be > reach_max_m");
 }
 
 GeneratorResult GenerateScene(const GeneratorConfig& config, std::uint64_t seed, const WorldSpec& world) {
-  config.Validate();
+  ValidateConfig(config, "generator");
   Generator g(config, seed, world);
   return g.Run(seed);
 }

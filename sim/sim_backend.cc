@@ -16,20 +16,6 @@ using Clock = std::chrono::steady_clock;
 
 }  // namespace
 
-void SimBackendConfig::Validate() const {
-  const std::pair<const char*, double> positive[] = {{"start_tolerance_rad", start_tolerance_rad},
-                                                     {"reached_tolerance_rad", reached_tolerance_rad},
-                                                     {"gripper_time_s", gripper_time_s},
-                                                     {"holding_margin_m", holding_margin_m},
-                                                     {"home_speed_rad_per_s", home_speed_rad_per_s},
-                                                     {"home_acceleration_rad_per_s2", home_acceleration_rad_per_s2},
-                                                     {"max_trajectory_s", max_trajectory_s}};
-  for (const auto& [name, value] : positive) {
-    if (!(value > 0)) throw BadInput(std::string("SimBackendConfig.") + name + " must be > 0 (got " + std::to_string(value) + ")");
-  }
-  if (!(settle_max_s >= 0)) throw BadInput("SimBackendConfig.settle_max_s must be >= 0");
-}
-
 SenseFunction KinectSense(SyntheticKinect* kinect) {
   DECLUTTER_THROW_UNLESS(kinect != nullptr, "KinectSense: kinect must not be null");
   return [kinect](SimWorld& world) {
@@ -41,7 +27,7 @@ SenseFunction KinectSense(SyntheticKinect* kinect) {
 SimBackend::SimBackend(SimWorld* world, SimBackendConfig config, SenseFunction sense)
     : world_(world), config_(config), sense_(std::move(sense)) {
   DECLUTTER_THROW_UNLESS(world != nullptr, "SimBackend: world must not be null");
-  config_.Validate();
+  ValidateConfig(config_, "SimBackendConfig");
 }
 
 control::JointVector SimBackend::joints() { return world_->ArmPositions(); }

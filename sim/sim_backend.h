@@ -18,20 +18,21 @@
 
 namespace declutter::sim {
 
+/// The fields of SimBackendConfig (common/config_fields.h).
+#define DECLUTTER_SIM_BACKEND_CONFIG_FIELDS(FIELD)                                                                     \
+  FIELD(double, start_tolerance_rad, 0.05, Positive(), "a trajectory's first sample must be this close to the joints") \
+  FIELD(double, reached_tolerance_rad, 0.02, Positive(), "execute(): final joint error counted as \"reached\"")        \
+  FIELD(double, settle_max_s, 1.0, NonNegative(), "execute(): extra time holding the last sample to reach it")         \
+  FIELD(double, gripper_time_s, 0.8, Positive(), "gripper(): time given to the fingers to move and settle")            \
+  FIELD(double, holding_margin_m, 0.004, Positive(), "closed on an object: the gap stays this far above closed_width_m") \
+  FIELD(double, home_speed_rad_per_s, 1.0, Positive(), "home(): peak joint speed of the minimum-jerk move")            \
+  FIELD(double, home_acceleration_rad_per_s2, 1.0, Positive(), "home(): peak joint acceleration")                     \
+  FIELD(double, max_trajectory_s, 600.0, Positive(), "longer trajectories are refused (bounded loops)")                \
+  FIELD(bool, record_trace, false, Any(), "keep every step's reference and joints (see trace())")
+
 /// Options of a SimBackend.
 struct SimBackendConfig {
-  double start_tolerance_rad = 0.05;     ///< a trajectory's first sample must be this close to the joints
-  double reached_tolerance_rad = 0.02;   ///< execute(): final joint error counted as "reached"
-  double settle_max_s = 1.0;             ///< execute(): extra time holding the last sample to reach it
-  double gripper_time_s = 0.8;           ///< gripper(): time given to the fingers to move and settle
-  double holding_margin_m = 0.004;       ///< closed on an object: the gap stays this far above closed_width_m
-  double home_speed_rad_per_s = 1.0;     ///< home(): peak joint speed of the minimum-jerk move
-  double home_acceleration_rad_per_s2 = 1.0;  ///< home(): peak joint acceleration
-  double max_trajectory_s = 600.0;       ///< longer trajectories are refused (bounded loops)
-  bool record_trace = false;             ///< keep every step's reference and joints (see trace())
-
-  /// Throws BadInput naming the bad field.
-  void Validate() const;
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_SIM_BACKEND_CONFIG_FIELDS)
 };
 
 /// One physics step of an execution, when SimBackendConfig::record_trace is on.

@@ -287,37 +287,9 @@ ModelPtr CompileMjcf(const std::string& xml) {
   return ModelPtr(m);
 }
 
-ControllerConfig ControllerConfig::FromJson(const nlohmann::json& json, const std::string& source) {
-  JsonReader r(json, source);
-  ControllerConfig c;
-  for (const char* key : {"kp", "kd"}) {
-    std::vector<double> v;
-    r.Optional(key, &v);
-    if (!r.Has(key)) continue;
-    if (v.size() != control::kNumJoints) r.Fail(key, "expected 7 gains, got " + std::to_string(v.size()));
-    auto& dst = std::strcmp(key, "kp") == 0 ? c.kp : c.kd;
-    std::copy(v.begin(), v.end(), dst.begin());
-  }
-  r.Optional("gravity_compensation", &c.gravity_compensation);
-  r.RejectUnknownKeys();
-  try {
-    c.Validate();
-  } catch (const BadInput& e) {
-    throw BadInput(source + ": " + e.what());
-  }
-  return c;
-}
-
-void ControllerConfig::Validate() const {
-  for (int i = 0; i < control::kNumJoints; ++i) {
-    if (!(kp[i] >= 0.0) || !std::isfinite(kp[i])) throw BadInput("controller.kp[" + std::to_string(i) + "]: must be >= 0 and finite");
-    if (!(kd[i] >= 0.0) || !std::isfinite(kd[i])) throw BadInput("controller.kd[" + std::to_string(i) + "]: must be >= 0 and finite");
-  }
-}
-
 SimWorld::SimWorld(const Scene& scene, SimWorldConfig config, const WorldSources& sources)
     : scene_(scene), gripper_(sources.gripper), config_(config) {
-  config_.controller.Validate();
+  ValidateConfig(config_, "SimWorldConfig");
   model_ = CompileMjcf(BuildWorldXml(scene, sources));
   data_ = DataPtr(mj_makeData(model_.get()));
   const mjModel* m = model_.get();

@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config_fields.h"
 #include "common/gripper_dimensions.h"
 #include "common/ids.h"
 #include "control/joint_trajectory.h"
@@ -72,26 +73,33 @@ std::string BuildWorldXml(const Scene& scene, const WorldSources& sources = Defa
 /// Error with MuJoCo's message if it does not compile.
 ModelPtr CompileMjcf(const std::string& xml);
 
+/// Seven joint gains, one per WAM joint.
+using JointGains = std::array<double, control::kNumJoints>;
+/// The fields of ControllerConfig (common/config_fields.h).
+#define DECLUTTER_CONTROLLER_CONFIG_FIELDS(FIELD)                                                                      \
+  FIELD(JointGains, kp, (JointGains{{900, 2500, 600, 500, 50, 50, 8}}), NonNegative(),                                 \
+        "proportional gains [N m/rad], one per joint (libbarrett wam7w.conf)")                                         \
+  FIELD(JointGains, kd, (JointGains{{10, 20, 5, 2, 0.5, 0.5, 0.05}}), NonNegative(),                                   \
+        "derivative gains [N m s/rad], one per joint (libbarrett wam7w.conf)")                                         \
+  FIELD(bool, gravity_compensation, true, Any(), "add qfrc_bias (gravity and Coriolis) to the PD torque")
+
 /// Joint PD + gravity-compensation controller of the arm (issue 2), evaluated every physics step
 /// (2 ms = 500 Hz, like libbarrett's loop):
 /// `tau = kp (q_d - q) + kd (qd_d - qd) + qfrc_bias`, clipped to the motors' ctrlrange (the URDF
 /// effort limits). qfrc_bias is MuJoCo's gravity + Coriolis/centrifugal force at the current state.
 struct ControllerConfig {
-  std::array<double, control::kNumJoints> kp{{900, 2500, 600, 500, 50, 50, 8}};        ///< [N m/rad], libbarrett wam7w.conf
-  std::array<double, control::kNumJoints> kd{{10, 20, 5, 2, 0.5, 0.5, 0.05}};          ///< [N m s/rad], libbarrett wam7w.conf
-  bool gravity_compensation = true;  ///< add qfrc_bias (gravity and Coriolis) to the PD torque
-
-  /// Reads the fields present in `json` (a JsonReader-checked object: unknown keys rejected).
-  static ControllerConfig FromJson(const nlohmann::json& json, const std::string& source);
-  /// Throws BadInput naming the first bad field (negative gains).
-  void Validate() const;
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_CONTROLLER_CONFIG_FIELDS)
 };
+
+/// The fields of SimWorldConfig (common/config_fields.h).
+#define DECLUTTER_SIM_WORLD_CONFIG_FIELDS(FIELD)                                                                       \
+  FIELD(ControllerConfig, controller, {}, Any(), "the arm's joint controller")                                         \
+  FIELD(double, max_object_speed_mps, 20.0, Positive(), "an object faster than this marks the state unstable")         \
+  FIELD(double, settle_window_s, 0.2, NonNegative(), "Settle: all speeds below the threshold for this long")
 
 /// Options of a SimWorld.
 struct SimWorldConfig {
-  ControllerConfig controller;             ///< the arm's joint controller
-  double max_object_speed_mps = 20.0;      ///< an object faster than this marks the state unstable
-  double settle_window_s = 0.2;            ///< Settle: all speeds below the threshold for this long
+  DECLUTTER_CONFIG_FIELDS(DECLUTTER_SIM_WORLD_CONFIG_FIELDS)
 };
 
 /// Health of the simulation. Bad states are recorded, never thrown (house rule 4).

@@ -24,7 +24,7 @@ declutter_program(scene
   SOURCES "${_t}/cmd_scene.cc" "${_t}/cmd_info.cc"
   LIBS declutter_sim declutter_common)
 declutter_program(core
-  SOURCES "${_t}/cmd_run.cc" "${_t}/cmd_batch.cc" "${_t}/cmd_perceive.cc" "${_t}/cmd_predicates.cc" "${_t}/cmd_render.cc"
+  SOURCES "${_t}/cmd_run.cc" "${_t}/cmd_batch.cc" "${_t}/cmd_config.cc" "${_t}/cmd_perceive.cc" "${_t}/cmd_predicates.cc" "${_t}/cmd_render.cc"
           "${_t}/cmd_report.cc" "${_t}/report.cc"
           "${_t}/bench_episodes.cc" "${_t}/bench_grasp_width.cc" "${_t}/bench_ik.cc" "${_t}/bench_motion.cc"
           "${_t}/bench_perception.cc" "${_t}/bench_predicates.cc" "${_t}/bench_render.cc" "${_t}/bench_sim.cc"

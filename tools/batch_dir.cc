@@ -50,13 +50,13 @@ nlohmann::json BatchConfig(const BatchOptions& options) {
       // The file's contents decide the episodes, not its path: validated here, before any episode.
       const nlohmann::json content = LoadJsonFile(value);
       if (name == "kinect-config") {
-        sim::LoadKinectConfig(JsonReader(content, value));
+        ConfigFromJson<sim::KinectConfig>(content, value);
         files["kinect_config"] = content;
       } else if (name == "generator-config") {
-        sim::GeneratorConfig::FromJson(content, value);
+        sim::GeneratorConfigOverSet(content, value);
         files["generator_config"] = content;
       } else {
-        control::ExecutorConfig::FromJson(content, value);
+        ConfigFromJson<control::ExecutorConfig>(content, value);
         files["executor_config"] = content;
       }
       continue;

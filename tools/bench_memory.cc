@@ -61,7 +61,7 @@ int Run(const std::vector<std::string>& tokens) {
   const std::uint64_t seed0 = args.Seed("seed", 0);
   nlohmann::json config_json = nlohmann::json::object();
   config_json["perception"] = args.Choice("perception", "depth", {"depth", "ground-truth"});
-  const control::ExecutorConfig config = control::ExecutorConfig::FromJson(config_json, "options");
+  const control::ExecutorConfig config = ConfigFromJson<control::ExecutorConfig>(config_json, "options");
   const WorldSpec world_spec = DefaultWorldSpec();
 
   std::vector<Sample> samples;

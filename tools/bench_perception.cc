@@ -334,11 +334,11 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
   if (lo < 1 || hi < lo || hi > 40) throw BadInput("bench perception: --objects must be A..B with 1 <= A <= B <= 40");
   const std::uint64_t seed = args.Seed("seed", 0);
   const perception::SegmentationConfig config =
-      args.Has("config") ? perception::LoadSegmentationConfig(args.Str("config", "")) : perception::SegmentationConfig{};
+      args.Has("config") ? LoadConfigFile<perception::SegmentationConfig>(args.Str("config", "")) : perception::SegmentationConfig{};
   sim::KinectConfig kinect;
   if (args.Has("kinect")) {
     const std::string path = args.Str("kinect", "");
-    kinect = sim::LoadKinectConfig(JsonReader(LoadJsonFile(path), path));
+    kinect = LoadConfigFile<sim::KinectConfig>(path);
   }
   if (args.Has("no-noise")) kinect.noise.enabled = false;
   const bool list_failures = args.Has("failures");

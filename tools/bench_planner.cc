@@ -73,7 +73,7 @@ int RunBenchPlanner(const std::vector<std::string>& tokens) {
   pddl::SearchLimits limits;
   limits.time_limit_s = args.Double("time-limit", 10.0);
   limits.improve_evaluations_x = args.Double("improve-x", limits.improve_evaluations_x);
-  pddl::ValidateSearchLimits(limits);
+  ValidateConfig(limits, "bench planner");
   const std::string out_dir = args.Str("write-problems", "");
   const std::string domain = planning::TableClearingDomainPddl();
   const pddl::PddlDomain parsed_domain = pddl::ParseDomain(domain, "table_clearing.pddl");

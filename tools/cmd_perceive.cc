@@ -77,7 +77,7 @@ int PerceiveBag(const Args& args) {
   if (args.Has("seed") || args.Has("no-noise"))
     throw BadInput("perceive: --seed and --no-noise shape a rendered frame; a bag's frames are recorded");
   const perception::SegmentationConfig config =
-      args.Has("config") ? perception::LoadSegmentationConfig(args.Str("config", "")) : perception::SegmentationConfig{};
+      args.Has("config") ? LoadConfigFile<perception::SegmentationConfig>(args.Str("config", "")) : perception::SegmentationConfig{};
 #ifdef DECLUTTER_WITH_ROS
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
@@ -108,7 +108,7 @@ int PerceiveBag(const Args& args) {
                                    {"timestamp_s", frames[k].timestamp_s},
                                    {"camera_frame", frames[k].metadata.value("camera_frame", "")},
                                    {"build", BuildRevision()},
-                                   {"config", perception::ToJson(config)},
+                                   {"config", ConfigToJson(config)},
                                    {"segmentation", perception::ToJson(r)}};
     WriteTextFile(dir + "/report.json", report.dump(2) + "\n");
     std::printf("frame %zu (t = %.3f s): status %s, %zu objects", k, frames[k].timestamp_s, perception::ToString(r.status),
@@ -145,7 +145,7 @@ int RunPerceive(const std::vector<std::string>& tokens) {
   const std::string out = args.RequiredStr("out");
   const std::uint64_t seed = args.Seed("seed", 0);
   const perception::SegmentationConfig config =
-      args.Has("config") ? perception::LoadSegmentationConfig(args.Str("config", "")) : perception::SegmentationConfig{};
+      args.Has("config") ? LoadConfigFile<perception::SegmentationConfig>(args.Str("config", "")) : perception::SegmentationConfig{};
   sim::KinectConfig kinect;
   if (args.Has("no-noise")) kinect.noise.enabled = false;
   const sim::Scene scene = sim::LoadScene(scene_path);
@@ -171,7 +171,7 @@ int RunPerceive(const std::vector<std::string>& tokens) {
                            {"seed", seed},
                            {"noise", kinect.noise.enabled},
                            {"build", BuildRevision()},
-                           {"config", perception::ToJson(config)},
+                           {"config", ConfigToJson(config)},
                            {"render_ms", run.render_ms},
                            {"segmentation", perception::ToJson(r)},
                            {"evaluation", perception::ToJson(run.evaluation)}};

@@ -90,7 +90,7 @@ int RunPredicates(const std::vector<std::string>& tokens) {
   planning::PredicateConfig config;
   if (args.Has("config")) {
     const std::string path = args.Str("config", "");
-    config = planning::PredicateConfigFromJson(LoadJsonFile(path), path);
+    config = LoadConfigFile<planning::PredicateConfig>(path);
   }
   const sim::Scene scene = from_bag ? sim::Scene() : sim::LoadScene(args.positional()[0]);
   perception::TabletopScene tabletop;
@@ -106,7 +106,7 @@ int RunPredicates(const std::vector<std::string>& tokens) {
     std::filesystem::remove_all(scratch, ec);
     const long k = args.IntInRange("frame", 0, 0, static_cast<long>(frames.size()) - 1);
     const perception::SegmentationConfig seg = args.Has("seg-config")
-                                                   ? perception::LoadSegmentationConfig(args.Str("seg-config", ""))
+                                                   ? LoadConfigFile<perception::SegmentationConfig>(args.Str("seg-config", ""))
                                                    : perception::SegmentationConfig{};
     const perception::SegmentationResult r = perception::SegmentTabletop(frames[k], seg);
     if (r.status != perception::PerceptionStatus::kOk) {
@@ -127,7 +127,7 @@ int RunPredicates(const std::vector<std::string>& tokens) {
     sim::KinectConfig kinect;
     if (args.Has("no-noise")) kinect.noise.enabled = false;
     const perception::SegmentationConfig seg = args.Has("seg-config")
-                                                   ? perception::LoadSegmentationConfig(args.Str("seg-config", ""))
+                                                   ? LoadConfigFile<perception::SegmentationConfig>(args.Str("seg-config", ""))
                                                    : perception::SegmentationConfig{};
     const PerceptionRun run = RunPerception(scene, args.Seed("seed", 0), kinect, seg);
     if (run.result.status != perception::PerceptionStatus::kOk) {

@@ -35,7 +35,8 @@ constexpr const char* kHelp =
     "  --seed S        seed of the noise generator (default: 0)\n"
     "  --near-mode     Kinect for Windows near mode: valid range 0.4-3.0 m instead of 0.8-4.0 m\n"
     "  --config FILE   sensor config JSON: {\"intrinsics\": {...}, \"renderer\": {...}, \"noise\": {...},\n"
-    "                  \"rgb\": true, \"labels\": true} (see sim/kinect.h); --noise and --near-mode override it\n"
+    "                  \"rgb\": true, \"labels\": true} (`declutter config kinect` lists the fields); --noise and\n"
+    "                  --near-mode override it\n"
     "\n"
     "exit codes: 0 written, 2 bad arguments, scene or config, 1 internal error (e.g. OSMesa failed)\n"
     "\n"
@@ -50,13 +51,12 @@ int RunRender(const std::vector<std::string>& tokens) {
   sim::KinectConfig config;
   if (args.Has("config")) {
     const std::string path = args.Str("config", "");
-    const nlohmann::json j = LoadJsonFile(path);
-    config = sim::LoadKinectConfig(JsonReader(j, path));
+    config = LoadConfigFile<sim::KinectConfig>(path);
   }
   if (args.Has("noise")) config.noise.enabled = args.Choice("noise", "on", {"on", "off"}) == "on";
   if (args.Has("near-mode")) config.noise.near_mode = true;
   const std::uint64_t seed = args.Seed("seed", 0);
-  sim::Validate(config, "render");
+  ValidateConfig(config, "render");
 
   const sim::Scene scene = sim::LoadScene(args.positional()[0]);
   sim::SimWorld world(scene);

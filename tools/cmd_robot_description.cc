@@ -42,7 +42,7 @@ int RunRobotDescription(const std::vector<std::string>& tokens) {
   control::RobotDescriptionOptions names;
   if (args.Has("config")) {
 #ifdef DECLUTTER_WITH_ROS
-    const control::RosBackendConfig c = control::LoadRosBackendConfig(args.Str("config", ""));
+    const control::RosBackendConfig c = LoadConfigFile<control::RosBackendConfig>(args.Str("config", ""));
     names.arm_joint_names = c.joint_names;
     names.gripper_joint_names = c.gripper_joint_names;
     names.camera_frame = c.camera_frame;

@@ -42,9 +42,9 @@ constexpr const char* kRunHelp =
     "empty table seen while objects remain ends as missed_objects). One line per step goes to stderr\n"
     "as it happens (step, action, plan cost, rung, stage times, disturbed objects; --quiet silences\n"
     "it), the summary to stdout. Everything is recorded in the output directory:\n"
-    "episode.json (config and its hash, scene, seeds, build revision, every step's facts, plans,\n"
-    "chosen action, timings and outcome, the metrics), step_NNN.pddl, and with --images the\n"
-    "per-step camera and top views and contact_sheet.png.\n\n"
+    "episode.json (the config as given and every field in effect, their hash, scene, seeds, build\n"
+    "revision, every step's facts, plans, chosen action, timings and outcome, the metrics),\n"
+    "step_NNN.pddl, and with --images the per-step camera and top views and contact_sheet.png.\n\n"
     "options:\n"
     "  --scene FILE          scene file (see scenes/)\n"
     "  --random N            a random settled scene of N objects (1..20) ...\n"
@@ -63,9 +63,9 @@ constexpr const char* kRunHelp =
     "  --perception M        depth (default: segment the Kinect frame) | ground-truth\n"
     "  --push M              until-graspable (default) | fixed | off (grasp only)\n"
     "  --max-actions K       action budget (default 3 x objects + 5)\n"
-    "  --config FILE         with --backend sim: the executor config JSON (fields of\n"
-    "                        control::ExecutorConfig; the options above override it); with --backend ros:\n"
-    "                        the robot's RosBackend configuration (see below)\n"
+    "  --config FILE         with --backend sim: the executor config JSON (`declutter config executor`\n"
+    "                        lists its fields, --defaults writes them; the options above override it);\n"
+    "                        with --backend ros: the robot's RosBackend configuration (see below)\n"
     "  --executor-config FILE  the executor config JSON with either backend (with --backend sim the\n"
     "                        same as --config: give one of them)\n"
     "  --out DIR             output directory (default episodes/<scene name or random_N_seed_S>)\n"
@@ -194,11 +194,11 @@ control::EpisodeOutcome RunRosEpisode(const std::string& ros_config, const std::
                                       const EpisodeOutputOptions& output, const std::string& command_line,
                                       control::EpisodeRecord* record) {
 #ifdef DECLUTTER_WITH_ROS
-  const control::RosBackendConfig ros = control::LoadRosBackendConfig(ros_config);  // BadInput: exit code 2
+  const control::RosBackendConfig ros = LoadConfigFile<control::RosBackendConfig>(ros_config);  // BadInput: exit code 2
   record->header = {{"format", "declutter-episode-1"}, {"build_revision", BuildRevision()}, {"command", command_line},
-                    {"backend", "ros"}, {"ros_config", ros_config}, {"ros_effective_config", control::RosBackendConfigToJson(ros)},
-                    {"images", output.images}, {"config", spec.config_json}, {"effective_config", spec.config.ToJson()},
-                    {"config_hash", HashHex(spec.config_json.dump())}};
+                    {"backend", "ros"}, {"ros_config", ros_config}, {"ros_effective_config", ConfigToJson(ros)},
+                    {"images", output.images}, {"config", spec.config_json}, {"effective_config", ConfigToJson(spec.config)},
+                    {"config_hash", EpisodeConfigHash(ConfigToJson(spec.config), {{"ros", ConfigToJson(ros)}})}};
   EpisodeWriter writer(output);
   try {
     control::RosBackend backend(ros);
@@ -305,7 +305,7 @@ int RunRun(const std::vector<std::string>& all_tokens) {
   spec.seed = args.Seed("seed", 0);
   if (args.Has("kinect-config")) {
     const std::string path = args.Str("kinect-config", "");
-    spec.kinect = sim::LoadKinectConfig(JsonReader(LoadJsonFile(path), path));
+    spec.kinect = LoadConfigFile<sim::KinectConfig>(path);
   }
   // --noise off wins over the Kinect config's noise.enabled; without it the config's value stands.
   spec.noise = args.Has("noise") ? args.Choice("noise", "on", {"on", "off"}) == "on" : spec.kinect.noise.enabled;
@@ -322,7 +322,7 @@ int RunRun(const std::vector<std::string>& all_tokens) {
     sim::GeneratorConfig gen = sim::GeneratorDefaults(set);
     if (args.Has("generator-config")) {
       const std::string path = args.Str("generator-config", "");
-      gen = sim::GeneratorConfig::FromJson(LoadJsonFile(path), path, gen);
+      gen = sim::GeneratorConfigOverSet(LoadJsonFile(path), path, gen);
     }
     gen.num_objects = static_cast<int>(args.IntInRange("random", 6, 1, 20));
     gen.too_wide_fraction = args.Double("too-wide", gen.too_wide_fraction);
@@ -342,7 +342,7 @@ int RunRun(const std::vector<std::string>& all_tokens) {
   }
   nlohmann::json config_json = !executor_config.empty() ? LoadJsonFile(executor_config) : nlohmann::json::object();
   spec.config_json = MergeOptions(config_json, args);
-  spec.config = control::ExecutorConfig::FromJson(spec.config_json, !executor_config.empty() ? executor_config : "options");
+  spec.config = ConfigFromJson<control::ExecutorConfig>(spec.config_json, !executor_config.empty() ? executor_config : "options");
   if (const std::string missing = MissingPlannerMessage(spec.config.planner, spec.config.fast_downward_path); !missing.empty()) {
     std::fprintf(stderr, "declutter run: --planner fast-downward: %s\n", missing.c_str());
     return static_cast<int>(ExitCode::kUnavailable);
@@ -396,11 +396,11 @@ int RunReplay(const std::vector<std::string>& tokens) {
   r.Required("seed", &spec.seed);
   r.Required("noise", &spec.noise);
   if (!r.Has("scene") || !r.Has("config")) r.Fail("scene", "the record has no scene or config: not an episode record");
-  if (r.Has("kinect")) spec.kinect = sim::LoadKinectConfig(r.Child("kinect"));
+  if (r.Has("kinect")) ReadConfig(r.Child("kinect"), &spec.kinect);
   spec.scene_json = recorded["scene"];
   spec.scene = sim::SceneFromJson(spec.scene_json, path + ": $.scene", DefaultWorldSpec());
   spec.config_json = recorded["config"];
-  spec.config = control::ExecutorConfig::FromJson(spec.config_json, path + ": $.config");
+  ReadConfig(r.Child("config"), &spec.config);
   std::string dir = path;
   const auto slash = dir.rfind('/');
   dir = slash == std::string::npos ? "." : dir.substr(0, slash);

@@ -125,7 +125,7 @@ int RunGenerate(const std::vector<std::string>& tokens) {
       sim::GeneratorDefaults(sim::ObjectSetFromString(args.Str("object-set", "default"), "declutter scene generate --object-set"));
   if (args.Has("config")) {
     const std::string path = args.Str("config", "");
-    config = sim::GeneratorConfig::FromJson(LoadJsonFile(path), path, config);
+    config = sim::GeneratorConfigOverSet(LoadJsonFile(path), path, config);
   }
   config.num_objects = static_cast<int>(args.IntInRange("objects", config.num_objects, 1, 20));
   config.num_unreachable = static_cast<int>(args.IntInRange("unreachable", config.num_unreachable, 0, config.num_objects));

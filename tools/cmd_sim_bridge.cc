@@ -518,7 +518,7 @@ int RunSimBridge(const std::vector<std::string>& all_tokens) {
   // The episode record's text round trip, as `declutter run` does: bit-identical starting poses.
   scene = sim::SceneFromJson(ParseJson(sim::SceneToText(scene), "scene"), "scene", DefaultWorldSpec());
   control::RosBackendConfig c;
-  if (args.Has("config")) c = control::LoadRosBackendConfig(args.Str("config", ""));
+  if (args.Has("config")) c = LoadConfigFile<control::RosBackendConfig>(args.Str("config", ""));
   if (args.Has("master")) c.master_uri = args.Str("master", "");
   const double rate_hz = args.Double("cloud-rate-hz", 5.0);
   if (!(rate_hz >= 0.0 && rate_hz <= 30.0)) throw BadInput("sim-bridge: --cloud-rate-hz must be in [0, 30]");

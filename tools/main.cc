@@ -5,7 +5,7 @@
 //
 //   declutter-plan   plan, validate, bench planner, bench startup     (the PDDL planner alone)
 //   declutter-scene  scene, info                                       (MuJoCo physics, no renderer)
-//   declutter-core   run, replay, batch, merge, report, perceive, predicates, render, the other benches
+//   declutter-core   run, replay, batch, merge, report, perceive, predicates, render, config, the other benches
 //                    (MuJoCo, the off-screen renderer, PCL without its VTK parts, FCL)
 //   declutter-ros    sim-bridge, robot-description, bench ros, run --backend ros,
 //                    perceive/predicates --bag                         (ROS 1)
@@ -39,6 +39,7 @@ const std::vector<Route>& Commands() {
   static const std::vector<Route> k = {
       {"batch", "core", "run many seeded random episodes (parallel, shardable, resumable)"},
       {"bench", "", "run a benchmark (declutter bench --help lists the areas)"},
+      {"config", "core", "list every config's fields, write the defaults, check a file"},
       {"info", "scene", "print the build and model summary"},
       {"merge", "core", "combine batch/shard results into one summary; compare two arms"},
       {"perceive", "core", "render a scene's Kinect frame, segment it, compare with ground truth"},

@@ -6,10 +6,16 @@
 #include "common/hash.h"
 #include "common/json_reader.h"
 #include "common/paths.h"
+#include "planning/backtracking.h"
 #include "sim/scene_io.h"
 #include "tools/episode_seed.h"
 
 namespace declutter::tools {
+
+std::string EpisodeConfigHash(const nlohmann::json& effective_config, const nlohmann::json& sensor) {
+  return HashHex(effective_config.dump() + "|" + sensor.dump() + "|" + ReadTextFile(DataPath("models/gripper.json")) + "|" +
+                 planning::TableClearingDomainPddl());
+}
 
 void SetSceneFromRecordText(const sim::Scene& scene, EpisodeSpec* spec) {
   spec->scene_json = ParseJson(sim::SceneToText(scene), "scene");
@@ -27,7 +33,8 @@ SimEpisode::SimEpisode(const EpisodeSpec& spec, const EpisodeOutputOptions& outp
   truth_ = std::make_unique<sim::SimGroundTruth>(world_.get());
   executor_ = std::make_unique<control::Executor>(backend_.get(), truth_.get(), &kinematics_, spec.scene.world, spec.config);
 
-  const std::string config_text = spec.config_json.dump();
+  const nlohmann::json effective = ConfigToJson(spec.config);
+  const nlohmann::json kinect = ConfigToJson(kinect_config_);
   record_.header = {{"format", "declutter-episode-1"},
                     {"build_revision", BuildRevision()},
                     {"command", command_line},
@@ -35,9 +42,9 @@ SimEpisode::SimEpisode(const EpisodeSpec& spec, const EpisodeOutputOptions& outp
                     {"noise", spec.noise},
                     {"images", output.images},
                     {"config", spec.config_json},
-                    {"effective_config", spec.config.ToJson()},
-                    {"config_hash", HashHex(config_text)},
-                    {"kinect", sim::ToJson(kinect_config_)},
+                    {"effective_config", effective},
+                    {"config_hash", EpisodeConfigHash(effective, {{"kinect", kinect}, {"noise", spec.noise}})},
+                    {"kinect", kinect},
                     {"scene", spec.scene_json},
                     {"scene_hash", HashHex(spec.scene_json.dump())}};
   if (!output_.dir.empty()) writer_ = std::make_unique<EpisodeWriter>(output_);

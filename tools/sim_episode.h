@@ -34,6 +34,11 @@ struct EpisodeSpec {
   nlohmann::json config_json = nlohmann::json::object();  ///< the config file's JSON merged with the options
 };
 
+/// The record's "config_hash": of everything that configures the episode besides the scene and the
+/// seed: the effective executor config (every field, ConfigToJson), `sensor` (the record's "kinect"
+/// and "noise"; null with a real robot), models/gripper.json and the planning domain file.
+std::string EpisodeConfigHash(const nlohmann::json& effective_config, const nlohmann::json& sensor);
+
 /// The scene as its record stores it: `scene` through its text and back, so that a replay starts
 /// from bit-identical poses. Sets spec->scene_json and spec->scene.
 void SetSceneFromRecordText(const sim::Scene& scene, EpisodeSpec* spec);

@@ -305,7 +305,7 @@ struct RosBackend::Impl {
 
 RosBackend::RosBackend(RosBackendConfig config) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  config.Validate();
+  ValidateConfig(config, "RosBackendConfig");
   m.c = std::move(config);
   EnsureRosNode(m.c.master_uri, m.c.node_name, m.c.connect_timeout_s);
   m.nh = std::make_unique<ros::NodeHandle>();
@@ -546,7 +546,7 @@ perception::DepthFrame RosBackend::sense() {
 }
 
 std::unique_ptr<Backend> MakeRosBackend(const std::string& config_path) {
-  return std::make_unique<RosBackend>(LoadRosBackendConfig(config_path));
+  return std::make_unique<RosBackend>(LoadConfigFile<RosBackendConfig>(config_path));
 }
 
 }  // namespace declutter::control

@@ -82,8 +82,8 @@ class RosBackend final : public Backend {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Loads the configuration file `config_path` (LoadRosBackendConfig) and connects a RosBackend
-/// (what `declutter run --backend ros --config FILE` does). Throws like LoadRosBackendConfig and
+/// Loads the configuration file `config_path` (LoadConfigFile) and connects a RosBackend
+/// (what `declutter run --backend ros --config FILE` does). Throws like LoadConfigFile and
 /// RosBackend.
 std::unique_ptr<Backend> MakeRosBackend(const std::string& config_path);
 

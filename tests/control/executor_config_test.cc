@@ -14,14 +14,14 @@ TEST_CASE("The executor keeps its own grasp clearance unless the JSON sets one",
   CHECK(ExecutorConfig().predicates.grasp_clearance_m == Approx(0.01));
   CHECK(planning::PredicateConfig().grasp_clearance_m == Approx(0.02));  // the thesis' value stays the library's
   // A "predicates" object that sets something else keeps the executor's clearance ...
-  const ExecutorConfig a = ExecutorConfig::FromJson(nlohmann::json::parse(R"({"predicates": {"cost_gain_per_m": 50}})"), "a.json");
+  const ExecutorConfig a = ConfigFromJson<ExecutorConfig>(nlohmann::json::parse(R"({"predicates": {"cost_gain_per_m": 50}})"), "a.json");
   CHECK(a.predicates.grasp_clearance_m == Approx(0.01));
   CHECK(a.predicates.cost_gain_per_m == Approx(50));
   // ... and one that sets it wins.
-  const ExecutorConfig b = ExecutorConfig::FromJson(nlohmann::json::parse(R"({"predicates": {"grasp_clearance_m": 0.02}})"), "b.json");
+  const ExecutorConfig b = ConfigFromJson<ExecutorConfig>(nlohmann::json::parse(R"({"predicates": {"grasp_clearance_m": 0.02}})"), "b.json");
   CHECK(b.predicates.grasp_clearance_m == Approx(0.02));
   try {
-    ExecutorConfig::FromJson(nlohmann::json::parse(R"({"predicates": {"grasp_clearance_m": -1}})"), "c.json");
+    ConfigFromJson<ExecutorConfig>(nlohmann::json::parse(R"({"predicates": {"grasp_clearance_m": -1}})"), "c.json");
     FAIL("expected BadInput");
   } catch (const BadInput& e) {
     CHECK(std::string(e.what()).find("grasp_clearance_m") != std::string::npos);
@@ -37,19 +37,19 @@ TEST_CASE("The fallback ladder reads, validates and round-trips", "[control][con
   CHECK(d.relaxations[0].grasp_clearance_m < d.predicates.grasp_clearance_m);
   CHECK(d.relaxations[1].contact_tolerance_m > d.relaxations[0].contact_tolerance_m);
   // [] turns it off; a list replaces the default; ToJson writes what FromJson reads.
-  CHECK(ExecutorConfig::FromJson(nlohmann::json::parse(R"({"relaxations": []})"), "a.json").relaxations.empty());
-  const ExecutorConfig one = ExecutorConfig::FromJson(
+  CHECK(ConfigFromJson<ExecutorConfig>(nlohmann::json::parse(R"({"relaxations": []})"), "a.json").relaxations.empty());
+  const ExecutorConfig one = ConfigFromJson<ExecutorConfig>(
       nlohmann::json::parse(R"({"relaxations": [{"contact_tolerance_m": 0.02, "grasp_clearance_m": 0.005}]})"), "b.json");
   REQUIRE(one.relaxations.size() == 1);
   CHECK(one.relaxations[0].contact_tolerance_m == Approx(0.02));
   CHECK(one.relaxations[0].grasp_clearance_m == Approx(0.005));
-  const ExecutorConfig back = ExecutorConfig::FromJson(one.ToJson(), "round trip");
+  const ExecutorConfig back = ConfigFromJson<ExecutorConfig>(ConfigToJson(one), "round trip");
   REQUIRE(back.relaxations.size() == 1);
   CHECK(back.relaxations[0].contact_tolerance_m == Approx(0.02));
   // A rung stricter than the one before, a missing field and an unknown one are named.
   auto error = [](const char* text) {
     try {
-      ExecutorConfig::FromJson(nlohmann::json::parse(text), "c.json");
+      ConfigFromJson<ExecutorConfig>(nlohmann::json::parse(text), "c.json");
     } catch (const BadInput& e) {
       return std::string(e.what());
     }

@@ -146,5 +146,5 @@ TEST_CASE("Kinematics rejects a URDF without the chain", "[control]") {
   CHECK_THROWS_AS(Kinematics::FromUrdfText("not xml", 0.1, 0.02), BadInput);
   IkConfig bad;
   bad.max_iterations = 0;
-  CHECK_THROWS_AS(bad.Validate(), BadInput);
+  CHECK_THROWS_AS(ValidateConfig(bad, "IkConfig"), BadInput);
 }

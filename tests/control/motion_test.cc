@@ -207,17 +207,17 @@ TEST_CASE("A pose reachable only beyond a joint limit reports the joint limit", 
 
 TEST_CASE("MotionConfig loads from JSON and names the bad field", "[control]") {
   const auto j = ParseJson(R"({"cartesian_speed_m_per_s": 0.04, "ik": {"max_attempts": 10}})", "m.json");
-  const MotionConfig c = MotionConfig::FromJson(JsonReader(j, "m.json"));
+  const MotionConfig c = ConfigFromJson<MotionConfig>(j, "m.json");
   CHECK(c.cartesian_speed_m_per_s == 0.04);
   CHECK(c.ik.max_attempts == 10);
   CHECK(c.lift_height_m == 0.30);
   const auto bad = ParseJson(R"({"lift_height_m": -1})", "m.json");
   try {
-    MotionConfig::FromJson(JsonReader(bad, "m.json"));
+    ConfigFromJson<MotionConfig>(bad, "m.json");
     FAIL("expected BadInput");
   } catch (const BadInput& e) {
     CHECK(std::string(e.what()).find("lift_height_m") != std::string::npos);
   }
   const auto typo = ParseJson(R"({"lift_hieght_m": 0.2})", "m.json");
-  CHECK_THROWS_AS(MotionConfig::FromJson(JsonReader(typo, "m.json")), BadInput);
+  CHECK_THROWS_AS(ConfigFromJson<MotionConfig>(typo, "m.json"), BadInput);
 }

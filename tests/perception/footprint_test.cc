@@ -161,20 +161,20 @@ TEST_CASE("Rendered: without the edge filter and side-point snapping the footpri
 }
 
 TEST_CASE("Segmentation config: the edge, side-point and gap fields load and name bad values", "[perception]") {
-  const SegmentationConfig c = SegmentationConfigFromJson(
+  const SegmentationConfig c = ConfigFromJson<SegmentationConfig>(
       nlohmann::json{{"clean_edges", false}, {"top_band_m", 0.02}, {"top_gap_m", 0.008}, {"top_gap_min_pixels", 3}}, "c.json");
   CHECK_FALSE(c.clean_edges);
   CHECK(c.snap_side_points);  // default kept
   CHECK(c.top_band_m == 0.02);
   CHECK(c.top_gap_m == 0.008);
   CHECK(c.top_gap_min_pixels == 3);
-  CHECK(SegmentationConfigFromJson(ToJson(c), "round trip").top_gap_min_pixels == 3);
-  CHECK_THROWS_WITH(SegmentationConfigFromJson(nlohmann::json{{"edge_min_same_share", 1.5}}, "c.json"),
-                    Catch::Contains("c.json: edge_min_same_share"));
-  CHECK_THROWS_WITH(SegmentationConfigFromJson(nlohmann::json{{"footprint_min_top_share", -0.1}}, "c.json"),
+  CHECK(ConfigFromJson<SegmentationConfig>(ConfigToJson(c), "round trip").top_gap_min_pixels == 3);
+  CHECK_THROWS_WITH(ConfigFromJson<SegmentationConfig>(nlohmann::json{{"edge_min_same_share", 1.5}}, "c.json"),
+                    Catch::Contains("c.json: $.edge_min_same_share"));
+  CHECK_THROWS_WITH(ConfigFromJson<SegmentationConfig>(nlohmann::json{{"footprint_min_top_share", -0.1}}, "c.json"),
                     Catch::Contains("footprint_min_top_share"));
-  CHECK_THROWS_WITH(SegmentationConfigFromJson(nlohmann::json{{"top_gap_m", -0.001}}, "c.json"), Catch::Contains("top_gap_m"));
-  CHECK_THROWS_WITH(SegmentationConfigFromJson(nlohmann::json{{"top_gap_min_pixels", 0}}, "c.json"),
+  CHECK_THROWS_WITH(ConfigFromJson<SegmentationConfig>(nlohmann::json{{"top_gap_m", -0.001}}, "c.json"), Catch::Contains("top_gap_m"));
+  CHECK_THROWS_WITH(ConfigFromJson<SegmentationConfig>(nlohmann::json{{"top_gap_min_pixels", 0}}, "c.json"),
                     Catch::Contains("top_gap_min_pixels"));
 }
 

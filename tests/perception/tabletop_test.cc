@@ -82,16 +82,16 @@ TEST_CASE("The segmented table plane is oriented up and matches the table", "[pe
 
 TEST_CASE("Segmentation config loads from JSON and names bad fields", "[perception]") {
   const SegmentationConfig c =
-      SegmentationConfigFromJson(nlohmann::json{{"concavity_tolerance_rad", 10.0 * M_PI / 180.0}, {"min_points_per_object", 150}}, "c.json");
+      ConfigFromJson<SegmentationConfig>(nlohmann::json{{"concavity_tolerance_rad", 10.0 * M_PI / 180.0}, {"min_points_per_object", 150}}, "c.json");
   CHECK(c.concavity_tolerance_rad == 10.0 * M_PI / 180.0);
   CHECK(c.min_points_per_object == 150);
   CHECK(c.voxel_resolution_m == 0.005);  // default kept
-  CHECK(SegmentationConfigFromJson(ToJson(c), "round trip").min_points_per_object == 150);
-  CHECK_THROWS_WITH(SegmentationConfigFromJson(nlohmann::json{{"seed_resolution", 0.02}}, "c.json"),
+  CHECK(ConfigFromJson<SegmentationConfig>(ConfigToJson(c), "round trip").min_points_per_object == 150);
+  CHECK_THROWS_WITH(ConfigFromJson<SegmentationConfig>(nlohmann::json{{"seed_resolution", 0.02}}, "c.json"),
                     Catch::Contains("seed_resolution"));
-  CHECK_THROWS_WITH(SegmentationConfigFromJson(nlohmann::json{{"seed_resolution_m", 0.001}}, "c.json"),
-                    Catch::Contains("c.json: seed_resolution_m"));
-  CHECK_THROWS_AS(SegmentationConfigFromJson(nlohmann::json{{"voxel_resolution_m", "a"}}, "c.json"), BadInput);
+  CHECK_THROWS_WITH(ConfigFromJson<SegmentationConfig>(nlohmann::json{{"seed_resolution_m", 0.001}}, "c.json"),
+                    Catch::Contains("c.json: $.seed_resolution_m"));
+  CHECK_THROWS_AS(ConfigFromJson<SegmentationConfig>(nlohmann::json{{"voxel_resolution_m", "a"}}, "c.json"), BadInput);
 }
 
 TEST_CASE("Bad frames give a status, not a crash", "[perception]") {

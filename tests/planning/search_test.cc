@@ -202,24 +202,24 @@ TEST_CASE("sas_plan text round-trips and the validator rejects bad plans", "[pla
 
 TEST_CASE("planner configs load from JSON and name the bad field", "[planning][search]") {
   const auto ok = ParseJson(R"({"time_limit_s": 2.5, "memory_limit_mb": 64, "improve_evaluations_x": 0.5})", "limits.json");
-  const SearchLimits l = LoadSearchLimits(JsonReader(ok, "limits.json"));
+  const SearchLimits l = ConfigFromJson<SearchLimits>(ok, "limits.json");
   CHECK(l.time_limit_s == 2.5);
   CHECK(l.memory_limit_mb == 64);
   CHECK(l.improve_evaluations_x == 0.5);
-  auto error = [](const std::string& text, auto load) {
+  auto error = [](const std::string& text, auto config) {
     try {
-      load(JsonReader(ParseJson(text, "c.json"), "c.json"));
+      ConfigFromJson(ParseJson(text, "c.json"), "c.json", config);
     } catch (const BadInput& e) {
       return std::string(e.what());
     }
     return std::string();
   };
-  CHECK(error(R"({"time_limit_s": 0})", LoadSearchLimits).find("time_limit_s") != std::string::npos);
-  CHECK(error(R"({"time_limit": 3})", LoadSearchLimits).find("time_limit") != std::string::npos);
-  CHECK(error(R"({"improve_evaluations_x": -1})", LoadSearchLimits).find("improve_evaluations_x") != std::string::npos);
-  CHECK(error(R"({"stack_probability": 1.5})", LoadRandomProblemConfig).find("stack_probability") != std::string::npos);
-  CHECK(error(R"({"mode": "fast"})", LoadFastDownwardConfig).find("mode") != std::string::npos);
-  const FastDownwardConfig fd = LoadFastDownwardConfig(JsonReader(ParseJson(R"({"mode": "anytime"})", "f"), "f"));
+  CHECK(error(R"({"time_limit_s": 0})", SearchLimits{}).find("c.json: $.time_limit_s") != std::string::npos);
+  CHECK(error(R"({"time_limit": 3})", SearchLimits{}).find("c.json: $.time_limit: unknown field") != std::string::npos);
+  CHECK(error(R"({"improve_evaluations_x": -1})", SearchLimits{}).find("$.improve_evaluations_x") != std::string::npos);
+  CHECK(error(R"({"stack_probability": 1.5})", RandomProblemConfig{}).find("$.stack_probability") != std::string::npos);
+  CHECK(error(R"({"mode": "fast"})", FastDownwardConfig{}).find("$.mode") != std::string::npos);
+  const FastDownwardConfig fd = ConfigFromJson<FastDownwardConfig>(ParseJson(R"({"mode": "anytime"})", "f"), "f");
   CHECK(fd.mode == FastDownwardMode::kAnytime);
 }
 

@@ -11,6 +11,7 @@
 #include "common/world_spec.h"
 #include "control/ros/ros_config.h"
 #include "../tools/declutter_cli.h"
+#include "tests/common/config_walk.h"
 
 using namespace declutter;
 using declutter::control::RosBackendConfig;
@@ -19,7 +20,7 @@ namespace {
 
 std::string RejectionOf(const std::string& json_text) {
   try {
-    control::RosBackendConfigFromJson(ParseJson(json_text, "test.json"), "test.json");
+    ConfigFromJson<control::RosBackendConfig>(ParseJson(json_text, "test.json"), "test.json");
   } catch (const BadInput& e) {
     return e.what();
   }
@@ -30,7 +31,7 @@ std::string RejectionOf(const std::string& json_text) {
 
 TEST_CASE("RosBackendConfig defaults match the URDF limits and the world file's home pose and camera") {
   const RosBackendConfig c;
-  REQUIRE_NOTHROW(c.Validate());
+  REQUIRE_NOTHROW(ValidateConfig(c, "RosBackendConfig"));
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(DataPath("models/wam.urdf"));
   REQUIRE(urdf);
   for (int j = 0; j < control::kNumJoints; ++j) {
@@ -51,8 +52,8 @@ TEST_CASE("RosBackendConfig defaults match the URDF limits and the world file's 
 }
 
 TEST_CASE("The shipped example configuration control/ros/wam_ros.json holds exactly the defaults") {
-  const RosBackendConfig c = control::LoadRosBackendConfig(DataPath("control/ros/wam_ros.json"));
-  CHECK(control::RosBackendConfigToJson(c) == control::RosBackendConfigToJson(RosBackendConfig()));
+  const RosBackendConfig c = LoadConfigFile<control::RosBackendConfig>(DataPath("control/ros/wam_ros.json"));
+  CHECK(ConfigToJson(c) == ConfigToJson(RosBackendConfig()));
 }
 
 TEST_CASE("RosBackendConfig round-trips through JSON") {
@@ -63,8 +64,8 @@ TEST_CASE("RosBackendConfig round-trips through JSON") {
   c.intrinsics.fx = 525.0;
   c.camera_pose_source = control::RosCameraPoseSource::kConfig;
   c.camera_frame = "kinect_rgb_optical_frame";
-  const RosBackendConfig d = control::RosBackendConfigFromJson(control::RosBackendConfigToJson(c), "roundtrip");
-  CHECK(control::RosBackendConfigToJson(d) == control::RosBackendConfigToJson(c));
+  const RosBackendConfig d = ConfigFromJson<control::RosBackendConfig>(ConfigToJson(c), "roundtrip");
+  CHECK(ConfigToJson(d) == ConfigToJson(c));
   CHECK(d.arm_command_topic == "/wam/arm_controller/command");
   CHECK(d.depth_source == control::RosDepthSource::kImage);
   CHECK(d.camera_pose_source == control::RosCameraPoseSource::kConfig);
@@ -96,6 +97,10 @@ TEST_CASE("Malformed RosBackend configurations are rejected with the field named
   CHECK_THAT(RejectionOf(R"({"markers_topic": "/my markers"})"), Catch::Contains("$.markers_topic"));
   CHECK(RejectionOf(R"({"markers_topic": "", "camera_pose_source": "config"})").empty());
   CHECK(RejectionOf(R"({"goal_tolerance_rad": 0.01, "_comment": "fine"})").empty());
+}
+
+TEST_CASE("RosBackendConfig writes its defaults, reads them back, and rejects bad fields by JSON path") {
+  testing::Walk<RosBackendConfig>("ros backend");
 }
 
 TEST_CASE("declutter run --backend ros rejects a malformed robot configuration naming the field, before connecting") {

@@ -385,16 +385,16 @@ TEST_CASE("kinect noise: range limits, near mode and noise off", "[sim][noise]")
 
 TEST_CASE("kinect noise: config loads from JSON and names bad fields", "[sim][noise]") {
   const nlohmann::json j = nlohmann::json::parse(R"({"lateral_noise": false, "near_mode": true, "subpixel_steps": 4})");
-  const KinectNoiseConfig c = LoadKinectNoiseConfig(JsonReader(j, "noise.json"));
+  const KinectNoiseConfig c = ConfigFromJson<KinectNoiseConfig>(j, "noise.json");
   CHECK(!c.lateral_noise);
   CHECK(c.near_mode);
   CHECK(c.subpixel_steps == 4);
   CHECK(c.axial_noise);
-  CHECK(LoadKinectNoiseConfig(JsonReader(ToJson(c), "round trip")).subpixel_steps == 4);
+  CHECK(ConfigFromJson<KinectNoiseConfig>(ConfigToJson(c), "round trip").subpixel_steps == 4);
   const nlohmann::json typo = nlohmann::json::parse(R"({"lateral_nois": false})");
-  CHECK_THROWS_WITH(LoadKinectNoiseConfig(JsonReader(typo, "noise.json")), Catch::Contains("lateral_nois"));
+  CHECK_THROWS_WITH(ConfigFromJson<KinectNoiseConfig>(typo, "noise.json"), Catch::Contains("lateral_nois"));
   const nlohmann::json bad = nlohmann::json::parse(R"({"baseline_m": -1})");
-  CHECK_THROWS_WITH(LoadKinectNoiseConfig(JsonReader(bad, "noise.json")), Catch::Contains("baseline_m"));
+  CHECK_THROWS_WITH(ConfigFromJson<KinectNoiseConfig>(bad, "noise.json"), Catch::Contains("baseline_m"));
 }
 
 TEST_CASE("synthetic kinect: same seed same frame bit for bit, different seed different noise", "[sim][noise]") {

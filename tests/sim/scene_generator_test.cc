@@ -100,15 +100,15 @@ TEST_CASE("Generator: unreachable objects lie on the table beyond reach", "[sim]
 TEST_CASE("Generator config is validated naming the field", "[sim][generator]") {
   GeneratorConfig c;
   c.num_objects = 21;
-  CHECK_THROWS_WITH(c.Validate(), Catch::Contains("generator.num_objects"));
+  CHECK_THROWS_WITH(ValidateConfig(c, "generator"), Catch::Contains("generator: $.num_objects"));
   c = GeneratorConfig{};
   c.num_unreachable = 7;
-  CHECK_THROWS_WITH(c.Validate(), Catch::Contains("generator.num_unreachable"));
-  CHECK_THROWS_WITH(GeneratorConfig::FromJson(ParseJson(R"({"num_object": 3})", "g.json"), "g.json"),
+  CHECK_THROWS_WITH(ValidateConfig(c, "generator"), Catch::Contains("generator: $.num_unreachable"));
+  CHECK_THROWS_WITH(GeneratorConfigOverSet(ParseJson(R"({"num_object": 3})", "g.json"), "g.json"),
                     Catch::Contains("g.json: $.num_object: unknown field"));
-  CHECK_THROWS_WITH(GeneratorConfig::FromJson(ParseJson(R"({"box_side_min_m": -1})", "g.json"), "g.json"),
-                    Catch::Contains("generator.box_side_min_m"));
-  CHECK(GeneratorConfig::FromJson(ParseJson(R"({"num_objects": 3, "cylinder_fraction": 0})", "g.json"), "g.json").num_objects == 3);
+  CHECK_THROWS_WITH(GeneratorConfigOverSet(ParseJson(R"({"box_side_min_m": -1})", "g.json"), "g.json"),
+                    Catch::Contains("g.json: $.box_side_min_m"));
+  CHECK(GeneratorConfigOverSet(ParseJson(R"({"num_objects": 3, "cylinder_fraction": 0})", "g.json"), "g.json").num_objects == 3);
 }
 
 TEST_CASE("Generator: a too-wide share of 0 makes every object fit the gripper one way", "[sim][generator]") {
@@ -202,10 +202,10 @@ TEST_CASE("Generator: the thesis set is the thesis' lab objects in its clusters"
 TEST_CASE("Generator: object sets by name", "[sim][generator]") {
   CHECK(ObjectSetFromString("thesis", "x") == ObjectSet::kThesis);
   CHECK_THROWS_WITH(ObjectSetFromString("lab", "--object-set"), Catch::Contains("--object-set") && Catch::Contains("\"lab\""));
-  const GeneratorConfig c = GeneratorConfig::FromJson(ParseJson(R"({"object_set": "thesis", "num_objects": 4})", "g.json"), "g.json");
+  const GeneratorConfig c = GeneratorConfigOverSet(ParseJson(R"({"object_set": "thesis", "num_objects": 4})", "g.json"), "g.json");
   CHECK(c.object_set == ObjectSet::kThesis);
   CHECK(c.touching_probability > 0);
   CHECK(c.num_objects == 4);
-  CHECK_THROWS_WITH(GeneratorConfig::FromJson(ParseJson(R"({"object_set": "lab"})", "g.json"), "g.json"),
+  CHECK_THROWS_WITH(GeneratorConfigOverSet(ParseJson(R"({"object_set": "lab"})", "g.json"), "g.json"),
                     Catch::Contains("g.json: $.object_set"));
 }

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 
+#include "common/config_fields.h"
 #include "common/json_reader.h"
 #include "common/paths.h"
+#include "control/executor.h"
 #include "tests/tools/declutter_cli.h"
 
 using namespace declutter;
@@ -42,6 +44,14 @@ TEST_CASE("declutter run records an episode and replay reproduces it exactly", "
   CHECK(record.at("seed") == 4);
   CHECK(record.contains("config_hash"));
   CHECK(record.contains("build_revision"));
+  // The effective config holds every field, the nested configs' too, and reads back as itself.
+  const nlohmann::json& effective = record.at("effective_config");
+  CHECK(effective.at("perception") == "ground-truth");
+  CHECK(effective.at("predicates").at("grasp_clearance_m") == 0.01);
+  CHECK(effective.at("predicates").at("geometry").contains("push_step_m"));
+  CHECK(effective.at("motion").at("ik").contains("max_attempts"));
+  CHECK(effective.at("segmentation").contains("voxel_resolution_m"));
+  CHECK(ConfigToJson(ConfigFromJson<control::ExecutorConfig>(effective, "episode.json")) == effective);
   CHECK(record.at("scene").at("objects").size() == 2);
   CHECK(record.at("metrics").at("objects_start") == 2);
   CHECK(!record.at("steps").empty());
