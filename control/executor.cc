@@ -1,5 +1,6 @@
 #include "control/executor.h"
 #include "control/push_loop_guard.h"
+#include "control/step_record.h"
 
 #include <algorithm>
 #include <chrono>
@@ -494,27 +495,14 @@ bool Executor::Begin(EpisodeRecord* record) {
   return true;
 }
 
-// Sense: budgets, frame -> segmentation -> tracked objects; the stop rules that need no plan.
-bool Executor::Sense() {
+// Sense()'s first stage: the frame from the sensor, its segmentation and the tracked objects into
+// the episode's scene (the simulator's with ground-truth perception). False when a perception failure
+// ended the episode.
+bool Executor::SenseAndSegment() {
   Episode& e = *episode_;
   EpisodeRecord* record = e.record;
-  ++e.step;
-  e.artifacts = StepArtifacts{};
-  e.sj = nlohmann::json();
-  if (Since(e.t_episode) > config_.wall_time_budget_s) {
-    End(EpisodeOutcome::kWallTimeBudget);
-    return false;
-  }
-  if (ground_truth_ && ground_truth_->sim_time_s() - e.sim_t0 > config_.sim_time_budget_s) {
-    End(EpisodeOutcome::kSimTimeBudget);
-    return false;
-  }
-  e.sj = {{"index", e.step}};
-  e.artifacts = StepArtifacts{};
   nlohmann::json& sj = e.sj;
   StepArtifacts& artifacts = e.artifacts;
-
-  // Sense and segment.
   e.frame = perception::DepthFrame();
   e.segmentation = perception::SegmentationResult();
   e.scene = perception::TabletopScene();
@@ -565,6 +553,30 @@ bool Executor::Sense() {
     e.scene = ground_truth_->Tabletop();
   }
   AddTime("segmentation", "segmentation_s", Since(t0), &e.stage_time_s, &sj);
+  return true;
+}
+
+// Sense: budgets, frame -> segmentation -> tracked objects; the stop rules that need no plan.
+bool Executor::Sense() {
+  Episode& e = *episode_;
+  EpisodeRecord* record = e.record;
+  ++e.step;
+  e.artifacts = StepArtifacts{};
+  e.sj = nlohmann::json();
+  if (Since(e.t_episode) > config_.wall_time_budget_s) {
+    End(EpisodeOutcome::kWallTimeBudget);
+    return false;
+  }
+  if (ground_truth_ && ground_truth_->sim_time_s() - e.sim_t0 > config_.sim_time_budget_s) {
+    End(EpisodeOutcome::kSimTimeBudget);
+    return false;
+  }
+  e.sj = {{"index", e.step}};
+  e.artifacts = StepArtifacts{};
+  nlohmann::json& sj = e.sj;
+  StepArtifacts& artifacts = e.artifacts;
+
+  if (!SenseAndSegment()) return false;
   artifacts.scene = &e.scene;
   // The budget comes from what perception counts at the first frame, as on the real robot: no
   // decision of the loop reads the simulator's ground truth.
@@ -606,37 +618,50 @@ bool Executor::Sense() {
   return true;
 }
 
-// Decide: push-loop breaking -> predicates -> plan -> IK backtracking, down the fallback ladder.
-bool Executor::Decide() {
-  Episode& e = *episode_;
-  EpisodeRecord* record = e.record;
-  nlohmann::json& sj = e.sj;
-  StepArtifacts& artifacts = e.artifacts;
-  const perception::TabletopScene& scene = e.scene;
-  const int step = e.step;
+namespace {
 
-  // Push loops (thesis §3.4): an object pushed since the last grasp that is back where an earlier
-  // push of it started has gone round a cycle. Forbid the directions it was pushed in from there
-  // (until the next grasp), so the memoryless planner cannot send it round again.
+// Splits the goal's objects into those the planner can remove each on its own (returned) and the
+// others (`*left`), in goal order.
+std::vector<std::string> ClearableAlone(const planning::TableClearingProblem& problem, const std::string& domain,
+                                        pddl::Planner* planner, const pddl::SearchLimits& limits,
+                                        std::vector<std::string>* left) {
+  std::vector<std::string> clearable;
+  for (const auto& o : problem.goal_removed) {
+    planning::TableClearingProblem single = problem;
+    single.goal_removed = {o};
+    pddl::PlanningInput input;
+    input.domain_text = domain;
+    input.problem_text = planning::WriteProblemPddl(single);
+    (planner->Solve(input, limits).status == pddl::PlanStatus::kSolved ? clearable : *left).push_back(o);
+  }
+  return clearable;
+}
+
+}  // namespace
+
+// Push loops (thesis §3.4): an object pushed since the last grasp that is back where an earlier push
+// of it started has gone round a cycle. Forbid the directions it was pushed in from there (until the
+// next grasp), so the memoryless planner cannot send it round again.
+void Executor::BreakPushLoops() {
+  Episode& e = *episode_;
   nlohmann::json loops = nlohmann::json::array();
-  for (const auto& o : scene.objects)
+  for (const auto& o : e.scene.objects)
     for (const Eigen::Vector3d& d : e.loop_guard.Check(o.id, o.centroid_B))
       loops.push_back({{"object", planning::ObjectName(o.id)}, {"direction_m", ToJson(d)}});
   e.loop_breaks = e.loop_guard.breaks();
-  if (!loops.empty()) sj["push_loops_broken"] = loops;
+  if (!loops.empty()) e.sj["push_loops_broken"] = loops;
+}
 
-  // Symbolic state and plan, first with the predicates as configured, then down the fallback
-  // ladder (ExecutorConfig::relaxations) while no plan is found. The last rung tried stands.
+// Symbolic state and plan, first with the predicates as configured, then down the fallback ladder
+// (ExecutorConfig::relaxations) while no plan is found. The last rung tried stands: its state,
+// problem and plan are left in the episode, its times and unclearable objects in the step.
+void Executor::PlanDownTheLadder() {
+  Episode& e = *episode_;
   const JointVector q_now = backend_->joints();
   planning::TableClearingProblem problem;
   double predicates_s = 0, planning_s = 0, motion_time_s = 0;
   nlohmann::json unclearable;
   std::size_t rung = 0;
-  std::unique_ptr<pddl::Planner>& planner = e.planner;
-  const std::string& domain = e.domain;
-  const pddl::SearchLimits& limits = e.limits;
-  planning::BacktrackingResult& plan = e.plan;
-  std::map<std::string, MotionResult>& motions = e.motions;
   for (;; ++rung) {
     planning::PredicateConfig rung_config = e.predicate_config;
     if (rung > 0) {
@@ -644,94 +669,78 @@ bool Executor::Decide() {
       rung_config.grasp_clearance_m = config_.relaxations[rung - 1].grasp_clearance_m;
     }
     auto t0 = Clock::now();
-    e.state = std::make_unique<planning::SymbolicState>(planning::ComputeSymbolicState(scene, e.gripper, rung_config));
+    e.state = std::make_unique<planning::SymbolicState>(planning::ComputeSymbolicState(e.scene, e.gripper, rung_config));
     predicates_s += Since(t0);
     const planning::SymbolicState& state = *e.state;
 
-    problem = planning::ToProblem(state, "step_" + std::to_string(step));
-    // Push-loop breaking: directions forbidden for an object become ik_unfeasible_dir facts.
-    for (const auto& so : state.objects) {
-      for (int k = 0; k < 4; ++k) {
-        const bool forbid = config_.push == PushMode::kOff || e.loop_guard.Forbidden(so.id, so.geometry.frame.directions_B[k]);
-        if (forbid) problem.init.push_back({"ik_unfeasible_dir", {so.name, planning::DirectionNames()[k]}});
-      }
-    }
+    problem = planning::ToProblem(state, "step_" + std::to_string(e.step));
+    AddForbiddenDirections(state, &problem);
 
     // Plan with IK backtracking; the oracle builds (and caches) the motion of an action.
-    motions.clear();
+    e.motions.clear();
     auto oracle = [&](const pddl::PlanStep& action) {
       const auto t_oracle = Clock::now();
       const planning::Feasibility verdict =
-          CheckAction(state, action, q_now, e.grasps, rung_config.geometry.pregrasp_distance_m, &motions);
+          CheckAction(state, action, q_now, e.grasps, rung_config.geometry.pregrasp_distance_m, &e.motions);
       motion_time_s += Since(t_oracle);
       return verdict;
     };
     t0 = Clock::now();
-    plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+    e.plan = planning::PlanWithBacktracking(problem, e.domain, e.planner.get(), oracle, e.limits);
     unclearable = nlohmann::json();
-    if (plan.outcome == planning::BacktrackingOutcome::kNoPlan && plan.planner_status == pddl::PlanStatus::kUnsolvable &&
+    if (e.plan.outcome == planning::BacktrackingOutcome::kNoPlan && e.plan.planner_status == pddl::PlanStatus::kUnsolvable &&
         problem.goal_removed.size() > 1) {
       // Proven: not every object can be cleared, whatever the order (e.g. two too-wide objects that
       // block each other's neighbours). Keep in the goal only the objects that can be removed on
       // their own, and clear those; the others are reported with what blocks them.
-      std::vector<std::string> clearable, left;
-      for (const auto& o : problem.goal_removed) {
-        planning::TableClearingProblem single = problem;
-        single.goal_removed = {o};
-        pddl::PlanningInput input;
-        input.domain_text = domain;
-        input.problem_text = planning::WriteProblemPddl(single);
-        (planner->Solve(input, limits).status == pddl::PlanStatus::kSolved ? clearable : left).push_back(o);
-      }
+      std::vector<std::string> left;
+      const std::vector<std::string> clearable = ClearableAlone(problem, e.domain, e.planner.get(), e.limits, &left);
       unclearable = left;
       if (!clearable.empty()) {
         problem.goal_removed = clearable;
-        plan = planning::PlanWithBacktracking(problem, domain, planner.get(), oracle, limits);
+        e.plan = planning::PlanWithBacktracking(problem, e.domain, e.planner.get(), oracle, e.limits);
       }
     }
     planning_s += Since(t0);
-    const bool found = plan.outcome == planning::BacktrackingOutcome::kFeasible && !plan.plan.empty();
+    const bool found = e.plan.outcome == planning::BacktrackingOutcome::kFeasible && !e.plan.plan.empty();
     if (found || rung == config_.relaxations.size()) break;
   }
   e.problem = problem;
   e.rung = rung;
-  const planning::SymbolicState& state = *e.state;
-  AddTime("predicates", "predicates_s", predicates_s, &e.stage_time_s, &sj);
-  artifacts.state = &state;
-  artifacts.relaxation_rung = static_cast<int>(rung);
+  AddTime("predicates", "predicates_s", predicates_s, &e.stage_time_s, &e.sj);
   if (rung > 0) {
-    sj["relaxation"] = {{"rung", rung},
-                        {"contact_tolerance_m", config_.relaxations[rung - 1].contact_tolerance_m},
-                        {"grasp_clearance_m", config_.relaxations[rung - 1].grasp_clearance_m}};
+    e.sj["relaxation"] = {{"rung", rung},
+                          {"contact_tolerance_m", config_.relaxations[rung - 1].contact_tolerance_m},
+                          {"grasp_clearance_m", config_.relaxations[rung - 1].grasp_clearance_m}};
   }
-  if (!unclearable.is_null()) sj["unclearable_objects"] = unclearable;
-  nlohmann::json facts = nlohmann::json::array();
-  for (const auto& f : state.facts) {
-    std::string text = "(" + f.atom.predicate;
-    for (const auto& a : f.atom.args) text += " " + a;
-    facts.push_back({{"fact", text + ")"}, {"reason", f.reason}});
-  }
-  sj["facts"] = facts;
-  nlohmann::json geometry = nlohmann::json::array();
+  if (!unclearable.is_null()) e.sj["unclearable_objects"] = unclearable;
+  AddTime("planning", "planning_s", planning_s - motion_time_s, &e.stage_time_s, &e.sj);
+  AddTime("motion", "motion_s", motion_time_s, &e.stage_time_s, &e.sj);
+}
+
+// Push-loop breaking: the directions forbidden for an object (all of them when pushes are off)
+// become ik_unfeasible_dir facts of `problem`.
+void Executor::AddForbiddenDirections(const planning::SymbolicState& state,
+                                      planning::TableClearingProblem* problem) const {
   for (const auto& so : state.objects) {
-    const auto& g = so.geometry;
-    const Eigen::Vector3d x_G = g.grasp.X_BG.linear().col(0);
-    nlohmann::json pushes = nlohmann::json::array();
-    for (const auto& p : g.push) pushes.push_back({{"length_m", p.length_m}, {"cost", p.cost}, {"off_table", p.off_table}});
-    geometry.push_back({{"object", so.name},
-                        {"extents_m", ToJson(g.frame.extents_m)},
-                        {"top_m", g.frame.top_height_m},
-                        {"graspable", g.grasp.graspable},
-                        {"grasp_reason", g.grasp.reason},
-                        {"grasp_position_m", ToJson(Eigen::Vector3d(g.grasp.X_BG.translation()))},
-                        {"grasp_closing_yaw_rad", std::atan2(x_G.y(), x_G.x())},
-                        {"pushes", pushes}});
+    for (int k = 0; k < 4; ++k) {
+      const bool forbid =
+          config_.push == PushMode::kOff || episode_->loop_guard.Forbidden(so.id, so.geometry.frame.directions_B[k]);
+      if (forbid) problem->init.push_back({"ik_unfeasible_dir", {so.name, planning::DirectionNames()[k]}});
+    }
   }
-  sj["geometry"] = geometry;
+}
+
+// The step's record of the decision: facts, geometry, the plan and what backtracking rejected.
+void Executor::RecordDecision() {
+  Episode& e = *episode_;
+  nlohmann::json& sj = e.sj;
+  const planning::SymbolicState& state = *e.state;
+  const planning::BacktrackingResult& plan = e.plan;
+  sj["facts"] = FactsJson(state);
+  sj["geometry"] = GeometryJson(state);
   sj["fcl_queries"] = state.stats.fcl_queries;
-  AddTime("planning", "planning_s", planning_s - motion_time_s, &e.stage_time_s, &sj);
-  AddTime("motion", "motion_s", motion_time_s, &e.stage_time_s, &sj);
-  artifacts.problem_pddl = planning::WriteProblemPddl(plan.problem);
+  e.artifacts.problem_pddl = planning::WriteProblemPddl(plan.problem);
   e.backtracks += static_cast<int>(plan.rejected.size());
   nlohmann::json plan_text = nlohmann::json::array();
   for (const auto& s : plan.plan) plan_text.push_back(s.Text());
@@ -742,31 +751,30 @@ bool Executor::Decide() {
   for (const auto& r : plan.rejected) rejected.push_back({{"action", r.action.Text()}, {"reason", r.reason}});
   sj["rejected"] = rejected;
   sj["dropped_objects"] = plan.dropped_objects;
-  if (step == 0) {
-    record->first_plan.clear();
-    for (const auto& s : plan.plan) record->first_plan.push_back(s.Text());
+  if (e.step == 0) {
+    e.record->first_plan.clear();
+    for (const auto& s : plan.plan) e.record->first_plan.push_back(s.Text());
   }
+}
+
+// Decide: push-loop breaking -> predicates -> plan -> IK backtracking, down the fallback ladder.
+bool Executor::Decide() {
+  Episode& e = *episode_;
+  EpisodeRecord* record = e.record;
+  StepArtifacts& artifacts = e.artifacts;
+
+  BreakPushLoops();
+  PlanDownTheLadder();
+  const planning::SymbolicState& state = *e.state;
+  const planning::BacktrackingResult& plan = e.plan;
+  artifacts.state = &state;
+  artifacts.relaxation_rung = static_cast<int>(e.rung);
+  RecordDecision();
   if (plan.outcome != planning::BacktrackingOutcome::kFeasible || plan.plan.empty()) {
-    // Why the remaining objects cannot be cleared.
-    nlohmann::json reasons = nlohmann::json::array();
-    for (const auto& so : state.objects) {
-      nlohmann::json why = {{"object", so.name}};
-      if (!so.geometry.grasp.graspable) why["grasp"] = "not graspable: " + so.geometry.grasp.reason;
-      if (std::find(plan.dropped_objects.begin(), plan.dropped_objects.end(), so.name) != plan.dropped_objects.end())
-        why["unreachable"] = "every action infeasible";
-      // What blocks it: the facts naming it as the blocked object.
-      nlohmann::json blocked = nlohmann::json::array();
-      for (const auto& f : state.facts)
-        if (f.atom.args.size() >= 2 && f.atom.args[1] == so.name && f.atom.args[0] != so.name) {
-          std::string text = "(" + f.atom.predicate;
-          for (const auto& a : f.atom.args) text += " " + a;
-          blocked.push_back(text + ")");
-        }
-      if (!blocked.empty()) why["blocked_by"] = blocked;
-      reasons.push_back(why);
-    }
-    sj["no_plan"] = {{"outcome", planning::ToString(plan.outcome)}, {"planner", plan.planner_message}, {"objects", reasons}};
-    record->steps.push_back(sj);
+    e.sj["no_plan"] = {{"outcome", planning::ToString(plan.outcome)},
+                       {"planner", plan.planner_message},
+                       {"objects", NoPlanReasons(state, plan)}};
+    record->steps.push_back(e.sj);
     artifacts.chosen_action = "no plan";  // the last images show what is left and what blocks it
     e.outcome = EpisodeOutcome::kNoPlan;
     if (on_step) on_step(*record, artifacts);
@@ -780,7 +788,7 @@ bool Executor::Decide() {
   e.decision.scene = &e.scene;
   e.decision.state = &state;
   e.decision.plan = &plan;
-  e.decision.relaxation_rung = static_cast<int>(rung);
+  e.decision.relaxation_rung = static_cast<int>(e.rung);
   e.decision.chosen = ActionFromPlanStep(plan.plan.front(), state);
   e.decision.step = &e.sj;
   e.decided = true;

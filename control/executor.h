@@ -251,7 +251,13 @@ class Executor {
                                     const JointVector& q_now, int drops, double pregrasp_distance_m,
                                     std::map<std::string, MotionResult>* motions, double push_length_m = 0) const;
   bool Sense();
+  bool SenseAndSegment();  // Sense()'s first stage
   bool Decide();
+  // Decide()'s stages, in order.
+  void BreakPushLoops();
+  void PlanDownTheLadder();
+  void AddForbiddenDirections(const planning::SymbolicState& state, planning::TableClearingProblem* problem) const;
+  void RecordDecision();
   void Execute(const Action& action, const MotionResult& motion);
   void RecordStep();
   void End(EpisodeOutcome outcome, const std::string& error = "");
