@@ -248,27 +248,28 @@ double ThreadCpuMs() {
 double MsSince(double t0_ms) { return ThreadCpuMs() - t0_ms;
 }
 
-/// Merges side fragments (see SegmentationConfig): segments are visited by decreasing footprint area;
-/// one whose points lie mostly within fragment_band_m of an earlier root's footprint outline, and whose
-/// top is not higher than that root's, joins the root. Returns the number of merged segments.
-int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& height,
-                       const std::vector<int>& above, const std::vector<char>& flat_point, const TablePlane& table,
-                       const SegmentationConfig& config, std::map<std::uint32_t, std::vector<int>>* segments) {
+/// A segment's footprint on the table, for the side-fragment merge.
+struct Footprint {
+  std::uint32_t label;
+  std::vector<Eigen::Vector2d> flat;  // projections of the points
+  std::vector<float> h;               // heights of the points
+  std::vector<Eigen::Vector2d> hull;
+  double area;
+  double top_m;
+  int flat_points;
+};
+
+/// The footprints of the labelled segments (key 0 left out), by decreasing area (stable).
+std::vector<Footprint> SegmentFootprints(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& height,
+                                         const std::vector<int>& above, const std::vector<char>& flat_point,
+                                         const TablePlane& table,
+                                         const std::map<std::uint32_t, std::vector<int>>& segments) {
   Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - table.normal_B.x() * table.normal_B;
   if (e1.norm() < 0.1) e1 = Eigen::Vector3d::UnitY() - table.normal_B.y() * table.normal_B;
   e1.normalize();
   const Eigen::Vector3f u = e1.cast<float>(), w = table.normal_B.cross(e1).cast<float>();
-  struct Footprint {
-    std::uint32_t label;
-    std::vector<Eigen::Vector2d> flat;  // projections of the points
-    std::vector<float> h;               // heights of the points
-    std::vector<Eigen::Vector2d> hull;
-    double area;
-    double top_m;
-    int flat_points;
-  };
   std::vector<Footprint> prints;
-  for (const auto& [label, members] : *segments) {
+  for (const auto& [label, members] : segments) {
     if (label == 0) continue;
     Footprint f{label, {}, {}, {}, 0.0, -std::numeric_limits<double>::infinity(), 0};
     f.flat.reserve(members.size());
@@ -285,77 +286,89 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
     prints.push_back(std::move(f));
   }
   std::stable_sort(prints.begin(), prints.end(), [](const Footprint& a, const Footprint& b) { return a.area > b.area; });
-  // A segment with a top of its own is an object, not a side fragment.
-  const auto has_top = [&](const Footprint& f) {
-    return f.flat_points >= config.top_min_points && 2 * f.flat_points >= static_cast<int>(f.flat.size());
-  };
-  // Visits fragment f against `roots`: merges it into the root whose band holds most of it, or splits
-  // it among several roots it flanks; returns false if it stays (a root itself). With `split_only`,
-  // only a fragment that reaches above the lowest root it flanks (see below) is split.
-  const auto visit = [&](const Footprint& f, const std::vector<const Footprint*>& roots, bool split_only) {
-    const Footprint* parent = nullptr;
-    double best_share = 0;
-    std::vector<const Footprint*> flanked;          // roots it may flank
-    std::vector<std::vector<double>> distance;      // per flanked root, per point: distance to its outline
-    std::vector<char> in_any(f.flat.size(), 0);
-    // A point may flank a root no lower than itself (less fragment_max_rise_m): a side face that
-    // LCCP joined across two objects of different heights reaches above the lower one only where it
-    // is the taller one's.
-    for (const Footprint* root : has_top(f) ? std::vector<const Footprint*>{} : roots) {
-      if (root == &f || root->hull.size() < 3) continue;
-      std::vector<double> d(f.flat.size());
-      std::size_t in_band = 0;
-      for (std::size_t i = 0; i < f.flat.size(); ++i) {
-        const bool reachable = f.h[i] <= root->top_m + config.fragment_max_rise_m;
-        d[i] = reachable ? DistanceToBoundary(root->hull, f.flat[i]) : std::numeric_limits<double>::infinity();
-        const bool in = d[i] <= config.fragment_band_m;
-        in_band += in;
-        in_any[i] |= in;
-      }
-      const double share = static_cast<double>(in_band) / f.flat.size();
-      if (f.top_m <= root->top_m + config.fragment_max_rise_m && share >= config.fragment_min_share && share > best_share)
-        best_share = share, parent = root;
-      if (in_band > 0) flanked.push_back(root), distance.push_back(std::move(d));
-    }
-    std::vector<int>& from = (*segments)[f.label];
-    if (parent != nullptr && !split_only) {
-      std::vector<int>& into = (*segments)[parent->label];
-      into.insert(into.end(), from.begin(), from.end());
-      std::sort(into.begin(), into.end());
-      segments->erase(f.label);
-      return true;
-    }
-    // A fragment along the sides of several objects (their coplanar side faces, which LCCP joins)
-    // is split among them, each point to the nearest outline it may flank.
-    const double share_any = static_cast<double>(std::count(in_any.begin(), in_any.end(), 1)) / std::max<std::size_t>(1, f.flat.size());
-    if (flanked.size() < 2 || share_any < config.fragment_min_share) return false;
-    std::size_t tallest = 0, lowest = 0;
-    for (std::size_t r = 1; r < flanked.size(); ++r) {
-      if (flanked[r]->top_m > flanked[tallest]->top_m) tallest = r;
-      if (flanked[r]->top_m < flanked[lowest]->top_m) lowest = r;
-    }
-    if (split_only) {
-      int higher = 0;
-      for (float h : f.h) higher += h > flanked[lowest]->top_m + config.fragment_max_rise_m;
-      if (higher < config.top_min_points) return false;
-    }
+  return prints;
+}
+
+/// A segment with a top of its own is an object, not a side fragment.
+bool HasTop(const Footprint& f, const SegmentationConfig& config) {
+  return f.flat_points >= config.top_min_points && 2 * f.flat_points >= static_cast<int>(f.flat.size());
+}
+
+/// Visits fragment f against `roots`: merges it into the root whose band holds most of it, or splits
+/// it among several roots it flanks; returns false if it stays (a root itself). With `split_only`,
+/// only a fragment that reaches above the lowest root it flanks by top_min_points points is split.
+bool VisitFragment(const Footprint& f, const std::vector<const Footprint*>& roots, bool split_only,
+                   const SegmentationConfig& config, std::map<std::uint32_t, std::vector<int>>* segments) {
+  const Footprint* parent = nullptr;
+  double best_share = 0;
+  std::vector<const Footprint*> flanked;      // roots it may flank
+  std::vector<std::vector<double>> distance;  // per flanked root, per point: distance to its outline
+  std::vector<char> in_any(f.flat.size(), 0);
+  // A point may flank a root no lower than itself (less fragment_max_rise_m): a side face that
+  // LCCP joined across two objects of different heights reaches above the lower one only where it
+  // is the taller one's.
+  for (const Footprint* root : HasTop(f, config) ? std::vector<const Footprint*>{} : roots) {
+    if (root == &f || root->hull.size() < 3) continue;
+    std::vector<double> d(f.flat.size());
+    std::size_t in_band = 0;
     for (std::size_t i = 0; i < f.flat.size(); ++i) {
-      std::size_t best = tallest;  // a point above every root's reach goes to the tallest
-      for (std::size_t r = 0; r < flanked.size(); ++r)
-        if (distance[r][i] < distance[best][i]) best = r;
-      (*segments)[flanked[best]->label].push_back(from[i]);
+      const bool reachable = f.h[i] <= root->top_m + config.fragment_max_rise_m;
+      d[i] = reachable ? DistanceToBoundary(root->hull, f.flat[i]) : std::numeric_limits<double>::infinity();
+      const bool in = d[i] <= config.fragment_band_m;
+      in_band += in;
+      in_any[i] |= in;
     }
-    for (const Footprint* root : flanked) {
-      std::vector<int>& into = (*segments)[root->label];
-      std::sort(into.begin(), into.end());
-    }
+    const double share = static_cast<double>(in_band) / f.flat.size();
+    if (f.top_m <= root->top_m + config.fragment_max_rise_m && share >= config.fragment_min_share && share > best_share)
+      best_share = share, parent = root;
+    if (in_band > 0) flanked.push_back(root), distance.push_back(std::move(d));
+  }
+  std::vector<int>& from = (*segments)[f.label];
+  if (parent != nullptr && !split_only) {
+    std::vector<int>& into = (*segments)[parent->label];
+    into.insert(into.end(), from.begin(), from.end());
+    std::sort(into.begin(), into.end());
     segments->erase(f.label);
     return true;
-  };
+  }
+  // A fragment along the sides of several objects (their coplanar side faces, which LCCP joins)
+  // is split among them, each point to the nearest outline it may flank.
+  const double share_any = static_cast<double>(std::count(in_any.begin(), in_any.end(), 1)) / std::max<std::size_t>(1, f.flat.size());
+  if (flanked.size() < 2 || share_any < config.fragment_min_share) return false;
+  std::size_t tallest = 0, lowest = 0;
+  for (std::size_t r = 1; r < flanked.size(); ++r) {
+    if (flanked[r]->top_m > flanked[tallest]->top_m) tallest = r;
+    if (flanked[r]->top_m < flanked[lowest]->top_m) lowest = r;
+  }
+  if (split_only) {
+    int higher = 0;
+    for (float h : f.h) higher += h > flanked[lowest]->top_m + config.fragment_max_rise_m;
+    if (higher < config.top_min_points) return false;
+  }
+  for (std::size_t i = 0; i < f.flat.size(); ++i) {
+    std::size_t best = tallest;  // a point above every root's reach goes to the tallest
+    for (std::size_t r = 0; r < flanked.size(); ++r)
+      if (distance[r][i] < distance[best][i]) best = r;
+    (*segments)[flanked[best]->label].push_back(from[i]);
+  }
+  for (const Footprint* root : flanked) {
+    std::vector<int>& into = (*segments)[root->label];
+    std::sort(into.begin(), into.end());
+  }
+  segments->erase(f.label);
+  return true;
+}
+
+}  // namespace
+
+int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& height,
+                       const std::vector<int>& above, const std::vector<char>& flat_point, const TablePlane& table,
+                       const SegmentationConfig& config, std::map<std::uint32_t, std::vector<int>>* segments) {
+  const std::vector<Footprint> prints = SegmentFootprints(points, height, above, flat_point, table, *segments);
   std::vector<const Footprint*> roots;
   int merged = 0;
   for (const Footprint& f : prints) {
-    if (visit(f, roots, false)) ++merged;
+    if (VisitFragment(f, roots, false, config, segments)) ++merged;
     else roots.push_back(&f);
   }
   // A fragment with no top that came before the tops it flanks (a side face seen at grazing
@@ -365,11 +378,13 @@ int MergeSideFragments(const std::vector<Eigen::Vector3f>& points, const std::ve
   // them all is left alone: it may as well be the side of a box under another of its width.
   std::vector<const Footprint*> topped;
   for (const Footprint* r : roots)
-    if (has_top(*r)) topped.push_back(r);
+    if (HasTop(*r, config)) topped.push_back(r);
   for (const Footprint* r : roots)
-    if (!has_top(*r) && visit(*r, topped, true)) ++merged;
+    if (!HasTop(*r, config) && VisitFragment(*r, topped, true, config, segments)) ++merged;
   return merged;
 }
+
+namespace {
 
 /// In-plane coordinates of points on the table (e1 from B's x axis where possible).
 struct PlaneBasis {
@@ -571,6 +586,96 @@ std::vector<TopSurface> FindLedges(const CameraIntrinsics& k, const std::vector<
   return ledges;
 }
 
+/// The tops of each segment joined into surfaces (SplitMultiTopSegments' first stage).
+struct JoinedTops {
+  std::vector<TopSurface> joined;                              // all segments' joined tops
+  std::vector<int> segment;                                    // per joined top: its segment
+  std::vector<std::vector<Eigen::Vector3d>> centroids;         // per joined top: the centroids of the tops in it
+  std::vector<std::vector<int>> of_segment;                    // per segment: its joined tops
+};
+
+/// Tops per segment (indices into `tops`): a top belongs to the segment holding most of its points.
+/// `segment_of` maps each point of `above` to its segment (-1: none).
+std::vector<std::vector<int>> TopsPerSegment(const std::vector<TopSurface>& tops, const std::vector<int>& segment_of,
+                                             std::size_t num_segments) {
+  std::vector<std::vector<int>> tops_of(num_segments);
+  for (std::size_t t = 0; t < tops.size(); ++t) {
+    std::map<int, int> count;
+    for (int j : tops[t].members)
+      if (segment_of[j] >= 0) ++count[segment_of[j]];
+    for (const auto& [seg, c] : count)
+      if (2 * c > static_cast<int>(tops[t].members.size())) tops_of[seg].push_back(static_cast<int>(t));
+  }
+  return tops_of;
+}
+
+/// Tops of one segment at the same height are parts of one surface (a top partly hidden by an object
+/// on it): joined, from the lowest up, unless the image shows a gap between them (two objects of one
+/// height side by side, which LCCP joined).
+JoinedTops JoinSegmentTops(const std::vector<TopSurface>& tops, const std::vector<std::vector<int>>& tops_of,
+                           const TablePlane& table, const DepthFrame& frame, const SegmentationConfig& config) {
+  JoinedTops out;
+  out.of_segment.resize(tops_of.size());
+  const Eigen::Isometry3d X_CB = frame.X_BC.inverse();
+  for (std::size_t seg = 0; seg < tops_of.size(); ++seg) {
+    std::vector<int> order = tops_of[seg];
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return tops[a].height_m < tops[b].height_m; });
+    for (int t : order) {
+      int into = -1;
+      for (int q : out.of_segment[seg]) {
+        if (tops[t].height_m - out.joined[q].height_m > config.top_step_m) continue;
+        bool gap = config.top_gap_m > 0;
+        for (const Eigen::Vector3d& c : out.centroids[q])
+          if (!gap || !GapBetween(frame, X_CB, table, c, tops[t].centroid_B, config)) gap = false;
+        if (!gap) {
+          into = q;
+          break;
+        }
+      }
+      if (into >= 0) {
+        TopSurface& j = out.joined[into];
+        std::vector<Eigen::Vector2d> corners = j.hull;
+        corners.insert(corners.end(), tops[t].hull.begin(), tops[t].hull.end());
+        j.hull = ConvexHull2d(corners);
+        j.height_m = std::max(j.height_m, tops[t].height_m);
+        out.centroids[into].push_back(tops[t].centroid_B);
+        continue;
+      }
+      out.of_segment[seg].push_back(static_cast<int>(out.joined.size()));
+      out.joined.push_back(tops[t]);
+      out.segment.push_back(static_cast<int>(seg));
+      out.centroids.push_back({tops[t].centroid_B});
+    }
+  }
+  return out;
+}
+
+/// The lowest of the `joined` tops among `candidates` whose widened footprint covers q and that is
+/// not lower than h; among such tops of about the same height (within top_step_m: objects of one
+/// height side by side), the nearest. -1 if none; `*nearest` is set to the nearest candidate.
+int LowestCover(const std::vector<TopSurface>& joined, const std::vector<int>& candidates, const Eigen::Vector2d& q,
+                double h, const SegmentationConfig& config, int* nearest) {
+  double best_height = std::numeric_limits<double>::infinity(), best_distance = best_height;
+  std::vector<std::pair<int, double>> eligible;
+  for (int k : candidates) {
+    const TopSurface& top = joined[k];
+    const double distance = InsideConvexPolygon(top.hull, q) ? 0.0 : DistanceToBoundary(top.hull, q);
+    if (distance < best_distance) best_distance = distance, *nearest = k;
+    if (distance <= config.fragment_band_m && top.height_m >= h - config.top_height_tolerance_m) {
+      eligible.emplace_back(k, distance);
+      best_height = std::min(best_height, top.height_m);
+    }
+  }
+  int best = -1;
+  double closest = std::numeric_limits<double>::infinity();
+  for (const auto& [k, distance] : eligible) {
+    if (joined[k].height_m > best_height + config.top_step_m || !(distance < closest)) continue;
+    closest = distance;
+    best = k;
+  }
+  return best;
+}
+
 /// Splits segments among their tops and hands points a segment's tops cannot explain (higher than all
 /// of them) to the lowest other top that covers them; returns the number of segments changed.
 int SplitMultiTopSegments(const std::vector<TopSurface>& tops, const std::vector<Eigen::Vector3f>& points,
@@ -583,108 +688,35 @@ int SplitMultiTopSegments(const std::vector<TopSurface>& tops, const std::vector
     for (int j : members) segment_of[j] = static_cast<int>(keys.size());
     keys.push_back(key);
   }
-  // Tops per segment (a top belongs to the segment holding most of its points); tops of one segment
-  // at the same height are parts of one surface (a top partly hidden by an object on it): joined.
-  std::vector<std::vector<int>> tops_of(keys.size());
-  for (std::size_t t = 0; t < tops.size(); ++t) {
-    std::map<int, int> count;
-    for (int j : tops[t].members)
-      if (segment_of[j] >= 0) ++count[segment_of[j]];
-    for (const auto& [seg, c] : count)
-      if (2 * c > static_cast<int>(tops[t].members.size())) tops_of[seg].push_back(static_cast<int>(t));
-  }
-  std::vector<TopSurface> joined;  // all segments' joined tops
-  std::vector<int> joined_segment;
-  std::vector<std::vector<Eigen::Vector3d>> joined_centroids;  // centroids of the tops joined into each
-  std::vector<std::vector<int>> joined_of(keys.size());
-  const Eigen::Isometry3d X_CB = frame.X_BC.inverse();
-  for (std::size_t seg = 0; seg < keys.size(); ++seg) {
-    std::vector<int> order = tops_of[seg];
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return tops[a].height_m < tops[b].height_m; });
-    for (int t : order) {
-      // Join a top of about the same height unless the image shows a gap between them (two objects
-      // of one height side by side, which LCCP joined).
-      int into = -1;
-      for (int q : joined_of[seg]) {
-        if (tops[t].height_m - joined[q].height_m > config.top_step_m) continue;
-        bool gap = config.top_gap_m > 0;
-        for (const Eigen::Vector3d& c : joined_centroids[q])
-          if (!gap || !GapBetween(frame, X_CB, table, c, tops[t].centroid_B, config)) gap = false;
-        if (!gap) {
-          into = q;
-          break;
-        }
-      }
-      if (into >= 0) {
-        TopSurface& j = joined[into];
-        std::vector<Eigen::Vector2d> corners = j.hull;
-        corners.insert(corners.end(), tops[t].hull.begin(), tops[t].hull.end());
-        j.hull = ConvexHull2d(corners);
-        j.height_m = std::max(j.height_m, tops[t].height_m);
-        joined_centroids[into].push_back(tops[t].centroid_B);
-        continue;
-      }
-      joined_of[seg].push_back(static_cast<int>(joined.size()));
-      joined.push_back(tops[t]);
-      joined_segment.push_back(static_cast<int>(seg));
-      joined_centroids.push_back({tops[t].centroid_B});
-    }
-  }
+  const JoinedTops jt = JoinSegmentTops(tops, TopsPerSegment(tops, segment_of, keys.size()), table, frame, config);
+  const std::vector<TopSurface>& joined = jt.joined;
   const PlaneBasis basis(table);
-  // The lowest top among `candidates` whose widened footprint covers q and that is not lower than h;
-  // among such tops of about the same height (within top_step_m: objects of one height side by
-  // side), the nearest.
-  const auto lowest_cover = [&](const std::vector<int>& candidates, const Eigen::Vector2d& q, double h, int* nearest) {
-    double best_height = std::numeric_limits<double>::infinity(), best_distance = best_height;
-    std::vector<std::pair<int, double>> eligible;
-    for (int k : candidates) {
-      const TopSurface& top = joined[k];
-      const double distance = InsideConvexPolygon(top.hull, q) ? 0.0 : DistanceToBoundary(top.hull, q);
-      if (distance < best_distance) best_distance = distance, *nearest = k;
-      if (distance <= config.fragment_band_m && top.height_m >= h - config.top_height_tolerance_m) {
-        eligible.emplace_back(k, distance);
-        best_height = std::min(best_height, top.height_m);
-      }
-    }
-    int best = -1;
-    double closest = std::numeric_limits<double>::infinity();
-    for (const auto& [k, distance] : eligible) {
-      if (joined[k].height_m > best_height + config.top_step_m || !(distance < closest)) continue;
-      closest = distance;
-      best = k;
-    }
-    return best;
-  };
   std::vector<int> all(joined.size());
   for (std::size_t k = 0; k < joined.size(); ++k) all[k] = static_cast<int>(k);
   std::vector<std::vector<int>> parts(joined.size());
   std::vector<char> changed(keys.size(), 0);
   for (std::size_t seg = 0; seg < keys.size(); ++seg) {
-    if (joined_of[seg].empty()) continue;
-    if (joined_of[seg].size() > 1) changed[seg] = 1;
+    if (jt.of_segment[seg].empty()) continue;
+    if (jt.of_segment[seg].size() > 1) changed[seg] = 1;
     for (int j : (*segments)[keys[seg]]) {
       const Eigen::Vector2d q = basis.Flat(points[above[j]]);
       const double h = height[above[j]];
-      int nearest = joined_of[seg].front();
-      int k = lowest_cover(joined_of[seg], q, h, &nearest);
+      int nearest = jt.of_segment[seg].front();
+      int k = LowestCover(joined, jt.of_segment[seg], q, h, config, &nearest);
       if (k < 0) {
         int unused = -1;
-        const int other = lowest_cover(all, q, h, &unused);
-        if (other >= 0 && joined_segment[other] != static_cast<int>(seg)) {
+        const int other = LowestCover(joined, all, q, h, config, &unused);
+        if (other >= 0 && jt.segment[other] != static_cast<int>(seg)) {
           k = other;
-          changed[seg] = changed[joined_segment[other]] = 1;
+          changed[seg] = changed[jt.segment[other]] = 1;
         }
       }
       parts[k >= 0 ? k : nearest].push_back(j);
     }
   }
-  int count = 0;
-  for (std::size_t seg = 0; seg < keys.size(); ++seg) {
-    if (!changed[seg]) continue;
-    ++count;
-  }
+  const int count = static_cast<int>(std::count(changed.begin(), changed.end(), 1));
   for (std::size_t seg = 0; seg < keys.size(); ++seg)
-    if (!joined_of[seg].empty()) segments->erase(keys[seg]);
+    if (!jt.of_segment[seg].empty()) segments->erase(keys[seg]);
   for (std::size_t k = 0; k < parts.size(); ++k) {
     std::vector<int>& part = parts[k];
     if (part.empty()) continue;

@@ -87,6 +87,20 @@ AboveTableSegments SegmentAboveTable(const DepthFrame& frame, const std::vector<
                                      const std::vector<int>& above, const TablePlane& table,
                                      const SegmentationConfig& config);
 
+/// Stage 6's last step (merge_side_fragments): merges side fragments into the object they flank.
+/// Segments of `*segments` (key 0 left out) are visited by decreasing footprint area (their points
+/// `points_B[above[j]]` projected on `table`); one without a top of its own (fewer than top_min_points
+/// `flat_point`s, or fewer than half) whose points lie mostly (fragment_min_share) within
+/// fragment_band_m of an earlier root's footprint outline, and whose top is not higher than that
+/// root's plus fragment_max_rise_m, joins the root; one along the sides of several roots is split
+/// among them, each point to the nearest outline it may flank (a point may flank only a root no
+/// lower than itself less fragment_max_rise_m). A fragment that came before the tops it flanks is
+/// split among them only if it reaches above the lowest by top_min_points points. Merged segments'
+/// members stay sorted. Returns the number of segments merged or split.
+int MergeSideFragments(const std::vector<Eigen::Vector3f>& points_B, const std::vector<float>& heights,
+                       const std::vector<int>& above, const std::vector<char>& flat_point, const TablePlane& table,
+                       const SegmentationConfig& config, std::map<std::uint32_t, std::vector<int>>* segments);
+
 /// Stage 7. The objects of `segments`: edge points removed (clean_edges), side points snapped onto
 /// their object's top outline (snap_side_points), segments below min_points_per_object and key 0
 /// recorded in `r->dropped`; the others become r->scene.objects (ids 0..n-1 in key order) with their

@@ -178,3 +178,67 @@ TEST_CASE("stages 6-7: two separated boxes give two segments and two objects; th
   const SegmentationEvaluation ev = EvaluateSegmentation(frame, staged);
   CHECK(ev.found_objects == 2);
 }
+
+namespace {
+
+/// Hand-made points above a level table at z = 0, each segment a block of `above` indices.
+struct MadeSegments {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<float> heights;
+  std::vector<char> flat;
+  std::map<std::uint32_t, std::vector<int>> segments;
+
+  // A flat top at height z over [x0, x0 + 0.05] x [0, 0.05], 10 x 10 points.
+  void Top(std::uint32_t key, float x0, float z) {
+    for (int i = 0; i < 10; ++i)
+      for (int k = 0; k < 10; ++k) Add(key, {x0 + 0.05f * i / 9, 0.05f * k / 9, z}, 1);
+  }
+  // A vertical side face at x over y in [0.005, 0.045], at heights 0.01, 0.02, ..., z_top.
+  void Side(std::uint32_t key, float x, float z_top) {
+    for (int i = 0; i < 5; ++i)
+      for (float z = 0.01f; z <= z_top + 1e-4f; z += 0.01f) Add(key, {x, 0.005f + 0.01f * i, z}, 0);
+  }
+  void Add(std::uint32_t key, const Eigen::Vector3f& p, char is_flat) {
+    segments[key].push_back(static_cast<int>(points.size()));
+    points.push_back(p);
+    heights.push_back(p.z());
+    flat.push_back(is_flat);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("stage 6, side fragments: a side face joins the top it flanks, not a lower one or a distant one",
+          "[perception][stages]") {
+  MadeSegments m;
+  m.Top(1, 0.0f, 0.10f);     // object A, top at 10 cm
+  m.Side(2, 0.055f, 0.09f);  // A's side face, 5 mm outside its outline: a fragment of A
+  m.Top(3, 0.20f, 0.05f);    // object B, top at 5 cm
+  m.Side(4, 0.255f, 0.09f);  // beside B but reaching 4 cm above it: not B's
+  m.Side(5, 0.50f, 0.05f);   // next to nothing
+  m.Add(0, {0.6f, 0.6f, 0.02f}, 0);  // LCCP's unlabelled points stay where they are
+  std::vector<int> above(m.points.size());
+  for (std::size_t i = 0; i < above.size(); ++i) above[i] = static_cast<int>(i);
+  TablePlane table;
+  SegmentationConfig config;
+  const auto before = m.segments;
+
+  auto segments = m.segments;
+  CHECK(MergeSideFragments(m.points, m.heights, above, m.flat, table, config, &segments) == 1);
+  CHECK(segments.count(2) == 0);
+  std::vector<int> a_and_side = before.at(1);
+  a_and_side.insert(a_and_side.end(), before.at(2).begin(), before.at(2).end());
+  CHECK(segments.at(1) == a_and_side);  // sorted: A's points came first
+  for (std::uint32_t key : {0u, 3u, 4u, 5u}) CHECK(segments.at(key) == before.at(key));
+
+  // With a band narrower than the face's distance from A's outline nothing merges.
+  config.fragment_band_m = 0.004;
+  segments = m.segments;
+  CHECK(MergeSideFragments(m.points, m.heights, above, m.flat, table, config, &segments) == 0);
+  CHECK(segments == before);
+  // A face with flat points of its own is an object, not a fragment.
+  config = SegmentationConfig{};
+  std::vector<char> all_flat(m.flat.size(), 1);
+  segments = m.segments;
+  CHECK(MergeSideFragments(m.points, m.heights, above, all_flat, table, config, &segments) == 0);
+}
