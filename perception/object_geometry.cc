@@ -18,6 +18,49 @@
 
 namespace declutter::perception {
 
+namespace {
+
+// The "rich" convex hull (thesis §4.2.1): qhull's 3-D hull (through PCL) of the points together with
+// their projections onto the table, its triangles turned counter-clockwise seen from outside. Throws
+// DegenerateSegment for a hull without volume.
+TriangleMesh RichConvexHull(const std::vector<Eigen::Vector3d>& points_B, const TablePlane& table, ObjectId id) {
+  TriangleMesh mesh;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->reserve(2 * points_B.size());
+  for (const auto& p : points_B) {
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    const Eigen::Vector3d q = table.Project(p);
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())));
+  }
+  pcl::ConvexHull<pcl::PointXYZ> hull;
+  hull.setDimension(3);
+  hull.setInputCloud(cloud);
+  pcl::PointCloud<pcl::PointXYZ> vertices;
+  std::vector<pcl::Vertices> polygons;
+  hull.reconstruct(vertices, polygons);
+  if (vertices.size() < 4 || polygons.empty())
+    throw DegenerateSegment("segment " + std::to_string(id.value()) + ": degenerate hull of its " +
+                            std::to_string(points_B.size()) + " points");
+  Eigen::Vector3d inside = Eigen::Vector3d::Zero();
+  for (const auto& v : vertices) {
+    mesh.vertices.emplace_back(v.x, v.y, v.z);
+    inside += mesh.vertices.back();
+  }
+  inside /= static_cast<double>(vertices.size());  // strictly inside a non-degenerate convex hull
+  for (const auto& poly : polygons) {
+    DECLUTTER_DEMAND(poly.vertices.size() == 3, poly.vertices.size());
+    Eigen::Vector3i t(static_cast<int>(poly.vertices[0]), static_cast<int>(poly.vertices[1]),
+                      static_cast<int>(poly.vertices[2]));
+    const Eigen::Vector3d& p0 = mesh.vertices[t[0]];
+    const Eigen::Vector3d normal = (mesh.vertices[t[1]] - p0).cross(mesh.vertices[t[2]] - p0);
+    if (normal.dot(p0 - inside) < 0) std::swap(t[1], t[2]);
+    mesh.triangles.push_back(t);
+  }
+  return mesh;
+}
+
+}  // namespace
+
 TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> points_B, const TablePlane& table) {
   if (points_B.size() < 3)
     throw DegenerateSegment("segment " + std::to_string(id.value()) + " has " + std::to_string(points_B.size()) +
@@ -54,27 +97,8 @@ TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> poin
   if (hull2.size() < 3)
     throw DegenerateSegment("segment " + std::to_string(id.value()) + ": its " + std::to_string(points_B.size()) +
                             " points project onto a line on the table");
-  double best_area = std::numeric_limits<double>::infinity();
-  Eigen::Vector2d best_dir(1, 0), best_lo(0, 0), best_hi(0, 0);
-  for (std::size_t i = 0; i < hull2.size(); ++i) {
-    const Eigen::Vector2d edge = hull2[(i + 1) % hull2.size()] - hull2[i];
-    if (edge.norm() < 1e-12) continue;
-    const Eigen::Vector2d a = edge.normalized(), b(-a.y(), a.x());
-    Eigen::Vector2d lo(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
-    Eigen::Vector2d hi = -lo;
-    for (const auto& q : hull2) {
-      const Eigen::Vector2d s(a.dot(q), b.dot(q));
-      lo = lo.cwiseMin(s);
-      hi = hi.cwiseMax(s);
-    }
-    const double area = (hi - lo).prod();
-    if (area < best_area - 1e-15) {
-      best_area = area;
-      best_dir = a;
-      best_lo = lo;
-      best_hi = hi;
-    }
-  }
+  const Rectangle2d rect = MinimumAreaRectangle(hull2);
+  const Eigen::Vector2d best_dir = rect.direction, best_lo = rect.lo, best_hi = rect.hi;
   Eigen::Vector2d a = best_dir, b(-a.y(), a.x());
   Eigen::Vector2d size = best_hi - best_lo;
   const Eigen::Vector2d mid_ab = 0.5 * (best_lo + best_hi);
@@ -92,37 +116,7 @@ TabletopObject MakeTabletopObject(ObjectId id, std::vector<Eigen::Vector3d> poin
   object.box.center_B = origin + mid.x() * e1 + mid.y() * e2 + 0.5 * top_m * n;
 
   // Rich convex hull: the points together with their projections onto the table (thesis §4.2.1).
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->reserve(2 * points_B.size());
-  for (const auto& p : points_B) {
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
-    const Eigen::Vector3d q = table.Project(p);
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())));
-  }
-  pcl::ConvexHull<pcl::PointXYZ> hull;
-  hull.setDimension(3);
-  hull.setInputCloud(cloud);
-  pcl::PointCloud<pcl::PointXYZ> vertices;
-  std::vector<pcl::Vertices> polygons;
-  hull.reconstruct(vertices, polygons);
-  if (vertices.size() < 4 || polygons.empty())
-    throw DegenerateSegment("segment " + std::to_string(id.value()) + ": degenerate hull of its " +
-                            std::to_string(points_B.size()) + " points");
-  Eigen::Vector3d inside = Eigen::Vector3d::Zero();
-  for (const auto& v : vertices) {
-    object.hull.vertices.emplace_back(v.x, v.y, v.z);
-    inside += object.hull.vertices.back();
-  }
-  inside /= static_cast<double>(vertices.size());  // strictly inside a non-degenerate convex hull
-  for (const auto& poly : polygons) {
-    DECLUTTER_DEMAND(poly.vertices.size() == 3, poly.vertices.size());
-    Eigen::Vector3i t(static_cast<int>(poly.vertices[0]), static_cast<int>(poly.vertices[1]),
-                      static_cast<int>(poly.vertices[2]));
-    const Eigen::Vector3d& p0 = object.hull.vertices[t[0]];
-    const Eigen::Vector3d normal = (object.hull.vertices[t[1]] - p0).cross(object.hull.vertices[t[2]] - p0);
-    if (normal.dot(p0 - inside) < 0) std::swap(t[1], t[2]);
-    object.hull.triangles.push_back(t);
-  }
+  object.hull = RichConvexHull(points_B, table, id);
   object.points_B = std::move(points_B);
   return object;
 }

@@ -71,4 +71,29 @@ bool InsideConvexPolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::
   return true;
 }
 
+Rectangle2d MinimumAreaRectangle(const std::vector<Eigen::Vector2d>& polygon) {
+  double best_area = std::numeric_limits<double>::infinity();
+  Rectangle2d best;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d edge = polygon[(i + 1) % polygon.size()] - polygon[i];
+    if (edge.norm() < 1e-12) continue;
+    const Eigen::Vector2d a = edge.normalized(), b(-a.y(), a.x());
+    Eigen::Vector2d lo(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
+    for (const auto& q : polygon) {
+      const Eigen::Vector2d s(a.dot(q), b.dot(q));
+      lo = lo.cwiseMin(s);
+      hi = hi.cwiseMax(s);
+    }
+    const double area = (hi - lo).prod();
+    if (area < best_area - 1e-15) {
+      best_area = area;
+      best.direction = a;
+      best.lo = lo;
+      best.hi = hi;
+    }
+  }
+  return best;
+}
+
 }  // namespace declutter::perception

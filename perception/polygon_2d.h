@@ -26,4 +26,16 @@ Eigen::Vector2d ClosestBoundaryPoint(const std::vector<Eigen::Vector2d>& polygon
 /// True if `p` lies inside or on the counter-clockwise convex polygon `polygon` (at least 3 vertices).
 bool InsideConvexPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
 
+/// A rectangle in the plane as MinimumAreaRectangle gives it: the unit direction of its first side,
+/// and its extremes along (direction, left normal of direction).
+struct Rectangle2d {
+  Eigen::Vector2d direction{1, 0};
+  Eigen::Vector2d lo{0, 0}, hi{0, 0};
+};
+
+/// The minimum-area rectangle around a convex polygon (rotating calipers: one side on an edge of the
+/// polygon). Edges shorter than 1e-12 are skipped; of areas equal within 1e-15 the first edge's wins.
+/// A polygon without such an edge gives the default Rectangle2d.
+Rectangle2d MinimumAreaRectangle(const std::vector<Eigen::Vector2d>& polygon);
+
 }  // namespace declutter::perception
