@@ -213,15 +213,13 @@ std::string LogTail(const std::string& path, std::size_t max_chars) {
   return text.size() > max_chars ? text.substr(text.size() - max_chars) : text;
 }
 
-}  // namespace
+double SecondsSince(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
 
-BatchSummary RunEpisodesBatch(const BatchOptions& options) {
-  if (options.shards < 1 || options.shard < 0 || options.shard >= options.shards)
-    throw BadInput("declutter batch: bad shard " + std::to_string(options.shard) + "/" + std::to_string(options.shards));
-  MakeDirectories(options.out + "/episodes");
-  const DirLock lock(options.out);
-  const nlohmann::json config = BatchConfig(options);
-  const std::string config_hash = HashHex(config.dump());
+// The batch's record of itself (DIR/batch.json): checked against an earlier run's in the same
+// directory (a different configuration is refused), then written. Returns its path.
+std::string WriteBatchJson(const BatchOptions& options, const nlohmann::json& config, const std::string& config_hash) {
   nlohmann::json batch = {{"format", kBatchFormat},
                           {"config", config},
                           {"config_hash", config_hash},
@@ -237,28 +235,46 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
     CheckSameBatch(old, batch, options.out);
   }
   WriteTextFile(batch_path, batch.dump(2) + "\n");
+  return batch_path;
+}
 
-  // What is already recorded: one line per seed (a torn last line, from a batch killed while writing
-  // it, is dropped: its episode runs again).
-  const std::string results_path = options.out + "/results.jsonl";
+// What results.jsonl already records: one line per seed (a torn last line, from a batch killed while
+// writing it, is dropped: its episode runs again).
+struct RecordedLines {
+  std::size_t num_read = 0;                           // lines read (the torn tail excluded)
+  std::vector<nlohmann::json> kept;                   // the latest line of each seed, in first-seen order
+  std::map<std::uint64_t, std::size_t> line_of_seed;  // seed -> index into kept
+  std::vector<nlohmann::json> replaced;               // older builds' duplicates
+};
+
+RecordedLines ReadRecordedLines(const std::string& results_path) {
+  RecordedLines r;
   std::vector<nlohmann::json> lines = ReadResultsLines(results_path, /*tolerate_torn_tail=*/true);
-  std::map<std::uint64_t, std::size_t> line_of_seed;
-  std::vector<nlohmann::json> replaced;
-  std::vector<nlohmann::json> kept;
+  r.num_read = lines.size();
   for (auto& line : lines) {
     const std::uint64_t seed = line.value("seed", std::uint64_t{0});
-    auto it = line_of_seed.find(seed);
-    if (it != line_of_seed.end()) {  // an older build's duplicate: keep the latest line
-      replaced.push_back(kept[it->second]);
-      kept[it->second] = line;
+    auto it = r.line_of_seed.find(seed);
+    if (it != r.line_of_seed.end()) {  // an older build's duplicate: keep the latest line
+      r.replaced.push_back(r.kept[it->second]);
+      r.kept[it->second] = line;
     } else {
-      line_of_seed[seed] = kept.size();
-      kept.push_back(line);
+      r.line_of_seed[seed] = r.kept.size();
+      r.kept.push_back(line);
     }
   }
-  std::vector<Job> pending;
+  return r;
+}
+
+// This shard's episodes still to run: those without a line, and (with --retry-failed) those whose
+// line is not a finished episode.
+struct PendingJobs {
+  std::vector<Job> jobs;
   int already_finished = 0, failed_kept = 0, retried = 0;
-  std::set<std::uint64_t> rerun;
+  std::set<std::uint64_t> rerun;  // seeds with a line that run again
+};
+
+PendingJobs FindPendingJobs(const BatchOptions& options, const RecordedLines& recorded) {
+  PendingJobs p;
   for (int i = 0; i < options.count; ++i) {
     if (i % options.shards != options.shard) continue;
     Job job;
@@ -277,44 +293,258 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
       }
     }
     job.dir = "episodes/seed_" + std::to_string(job.seed);
-    auto it = line_of_seed.find(job.seed);
-    if (it != line_of_seed.end()) {
-      if (TallyLine(kept[it->second]).finished) {
-        ++already_finished;
+    auto it = recorded.line_of_seed.find(job.seed);
+    if (it != recorded.line_of_seed.end()) {
+      if (TallyLine(recorded.kept[it->second]).finished) {
+        ++p.already_finished;
         continue;
       }
       if (!options.retry_failed) {
-        ++failed_kept;
+        ++p.failed_kept;
         continue;
       }
-      ++retried;
-      rerun.insert(job.seed);
+      ++p.retried;
+      p.rerun.insert(job.seed);
     }
-    pending.push_back(job);
+    p.jobs.push_back(job);
   }
-  const bool torn = lines.size() != CountNonEmptyLines(results_path);
-  if (!rerun.empty() || !replaced.empty() || torn) {
-    std::string text;
-    for (const auto& line : kept) {
-      if (rerun.count(line.value("seed", std::uint64_t{0}))) {
-        replaced.push_back(line);
+  return p;
+}
+
+// Rewrites results.jsonl without the lines of the episodes that run again (and without a torn tail,
+// or duplicates); those lines are appended to results.replaced.jsonl. Nothing to do if there are none.
+void RewriteResults(const BatchOptions& options, const std::string& results_path, const PendingJobs& pending,
+                    RecordedLines* recorded) {
+  const bool torn = recorded->num_read != CountNonEmptyLines(results_path);
+  if (pending.rerun.empty() && recorded->replaced.empty() && !torn) return;
+  std::string text;
+  for (const auto& line : recorded->kept) {
+    if (pending.rerun.count(line.value("seed", std::uint64_t{0}))) {
+      recorded->replaced.push_back(line);
+    } else {
+      text += line.dump() + "\n";
+    }
+  }
+  if (!recorded->replaced.empty()) {
+    std::ofstream history(options.out + "/results.replaced.jsonl", std::ios::app);
+    for (const auto& line : recorded->replaced) history << line.dump() << "\n";
+    if (!history) throw Error(options.out + "/results.replaced.jsonl: cannot write");
+  }
+  WriteTextFile(results_path, text);
+}
+
+// Runs the pending episodes, options.jobs at a time, each as a `declutter run` child process with its
+// log in its directory, and appends each ended episode's line to `results`. Stops early on SIGTERM or
+// SIGINT (g_stop_signal: the children get SIGTERM, then SIGKILL 5 s later) or when an episode refused
+// the run options (abort_message); an episode past episode_timeout_s is killed.
+class EpisodeScheduler {
+ public:
+  EpisodeScheduler(const BatchOptions& options, const std::vector<Job>& pending, std::string exe,
+                   std::string results_path, std::string config_hash, std::ofstream* results)
+      : options_(options), pending_(pending), exe_(std::move(exe)), results_path_(std::move(results_path)),
+        config_hash_(std::move(config_hash)), results_(results) {}
+
+  void Run() {
+    t0_ = std::chrono::steady_clock::now();
+    PrintProgress("batch", 0, pending_.size(), 0.0);
+    while (done_ < next_ || next_ < pending_.size()) {
+      const bool stopping = g_stop_signal != 0 || !abort_message.empty();
+      if (stopping && running_.empty()) break;
+      while (!stopping && running_.size() < static_cast<std::size_t>(options_.jobs) && next_ < pending_.size())
+        StartNext();
+      if (g_stop_signal != 0) StopRunning();
+      if (ReapEnded()) continue;
+      if (running_.empty() && next_ >= pending_.size()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+
+  std::vector<std::string> refused_dirs;  // directories of episodes that refused the run options
+  std::string abort_message;              // why the batch stopped early ("" if it did not)
+  int abort_code = 0;                     // the refusing episode's exit code
+  std::size_t written = 0;                // lines appended
+
+ private:
+  struct Running {
+    Job job;
+    Process process;
+  };
+
+  // Starts pending_[next_] (a scene file the loader refused gets its line at once, no process).
+  void StartNext() {
+    Job job = pending_[next_++];
+    const std::string dir = options_.out + "/" + job.dir;
+    MoveAside(dir);
+    MakeDirectories(dir);
+    if (!job.scene_error.empty()) {
+      WriteTextFile(dir + "/log.txt", job.scene_error + "\n");
+      nlohmann::json line = {{"index", job.index}, {"seed", job.seed}, {"objects", 0}, {"dir", job.dir},
+                             {"scene", job.scene}, {"config_hash", config_hash_}, {"process_wall_time_s", 0.0},
+                             {"outcome", "bad_input"}, {"error", job.scene_error}};
+      ++done_;
+      Append(job, line);
+      return;
+    }
+    std::vector<std::string> argv = {exe_, "run"};
+    if (job.scene.empty()) {
+      argv.insert(argv.end(), {"--random", std::to_string(job.objects)});
+    } else {
+      argv.insert(argv.end(), {"--scene", job.scene});
+    }
+    argv.insert(argv.end(), {"--seed", std::to_string(job.seed), "--out", dir});
+    argv.insert(argv.end(), options_.run_options.begin(), options_.run_options.end());
+    job.start = std::chrono::steady_clock::now();
+    ProcessOptions io;
+    io.stdout_path = dir + "/log.txt";
+    io.stderr_path = io.stdout_path;
+    Process process(argv, io);
+    job.pid = process.pid();
+    running_.emplace(job.pid, Running{job, std::move(process)});
+  }
+
+  // Stops the episodes: SIGTERM, and SIGKILL for any still running 5 s later.
+  void StopRunning() {
+    if (!stop_seen_) {
+      stop_seen_ = true;
+      stop_since_ = std::chrono::steady_clock::now();
+      for (auto& [pid, r] : running_) r.process.Kill(SIGTERM);
+    } else if (SecondsSince(stop_since_) > 5.0) {
+      for (auto& [pid, r] : running_) r.process.Kill(SIGKILL);
+    }
+  }
+
+  // Finishes the episodes that ended and kills those past their time-out; true if any was reaped.
+  bool ReapEnded() {
+    bool reaped = false;
+    for (auto it = running_.begin(); it != running_.end();) {
+      if (const auto status = it->second.process.Poll()) {
+        const Job job = it->second.job;
+        it = running_.erase(it);
+        Finish(job, *status, false);
+        reaped = true;
+      } else if (SecondsSince(it->second.job.start) > options_.episode_timeout_s) {
+        it->second.process.Kill(SIGKILL);  // reaps the child
+        const ProcessStatus status = it->second.process.Wait();
+        const Job job = it->second.job;
+        it = running_.erase(it);
+        Finish(job, status, true);
+        reaped = true;
       } else {
-        text += line.dump() + "\n";
+        ++it;
       }
     }
-    if (!replaced.empty()) {
-      std::ofstream history(options.out + "/results.replaced.jsonl", std::ios::app);
-      for (const auto& line : replaced) history << line.dump() << "\n";
-      if (!history) throw Error(options.out + "/results.replaced.jsonl: cannot write");
-    }
-    WriteTextFile(results_path, text);
+    return reaped;
   }
-  if (already_finished + failed_kept > 0)
+
+  // Appends an ended episode's line to results.jsonl.
+  void Append(const Job& job, const nlohmann::json& line) {
+    *results_ << line.dump() << "\n" << std::flush;
+    // hardening: a line that cannot be appended (disk full) stops the batch with what is recorded so
+    // far; the episodes still running are stopped (their records stay in their folders).
+    if (!*results_) {
+      for (const auto& [pid, running_job] : running_) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
+      throw OutputError(results_path_ + ": cannot append the line of episode seed " + std::to_string(job.seed) + " (" +
+                        (FileSystemFull(options_.out) ? "disk full" : "write error") + ")");
+    }
+    ++written;
+    PrintProgress("batch", done_, pending_.size(), SecondsSince(t0_));
+  }
+
+  void Finish(const Job& job, const ProcessStatus& status, bool killed) {
+    ++done_;
+    if (!killed && !status.exited && (status.signal == SIGTERM || status.signal == SIGINT || status.signal == SIGHUP)) {
+      // Stopped from outside (scancel, Ctrl-C): not a verdict on the episode. No line: it counts as
+      // interrupted and runs again on the next run of the batch.
+      return;
+    }
+    if (!killed && status.exited &&
+        (status.exit_code == static_cast<int>(ExitCode::kBadInput) ||
+         status.exit_code == static_cast<int>(ExitCode::kUnavailable)) &&
+        !Exists(options_.out + "/" + job.dir + "/episode.json")) {
+      // The episode refused its options before it started: every other episode would too.
+      refused_dirs.push_back(options_.out + "/" + job.dir);
+      if (abort_message.empty()) {
+        abort_code = status.exit_code;
+        abort_message = "episode seed " + std::to_string(job.seed) + " (" + options_.out + "/" + job.dir +
+                        "/log.txt) refused the run options:\n" + LogTail(options_.out + "/" + job.dir + "/log.txt", 2000);
+      }
+      return;
+    }
+    Append(job, ResultLine(job, options_.out, config_hash_, status, killed, SecondsSince(job.start)));
+  }
+
+  const BatchOptions& options_;
+  const std::vector<Job>& pending_;
+  const std::string exe_, results_path_, config_hash_;
+  std::ofstream* results_;
+  std::map<pid_t, Running> running_;
+  std::size_t next_ = 0, done_ = 0;
+  std::chrono::steady_clock::time_point t0_, stop_since_;
+  bool stop_seen_ = false;
+};
+
+// The end of a run: the refused episodes' directories moved aside, the summary of the whole directory
+// written; an aborted batch (an episode refused the run options) throws BadInput or exits 6, one
+// stopped by a signal prints the summary and exits 128 + the signal.
+BatchSummary FinishBatch(const BatchOptions& options, const std::string& config_hash, const std::string& batch_path,
+                         const std::string& results_path, const EpisodeScheduler& run, std::size_t num_pending) {
+  // Refused episodes ran nothing: their directories move aside (their logs stay, as seed_S.prev_N).
+  for (const auto& dir : run.refused_dirs) MoveAside(dir);
+  // The summary covers the whole directory: earlier runs' lines and interrupted episodes included.
+  const BatchDir loaded = LoadBatchDir(options.out);
+  BatchSummary summary;
+  for (const auto& line : loaded.lines) AddEpisode(line, &summary);
+  nlohmann::json summary_json = SummaryJson(summary);
+  summary_json["config_hash"] = config_hash;
+  WriteTextFile(options.out + "/summary.json", summary_json.dump(2) + "\n");
+  if (!run.abort_message.empty()) {
+    // Nothing recorded: the directory is left as if this run had not happened, so that the same
+    // --out can be used with corrected options.
+    if (CountNonEmptyLines(results_path) == 0) {
+      std::remove(batch_path.c_str());
+      std::remove((options.out + "/summary.json").c_str());
+    }
+    if (run.abort_code == static_cast<int>(ExitCode::kUnavailable)) {
+      std::fprintf(stderr, "declutter batch: %s\n", run.abort_message.c_str());
+      std::exit(static_cast<int>(ExitCode::kUnavailable));
+    }
+    throw BadInput("declutter batch: " + run.abort_message);
+  }
+  if (g_stop_signal != 0) {
+    std::fprintf(stderr, "\nbatch: %s: stopped by signal %d; %zu episode(s) without a result (run the batch again to complete them)\n",
+                 options.out.c_str(), static_cast<int>(g_stop_signal), num_pending - run.written);
+    std::printf("%s", FormatSummary(summary).c_str());
+    std::fflush(stdout);
+    std::exit(128 + static_cast<int>(g_stop_signal));
+  }
+  return summary;
+}
+
+}  // namespace
+
+BatchSummary RunEpisodesBatch(const BatchOptions& options) {
+  if (options.shards < 1 || options.shard < 0 || options.shard >= options.shards)
+    throw BadInput("declutter batch: bad shard " + std::to_string(options.shard) + "/" + std::to_string(options.shards));
+  MakeDirectories(options.out + "/episodes");
+  const DirLock lock(options.out);
+  const nlohmann::json config = BatchConfig(options);
+  const std::string config_hash = HashHex(config.dump());
+  const std::string batch_path = WriteBatchJson(options, config, config_hash);
+
+  const std::string results_path = options.out + "/results.jsonl";
+  RecordedLines recorded = ReadRecordedLines(results_path);
+  const PendingJobs pending = FindPendingJobs(options, recorded);
+  RewriteResults(options, results_path, pending, &recorded);
+  if (pending.already_finished + pending.failed_kept > 0)
     std::fprintf(stderr,
                  "batch: %s: resuming: %d episode(s) already finished, %d failed one(s) kept%s, %d to run\n",
-                 options.out.c_str(), already_finished, failed_kept,
-                 failed_kept > 0 ? " (--retry-failed re-runs them)" : "", static_cast<int>(pending.size()));
-  if (retried > 0) std::fprintf(stderr, "batch: %s: re-running %d failed episode(s)\n", options.out.c_str(), retried);
+                 options.out.c_str(), pending.already_finished, pending.failed_kept,
+                 pending.failed_kept > 0 ? " (--retry-failed re-runs them)" : "", static_cast<int>(pending.jobs.size()));
+  if (pending.retried > 0)
+    std::fprintf(stderr, "batch: %s: re-running %d failed episode(s)\n", options.out.c_str(), pending.retried);
 
   const std::string exe = SelfExe();
   std::ofstream results(results_path, std::ios::app);
@@ -328,160 +558,12 @@ BatchSummary RunEpisodesBatch(const BatchOptions& options) {
   sigaction(SIGINT, &sa, &old_int);
   g_stop_signal = 0;
 
-  struct Running {
-    Job job;
-    Process process;
-  };
-  std::map<pid_t, Running> running;
-  std::size_t next = 0, done = 0, written = 0;
-  std::vector<std::string> refused_dirs;
-  std::chrono::steady_clock::time_point stop_since;
-  bool stop_seen = false;
-  std::string abort_message;
-  int abort_code = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&](std::chrono::steady_clock::time_point since) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-  };
-  // Appends an ended episode's line to results.jsonl.
-  auto append = [&](const Job& job, const nlohmann::json& line) {
-    results << line.dump() << "\n" << std::flush;
-    // hardening: a line that cannot be appended (disk full) stops the batch with what is recorded so
-    // far; the episodes still running are stopped (their records stay in their folders).
-    if (!results) {
-      for (const auto& [pid, running_job] : running) {
-        kill(pid, SIGKILL);
-        waitpid(pid, nullptr, 0);
-      }
-      throw OutputError(results_path + ": cannot append the line of episode seed " + std::to_string(job.seed) + " (" +
-                        (FileSystemFull(options.out) ? "disk full" : "write error") + ")");
-    }
-    ++written;
-    PrintProgress("batch", done, pending.size(), elapsed(t0));
-  };
-  auto finish = [&](const Job& job, const ProcessStatus& status, bool killed) {
-    ++done;
-    if (!killed && !status.exited && (status.signal == SIGTERM || status.signal == SIGINT || status.signal == SIGHUP)) {
-      // Stopped from outside (scancel, Ctrl-C): not a verdict on the episode. No line: it counts as
-      // interrupted and runs again on the next run of the batch.
-      return;
-    }
-    if (!killed && status.exited &&
-        (status.exit_code == static_cast<int>(ExitCode::kBadInput) ||
-         status.exit_code == static_cast<int>(ExitCode::kUnavailable)) &&
-        !Exists(options.out + "/" + job.dir + "/episode.json")) {
-      // The episode refused its options before it started: every other episode would too.
-      refused_dirs.push_back(options.out + "/" + job.dir);
-      if (abort_message.empty()) {
-        abort_code = status.exit_code;
-        abort_message = "episode seed " + std::to_string(job.seed) + " (" + options.out + "/" + job.dir +
-                        "/log.txt) refused the run options:\n" + LogTail(options.out + "/" + job.dir + "/log.txt", 2000);
-      }
-      return;
-    }
-    append(job, ResultLine(job, options.out, config_hash, status, killed, elapsed(job.start)));
-  };
-  PrintProgress("batch", 0, pending.size(), 0.0);
-  while (done < next || next < pending.size()) {
-    const bool stopping = g_stop_signal != 0 || !abort_message.empty();
-    if (stopping && running.empty()) break;
-    while (!stopping && running.size() < static_cast<std::size_t>(options.jobs) && next < pending.size()) {
-      Job job = pending[next++];
-      const std::string dir = options.out + "/" + job.dir;
-      MoveAside(dir);
-      MakeDirectories(dir);
-      if (!job.scene_error.empty()) {
-        // A scene file the loader refused: no process; its line says why.
-        WriteTextFile(dir + "/log.txt", job.scene_error + "\n");
-        nlohmann::json line = {{"index", job.index}, {"seed", job.seed}, {"objects", 0}, {"dir", job.dir},
-                               {"scene", job.scene}, {"config_hash", config_hash}, {"process_wall_time_s", 0.0},
-                               {"outcome", "bad_input"}, {"error", job.scene_error}};
-        ++done;
-        append(job, line);
-        continue;
-      }
-      std::vector<std::string> argv = {exe, "run"};
-      if (job.scene.empty()) {
-        argv.insert(argv.end(), {"--random", std::to_string(job.objects)});
-      } else {
-        argv.insert(argv.end(), {"--scene", job.scene});
-      }
-      argv.insert(argv.end(), {"--seed", std::to_string(job.seed), "--out", dir});
-      argv.insert(argv.end(), options.run_options.begin(), options.run_options.end());
-      job.start = std::chrono::steady_clock::now();
-      ProcessOptions io;
-      io.stdout_path = dir + "/log.txt";
-      io.stderr_path = io.stdout_path;
-      Process process(argv, io);
-      job.pid = process.pid();
-      running.emplace(job.pid, Running{job, std::move(process)});
-    }
-    if (g_stop_signal != 0) {
-      // Stop the episodes: SIGTERM, and SIGKILL for any still running 5 s later.
-      if (!stop_seen) {
-        stop_seen = true;
-        stop_since = std::chrono::steady_clock::now();
-        for (auto& [pid, r] : running) r.process.Kill(SIGTERM);
-      } else if (elapsed(stop_since) > 5.0) {
-        for (auto& [pid, r] : running) r.process.Kill(SIGKILL);
-      }
-    }
-    bool reaped = false;
-    for (auto it = running.begin(); it != running.end();) {
-      if (const auto status = it->second.process.Poll()) {
-        const Job job = it->second.job;
-        it = running.erase(it);
-        finish(job, *status, false);
-        reaped = true;
-      } else if (elapsed(it->second.job.start) > options.episode_timeout_s) {
-        it->second.process.Kill(SIGKILL);  // reaps the child
-        const ProcessStatus status = it->second.process.Wait();
-        const Job job = it->second.job;
-        it = running.erase(it);
-        finish(job, status, true);
-        reaped = true;
-      } else {
-        ++it;
-      }
-    }
-    if (reaped) continue;
-    if (running.empty() && next >= pending.size()) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  EpisodeScheduler run(options, pending.jobs, exe, results_path, config_hash, &results);
+  run.Run();
   results.close();
   sigaction(SIGTERM, &old_term, nullptr);
   sigaction(SIGINT, &old_int, nullptr);
-
-  // Refused episodes ran nothing: their directories move aside (their logs stay, as seed_S.prev_N).
-  for (const auto& dir : refused_dirs) MoveAside(dir);
-  // The summary covers the whole directory: earlier runs' lines and interrupted episodes included.
-  const BatchDir loaded = LoadBatchDir(options.out);
-  BatchSummary summary;
-  for (const auto& line : loaded.lines) AddEpisode(line, &summary);
-  nlohmann::json summary_json = SummaryJson(summary);
-  summary_json["config_hash"] = config_hash;
-  WriteTextFile(options.out + "/summary.json", summary_json.dump(2) + "\n");
-  if (!abort_message.empty()) {
-    // Nothing recorded: the directory is left as if this run had not happened, so that the same
-    // --out can be used with corrected options.
-    if (CountNonEmptyLines(results_path) == 0) {
-      std::remove(batch_path.c_str());
-      std::remove((options.out + "/summary.json").c_str());
-    }
-    if (abort_code == static_cast<int>(ExitCode::kUnavailable)) {
-      std::fprintf(stderr, "declutter batch: %s\n", abort_message.c_str());
-      std::exit(static_cast<int>(ExitCode::kUnavailable));
-    }
-    throw BadInput("declutter batch: " + abort_message);
-  }
-  if (g_stop_signal != 0) {
-    std::fprintf(stderr, "\nbatch: %s: stopped by signal %d; %zu episode(s) without a result (run the batch again to complete them)\n",
-                 options.out.c_str(), static_cast<int>(g_stop_signal), pending.size() - written);
-    std::printf("%s", FormatSummary(summary).c_str());
-    std::fflush(stdout);
-    std::exit(128 + static_cast<int>(g_stop_signal));
-  }
-  return summary;
+  return FinishBatch(options, config_hash, batch_path, results_path, run, pending.jobs.size());
 }
 
 namespace {
