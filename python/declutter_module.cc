@@ -573,22 +573,8 @@ std::string ActionRepr(const control::Action& a) {
          ", length_m=" + FormatNumber(a.length_m) + ")";
 }
 
-}  // namespace
-
-PYBIND11_MODULE(declutter, m) {
-  m.doc() =
-      "declutter: table clearing by push and grasp (WAM arm, MuJoCo, synthetic Kinect, PCL, PDDL).\n\n"
-      "    env = declutter.Env(scene='scenes/stack.json', perception='ground-truth')\n"
-      "    obs = env.reset(seed=0)\n"
-      "    while not env.done:\n"
-      "        obs, info = env.step()          # the declutter policy's own action\n"
-      "    env.record('episode.json')          # the same record as `declutter run`\n";
-
-  // Exceptions: BadInput is a ValueError (bad arguments, files, configs, PDDL), Error a RuntimeError.
-  // (Translators are tried last registered first: BadInput, the subclass, after Error.)
-  py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
-  py::register_exception<BadInput>(m, "BadInput", PyExc_ValueError);
-
+// Action, and its constructors Grasp and Push.
+void BindActions(py::module_& m) {
   py::class_<control::Action>(m, "Action", "A grasp of object k, or a push of object k along its direction d.")
       .def_property_readonly("type", [](const control::Action& a) { return a.is_grasp() ? "grasp" : "push"; })
       .def_property_readonly("object", [](const control::Action& a) { return a.object.value(); })
@@ -611,7 +597,10 @@ PYBIND11_MODULE(declutter, m) {
         return control::Action::Push(ObjectId(object), direction, length_m);
       }, py::arg("object"), py::arg("direction"), py::arg("length_m") = 0.0,
       "A push of object `object` along its push direction `direction` (0..3); length_m 0: the planner's length.");
+}
 
+// Frame (a depth frame) and Object (an object on the table).
+void BindFrameAndObject(py::module_& m) {
   py::class_<Frame, std::shared_ptr<Frame>>(m, "Frame", "A depth frame (synthetic Kinect); arrays are read-only views.")
       .def_property_readonly("depth", [](py::object self) { return FrameArray(self.cast<std::shared_ptr<Frame>>(), self, "depth"); },
                              "float32 H x W planar depth [m], NaN where invalid")
@@ -657,7 +646,10 @@ PYBIND11_MODULE(declutter, m) {
       .def("__repr__", [](const Object& o) {
         return "Object(id=" + std::to_string(o.object.id.value()) + ", points=" + std::to_string(o.object.points_B.size()) + ")";
       });
+}
 
+// What a step sensed and decided: Observation, Segmentation, State.
+void BindObservations(py::module_& m) {
   py::class_<Observation, std::shared_ptr<Observation>>(m, "Observation",
                                                         "What the robot sensed and decided at one step; arrays are read-only views.")
       .def_property_readonly("depth", [](py::object self) { return FrameArray(self.cast<const Observation&>().frame, self, "depth"); })
@@ -707,7 +699,10 @@ PYBIND11_MODULE(declutter, m) {
         }
         return l;
       });
+}
 
+// Env: one episode stepped from Python.
+void BindEnv(py::module_& m) {
   py::class_<Env>(m, "Env",
                   "One clearing episode in the simulator, stepped from Python: the same episode as `declutter run`.\n\n"
                   "Env(scene=FILE or dict | random=N, seed=0, perception='depth'|'ground-truth', push=, planner=, search=,\n"
@@ -733,7 +728,10 @@ PYBIND11_MODULE(declutter, m) {
       .def_property_readonly("episode", &Env::episode, "the whole record (episode.json) as a dict")
       .def_property_readonly("note", &Env::note)
       .def("record", &Env::Record, py::arg("path"), "Writes the record as `declutter run` writes episode.json.");
+}
 
+// The pipeline's stages as functions: render, segment, predicates, plan, validate; scenes.
+void BindFunctions(py::module_& m) {
   m.def("render", &Render, py::arg("scene"), py::arg("seed") = 0, py::arg("noise") = true,
         "One synthetic Kinect frame of a scene (file path or scene dict), as `declutter render`.");
   m.def("segment", &Segment, py::arg("frame"), py::arg("config") = py::none(),
@@ -752,4 +750,28 @@ PYBIND11_MODULE(declutter, m) {
       "A random settled scene as a scene dict (the scene file's JSON), as `declutter scene generate`.");
   m.def("load_scene", [](const std::string& path) { return ToPy(ParseJson(sim::SceneToText(sim::LoadScene(path)), "scene")); },
         py::arg("path"), "Reads and checks a scene file; returns its dict.");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(declutter, m) {
+  m.doc() =
+      "declutter: table clearing by push and grasp (WAM arm, MuJoCo, synthetic Kinect, PCL, PDDL).\n\n"
+      "    env = declutter.Env(scene='scenes/stack.json', perception='ground-truth')\n"
+      "    obs = env.reset(seed=0)\n"
+      "    while not env.done:\n"
+      "        obs, info = env.step()          # the declutter policy's own action\n"
+      "    env.record('episode.json')          # the same record as `declutter run`\n";
+
+  // Exceptions: BadInput is a ValueError (bad arguments, files, configs, PDDL), Error a RuntimeError.
+  // (Translators are tried last registered first: BadInput, the subclass, after Error.)
+  py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
+  py::register_exception<BadInput>(m, "BadInput", PyExc_ValueError);
+
+  // The classes are registered before the functions whose signatures name them.
+  BindActions(m);
+  BindFrameAndObject(m);
+  BindObservations(m);
+  BindEnv(m);
+  BindFunctions(m);
 }
