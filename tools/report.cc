@@ -461,6 +461,158 @@ std::vector<double> BootstrapRatioInterval(const std::vector<double>& num, const
   return {sn / sd, q(0.025), q(0.975)};
 }
 
+namespace {
+
+// A batch's per-episode figures for the summary: parallel vectors for the bootstrap intervals.
+struct BatchFigures {
+  BatchSummary summary;
+  std::vector<double> removed, objects, cleared, ones, removable, removed_removable;
+  std::vector<std::pair<int, double>> removal_points;  // (objects at the start, fraction removed)
+  std::map<std::string, int> outcomes;                 // outcome -> episodes
+};
+
+BatchFigures CollectFigures(const Batch& a) {
+  BatchFigures f;
+  for (const auto& e : a.entries) {
+    AddEpisode(e.line, &f.summary);
+    const nlohmann::json m = Metrics(e);
+    const double n = Num(m, "objects_start"), r = Num(m, "removed");
+    if (std::isfinite(n) && std::isfinite(r)) {
+      f.removed.push_back(r), f.objects.push_back(n);
+      if (n > 0) f.removal_points.push_back({static_cast<int>(n), r / n});
+    }
+    if (std::isfinite(Num(m, "removable_start")) && std::isfinite(Num(m, "removed_removable")))
+      f.removable.push_back(Num(m, "removable_start")), f.removed_removable.push_back(Num(m, "removed_removable"));
+    f.cleared.push_back(Outcome(e) == "cleared" ? 1 : 0), f.ones.push_back(1);
+  }
+  for (const auto& o : f.summary.outcomes) ++f.outcomes[o];
+  return f;
+}
+
+// The page's heading and summary table (and the batch's own summary.json, folded).
+std::string SummarySection(const Batch& a, const std::string& title, const BatchFigures& f) {
+  const BatchSummary& summary = f.summary;
+  std::ostringstream body;
+  body << "<h1>" << Esc(title) << "</h1><p class=\"muted\">" << a.entries.size() << " episodes from " << Esc(a.dir)
+       << " &middot; report by declutter " << Esc(BuildRevision()) << "</p>";
+  body << "<h2>summary</h2><table id=\"summary\"><tr><th>measure</th><th>value [95% interval, bootstrap over episodes]</th></tr>";
+  body << "<tr><td>objects removed</td><td>" << IntervalText(BootstrapRatioInterval(f.removed, f.objects), 100, "%.1f%%")
+       << " <span class=\"muted\">(" << summary.removed << " of " << summary.objects << ")</span></td></tr>";
+  if (!f.removable.empty())
+    body << "<tr><td>removable objects removed</td><td>"
+         << IntervalText(BootstrapRatioInterval(f.removed_removable, f.removable), 100, "%.1f%%") << "</td></tr>";
+  body << "<tr><td>episodes fully cleared</td><td>" << IntervalText(BootstrapRatioInterval(f.cleared, f.ones), 100, "%.1f%%")
+       << " <span class=\"muted\">(" << summary.cleared << " of " << summary.episodes << ")</span></td></tr>";
+  body << "<tr><td>actions per object</td><td>" << Fmt("%.2f", summary.objects ? double(summary.actions) / summary.objects : kNaN)
+       << " <span class=\"muted\">(" << summary.grasps << " grasps, " << summary.pushes << " pushes)</span></td></tr>";
+  body << "<tr><td>disturbances per action</td><td>"
+       << Fmt("%.3f", summary.actions ? double(summary.disturbances) / summary.actions : kNaN) << "</td></tr>";
+  body << "<tr><td>actions on a relaxed rung</td><td>" << summary.relaxed_actions << "</td></tr>";
+  body << "<tr><td>wall time per action</td><td>" << Fmt("%.2f s", summary.actions ? summary.wall_time_s / summary.actions : kNaN)
+       << "</td></tr>";
+  std::string outcome_text;
+  for (const auto& [o, k] : f.outcomes) outcome_text += (outcome_text.empty() ? "" : ", ") + Esc(o) + " " + std::to_string(k);
+  body << "<tr><td>outcomes</td><td>" << outcome_text << "</td></tr></table>";
+  if (a.summary_file.is_object()) {
+    body << "<details><summary>summary.json as written by the batch</summary><table id=\"summary-file\">"
+         << SummaryFileRows(a.summary_file) << "</table></details>";
+  }
+  return body.str();
+}
+
+// The paired comparison's figure: per seed in both batches, the fraction of objects removed by a and by b.
+std::string PairedFigure(const Batch& a, const Batch& b) {
+  std::map<std::string, double> by_seed;
+  for (const auto& e : b.entries) {
+    const nlohmann::json m = Metrics(e);
+    if (e.line.contains("seed") && Num(m, "objects_start") > 0)
+      by_seed[e.line["seed"].dump()] = Num(m, "removed") / Num(m, "objects_start");
+  }
+  std::vector<std::pair<double, double>> pairs;
+  std::vector<double> diff, one;
+  int better = 0, worse = 0;
+  for (const auto& e : a.entries) {
+    const nlohmann::json m = Metrics(e);
+    if (!e.line.contains("seed") || !(Num(m, "objects_start") > 0)) continue;
+    const auto it = by_seed.find(e.line["seed"].dump());
+    if (it == by_seed.end()) continue;
+    const double fa = Num(m, "removed") / Num(m, "objects_start");
+    pairs.push_back({fa, it->second});
+    diff.push_back(it->second - fa), one.push_back(1);
+    better += it->second > fa + 1e-12, worse += it->second < fa - 1e-12;
+  }
+  std::ostringstream body;
+  body << "<figure>" << SvgPairedPlot(pairs, a.name, b.name) << "<figcaption>" << pairs.size() << " seeds in both; "
+       << Esc(b.name) << " removes more in " << better << ", less in " << worse << "; mean difference "
+       << IntervalText(BootstrapRatioInterval(diff, one), 100, "%+.1f points") << "</figcaption></figure>";
+  return body.str();
+}
+
+// The plots: time per action by stage, removal by scene size, outcomes and failures; with a second
+// batch, the paired comparison.
+std::string PlotsSection(const std::vector<Batch>& batches, const BatchFigures& f) {
+  const Batch& a = batches[0];
+  const BatchSummary& summary = f.summary;
+  std::ostringstream body;
+  body << "<h2>plots</h2><div class=\"plots\">";
+  std::vector<std::string> labels;
+  std::vector<double> values;
+  for (const auto& [stage, t] : summary.stage_time_s) {
+    labels.push_back(stage);
+    values.push_back(summary.actions ? t / summary.actions : kNaN);
+  }
+  body << "<figure>" << SvgBarChart("time per action, by stage", labels, values, "s") << "</figure>";
+  body << "<figure>" << SvgRemovalPlot(f.removal_points) << "</figure>";
+  std::vector<std::string> ol;
+  std::vector<double> ov;
+  for (const auto& [o, k] : f.outcomes) ol.push_back(o), ov.push_back(k);
+  ol.push_back("objects left on table");
+  int left = 0;
+  for (const auto& e : a.entries) left += static_cast<int>(std::max(0.0, Num(Metrics(e), "left_on_table")));
+  ov.push_back(left);
+  ol.push_back("objects dropped");
+  ov.push_back(summary.dropped);
+  ol.push_back("failed grasps");
+  ov.push_back(summary.failed_grasps);
+  body << "<figure>" << SvgBarChart("outcomes and failures", ol, ov, "") << "</figure>";
+  if (batches.size() == 2) body << PairedFigure(a, batches[1]);
+  body << "</div>";
+  return body.str();
+}
+
+// The sortable episode table; writes each episode's page under `out`/episodes and counts them (and
+// those without a record) in `*result`.
+std::string EpisodeTable(const Batch& a, const std::string& out, ReportResult* result) {
+  std::ostringstream body;
+  body << "<h2>episodes</h2><p class=\"muted\">click a column to sort</p><table id=\"episodes\" class=\"sortable-table\"><thead><tr>";
+  for (const char* h : {"episode", "seed", "outcome", "objects", "removed", "actions", "disturbances", "relaxed", "time [s]"})
+    body << "<th class=\"sortable\">" << h << "</th>";
+  body << "</tr></thead><tbody>\n";
+  for (const auto& e : a.entries) {
+    const nlohmann::json m = Metrics(e);
+    const std::string outcome = Outcome(e);
+    const std::string page = "episodes/" + e.name + ".html";
+    WriteTextFile(out + "/" + page,
+                  Page("episode " + e.name, EpisodePage(e, out + "/episodes/" + e.name, e.name, "../index.html"), false));
+    ++result->episodes;
+    if (e.dir.empty() || e.record.is_null()) ++result->missing;
+    auto num_cell = [&](const char* key, const char* f) {
+      const double v = Num(m, key);
+      return "<td class=\"num\" data-v=\"" + (std::isfinite(v) ? Fmt("%.6g", v) : std::string("-1")) + "\">" + Fmt(f, v) + "</td>";
+    };
+    body << "<tr class=\"episode\"><td><a href=\"" << page << "\">" << Esc(e.name) << "</a></td><td class=\"num\">"
+         << Esc(e.line.contains("seed") ? e.line["seed"].dump() : std::string()) << "</td><td class=\""
+         << (outcome == "cleared" ? "cleared" : "failed") << "\">" << Esc(outcome) << "</td>"
+         << num_cell("objects_start", "%.0f") << num_cell("removed", "%.0f") << num_cell("actions", "%.0f")
+         << num_cell("disturbances", "%.0f") << num_cell("relaxed_actions", "%.0f") << num_cell("wall_time_s", "%.1f")
+         << "</tr>\n";
+  }
+  body << "</tbody></table>";
+  return body.str();
+}
+
+}  // namespace
+
 ReportResult WriteReport(const ReportOptions& options) {
   if (options.inputs.empty() || options.inputs.size() > 2)
     throw BadInput("declutter report: expected one directory (or two batches to compare), got " +
@@ -481,126 +633,11 @@ ReportResult WriteReport(const ReportOptions& options) {
     return result;
   }
 
-  BatchSummary summary;
-  std::vector<double> removed, objects, cleared, ones, removable, removed_removable;
-  std::vector<std::pair<int, double>> removal_points;
-  for (const auto& e : a.entries) {
-    AddEpisode(e.line, &summary);
-    const nlohmann::json m = Metrics(e);
-    const double n = Num(m, "objects_start"), r = Num(m, "removed");
-    if (std::isfinite(n) && std::isfinite(r)) {
-      removed.push_back(r), objects.push_back(n);
-      if (n > 0) removal_points.push_back({static_cast<int>(n), r / n});
-    }
-    if (std::isfinite(Num(m, "removable_start")) && std::isfinite(Num(m, "removed_removable")))
-      removable.push_back(Num(m, "removable_start")), removed_removable.push_back(Num(m, "removed_removable"));
-    cleared.push_back(Outcome(e) == "cleared" ? 1 : 0), ones.push_back(1);
-  }
-  std::ostringstream body;
-  body << "<h1>" << Esc(title) << "</h1><p class=\"muted\">" << a.entries.size() << " episodes from " << Esc(a.dir)
-       << " &middot; report by declutter " << Esc(BuildRevision()) << "</p>";
-  body << "<h2>summary</h2><table id=\"summary\"><tr><th>measure</th><th>value [95% interval, bootstrap over episodes]</th></tr>";
-  body << "<tr><td>objects removed</td><td>" << IntervalText(BootstrapRatioInterval(removed, objects), 100, "%.1f%%")
-       << " <span class=\"muted\">(" << summary.removed << " of " << summary.objects << ")</span></td></tr>";
-  if (!removable.empty())
-    body << "<tr><td>removable objects removed</td><td>"
-         << IntervalText(BootstrapRatioInterval(removed_removable, removable), 100, "%.1f%%") << "</td></tr>";
-  body << "<tr><td>episodes fully cleared</td><td>" << IntervalText(BootstrapRatioInterval(cleared, ones), 100, "%.1f%%")
-       << " <span class=\"muted\">(" << summary.cleared << " of " << summary.episodes << ")</span></td></tr>";
-  body << "<tr><td>actions per object</td><td>" << Fmt("%.2f", summary.objects ? double(summary.actions) / summary.objects : kNaN)
-       << " <span class=\"muted\">(" << summary.grasps << " grasps, " << summary.pushes << " pushes)</span></td></tr>";
-  body << "<tr><td>disturbances per action</td><td>"
-       << Fmt("%.3f", summary.actions ? double(summary.disturbances) / summary.actions : kNaN) << "</td></tr>";
-  body << "<tr><td>actions on a relaxed rung</td><td>" << summary.relaxed_actions << "</td></tr>";
-  body << "<tr><td>wall time per action</td><td>" << Fmt("%.2f s", summary.actions ? summary.wall_time_s / summary.actions : kNaN)
-       << "</td></tr>";
-  std::map<std::string, int> outcomes;
-  for (const auto& o : summary.outcomes) ++outcomes[o];
-  std::string outcome_text;
-  for (const auto& [o, k] : outcomes) outcome_text += (outcome_text.empty() ? "" : ", ") + Esc(o) + " " + std::to_string(k);
-  body << "<tr><td>outcomes</td><td>" << outcome_text << "</td></tr></table>";
-  if (a.summary_file.is_object()) {
-    body << "<details><summary>summary.json as written by the batch</summary><table id=\"summary-file\">"
-         << SummaryFileRows(a.summary_file) << "</table></details>";
-  }
-
-  // Plots.
-  body << "<h2>plots</h2><div class=\"plots\">";
-  {
-    std::vector<std::string> labels;
-    std::vector<double> values;
-    for (const auto& [stage, t] : summary.stage_time_s) {
-      labels.push_back(stage);
-      values.push_back(summary.actions ? t / summary.actions : kNaN);
-    }
-    body << "<figure>" << SvgBarChart("time per action, by stage", labels, values, "s") << "</figure>";
-    body << "<figure>" << SvgRemovalPlot(removal_points) << "</figure>";
-    std::vector<std::string> ol;
-    std::vector<double> ov;
-    for (const auto& [o, k] : outcomes) ol.push_back(o), ov.push_back(k);
-    ol.push_back("objects left on table");
-    int left = 0;
-    for (const auto& e : a.entries) left += static_cast<int>(std::max(0.0, Num(Metrics(e), "left_on_table")));
-    ov.push_back(left);
-    ol.push_back("objects dropped");
-    ov.push_back(summary.dropped);
-    ol.push_back("failed grasps");
-    ov.push_back(summary.failed_grasps);
-    body << "<figure>" << SvgBarChart("outcomes and failures", ol, ov, "") << "</figure>";
-  }
-  if (batches.size() == 2) {
-    const Batch& b = batches[1];
-    std::map<std::string, double> by_seed;
-    for (const auto& e : b.entries) {
-      const nlohmann::json m = Metrics(e);
-      if (e.line.contains("seed") && Num(m, "objects_start") > 0)
-        by_seed[e.line["seed"].dump()] = Num(m, "removed") / Num(m, "objects_start");
-    }
-    std::vector<std::pair<double, double>> pairs;
-    std::vector<double> diff, one;
-    int better = 0, worse = 0;
-    for (const auto& e : a.entries) {
-      const nlohmann::json m = Metrics(e);
-      if (!e.line.contains("seed") || !(Num(m, "objects_start") > 0)) continue;
-      const auto it = by_seed.find(e.line["seed"].dump());
-      if (it == by_seed.end()) continue;
-      const double fa = Num(m, "removed") / Num(m, "objects_start");
-      pairs.push_back({fa, it->second});
-      diff.push_back(it->second - fa), one.push_back(1);
-      better += it->second > fa + 1e-12, worse += it->second < fa - 1e-12;
-    }
-    body << "<figure>" << SvgPairedPlot(pairs, a.name, b.name) << "<figcaption>" << pairs.size() << " seeds in both; "
-         << Esc(b.name) << " removes more in " << better << ", less in " << worse << "; mean difference "
-         << IntervalText(BootstrapRatioInterval(diff, one), 100, "%+.1f points") << "</figcaption></figure>";
-  }
-  body << "</div>";
-
-  // The episode table and the episode pages.
-  body << "<h2>episodes</h2><p class=\"muted\">click a column to sort</p><table id=\"episodes\" class=\"sortable-table\"><thead><tr>";
-  for (const char* h : {"episode", "seed", "outcome", "objects", "removed", "actions", "disturbances", "relaxed", "time [s]"})
-    body << "<th class=\"sortable\">" << h << "</th>";
-  body << "</tr></thead><tbody>\n";
-  for (const auto& e : a.entries) {
-    const nlohmann::json m = Metrics(e);
-    const std::string outcome = Outcome(e);
-    const std::string page = "episodes/" + e.name + ".html";
-    WriteTextFile(out + "/" + page,
-                  Page("episode " + e.name, EpisodePage(e, out + "/episodes/" + e.name, e.name, "../index.html"), false));
-    ++result.episodes;
-    if (e.dir.empty() || e.record.is_null()) ++result.missing;
-    auto num_cell = [&](const char* key, const char* f) {
-      const double v = Num(m, key);
-      return "<td class=\"num\" data-v=\"" + (std::isfinite(v) ? Fmt("%.6g", v) : std::string("-1")) + "\">" + Fmt(f, v) + "</td>";
-    };
-    body << "<tr class=\"episode\"><td><a href=\"" << page << "\">" << Esc(e.name) << "</a></td><td class=\"num\">"
-         << Esc(e.line.contains("seed") ? e.line["seed"].dump() : std::string()) << "</td><td class=\""
-         << (outcome == "cleared" ? "cleared" : "failed") << "\">" << Esc(outcome) << "</td>"
-         << num_cell("objects_start", "%.0f") << num_cell("removed", "%.0f") << num_cell("actions", "%.0f")
-         << num_cell("disturbances", "%.0f") << num_cell("relaxed_actions", "%.0f") << num_cell("wall_time_s", "%.1f")
-         << "</tr>\n";
-  }
-  body << "</tbody></table>";
-  WriteTextFile(result.index_html, Page(title, body.str(), true));
+  const BatchFigures figures = CollectFigures(a);
+  std::string body = SummarySection(a, title, figures);
+  body += PlotsSection(batches, figures);
+  body += EpisodeTable(a, out, &result);
+  WriteTextFile(result.index_html, Page(title, body, true));
   return result;
 }
 
