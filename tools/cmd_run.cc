@@ -249,6 +249,97 @@ nlohmann::json MergeOptions(nlohmann::json config, const Args& args) {
   return config;
 }
 
+// run's checks of option combinations, before anything is read (the first that fails throws BadInput).
+void CheckRunOptions(const Args& args, const std::string& backend) {
+  if (backend == "sim" && args.Has("scene") == args.Has("random"))
+    throw BadInput("declutter run: give exactly one of --scene FILE and --random N (see 'declutter run --help')");
+  if (args.Has("too-wide") && !args.Has("random"))
+    throw BadInput("declutter run: --too-wide shapes a --random scene; give --random N with it");
+  if (args.Has("object-set") && !args.Has("random"))
+    throw BadInput("declutter run: --object-set chooses the objects of a --random scene; give --random N with it");
+  if (args.Has("generator-config") && !args.Has("random"))
+    throw BadInput("declutter run: --generator-config shapes a --random scene; give --random N with it");
+  if (backend == "ros" && (args.Has("scene") || args.Has("random") || args.Has("seed") || args.Has("noise") ||
+                           args.Has("kinect-config")))
+    throw BadInput("declutter run: --backend ros runs on the robot's table; --scene, --random, --seed, --noise and "
+                   "--kinect-config are for the simulator (give them to `declutter sim-bridge`)");
+}
+
+// --config: the executor's config with the simulator, the robot's RosBackend config with ros
+// (issue 9's `declutter run --backend ros --config FILE`); --ros-config is its older name.
+void RunConfigPaths(const Args& args, const std::string& backend, std::string* ros_config, std::string* executor_config) {
+  if (backend == "ros") {
+    if (args.Has("config") && args.Has("ros-config"))
+      throw BadInput("declutter run: --ros-config is another name for --config with --backend ros: give one of them");
+    if (!args.Has("config") && !args.Has("ros-config"))
+      throw BadInput("declutter run: --backend ros needs --config FILE, the RosBackend configuration "
+                     "(control/ros/wam_ros.json holds the defaults)");
+    *ros_config = args.Has("config") ? args.Str("config", "") : args.Str("ros-config", "");
+    *executor_config = args.Str("executor-config", "");
+  } else {
+    if (args.Has("ros-config")) throw BadInput("declutter run: --ros-config needs --backend ros");
+    if (args.Has("bag")) throw BadInput("declutter run: --bag records a robot's episode over ROS: it needs --backend ros");
+    if (args.Has("config") && args.Has("executor-config"))
+      throw BadInput("declutter run: with --backend sim --executor-config is another name for --config: give one of them");
+    *executor_config = args.Has("config") ? args.Str("config", "") : args.Str("executor-config", "");
+  }
+}
+
+// The episode's scene into `spec` (from --scene, or generated for --random with spec->seed; none with
+// --backend ros); returns the episode's name (the default --out is episodes/NAME).
+std::string RunScene(const Args& args, const std::string& backend, EpisodeSpec* spec) {
+  std::string name = "ros";
+  if (backend == "ros") {
+    // The real table: no scene file.
+  } else if (args.Has("scene")) {
+    spec->scene = sim::LoadScene(args.Str("scene", ""));
+    name = spec->scene.name.empty() ? "scene" : spec->scene.name;
+  } else {
+    const sim::ObjectSet set = sim::ObjectSetFromString(args.Str("object-set", "default"), "declutter run --object-set");
+    if (set == sim::ObjectSet::kThesis && args.Has("too-wide"))
+      throw BadInput("declutter run: --too-wide shapes the default object set; the thesis set has its own objects");
+    sim::GeneratorConfig gen = sim::GeneratorDefaults(set);
+    if (args.Has("generator-config")) {
+      const std::string path = args.Str("generator-config", "");
+      gen = sim::GeneratorConfig::FromJson(LoadJsonFile(path), path, gen);
+    }
+    gen.num_objects = static_cast<int>(args.IntInRange("random", 6, 1, 20));
+    gen.too_wide_fraction = args.Double("too-wide", gen.too_wide_fraction);
+    if (!(gen.too_wide_fraction >= 0 && gen.too_wide_fraction <= 1))
+      throw BadInput("declutter run: --too-wide must be in [0, 1] (got " + args.Str("too-wide", "") + ")");
+    const sim::GeneratorResult generated = sim::GenerateScene(gen, spec->seed, DefaultWorldSpec());
+    if (!generated.complete) std::fprintf(stderr, "declutter run: note: %s\n", generated.message.c_str());
+    spec->scene = generated.scene;
+    name = std::string(set == sim::ObjectSet::kThesis ? "thesis_" : "random_") + std::to_string(gen.num_objects) + "_seed_" +
+           std::to_string(spec->seed);
+    if (args.Has("too-wide")) name += "_too_wide_" + args.Str("too-wide", "");
+  }
+  return name;
+}
+
+// run's one-line result on stdout (and the failure's message on stderr).
+void PrintRunResult(const control::EpisodeRecord& record, const EpisodeOutputOptions& output) {
+  const auto& m = record.metrics;
+  const int relaxed = m.value("relaxed_actions", 0);
+  const std::string relaxed_note = relaxed > 0 ? ", " + std::to_string(relaxed) + " on a relaxed rung" : "";
+  if (m.contains("removed")) {
+    std::printf("%s: %s after %d actions (%d grasps, %d pushes%s); removed %d of %d objects (%d of %d removable); "
+                "%d disturbances; %.1f s\n",
+                output.dir.c_str(), record.outcome.c_str(), m.value("actions", 0), m.value("grasps", 0),
+                m.value("pushes", 0), relaxed_note.c_str(), m.value("removed", 0), m.value("objects_start", 0),
+                m.value("removed_removable", 0), m.value("removable_start", 0), m.value("disturbances", 0),
+                m.value("wall_time_s", 0.0));
+  } else {  // --backend ros: no ground truth
+    std::printf("%s: %s after %d actions (%d grasps, %d pushes%s); %.1f s\n", output.dir.c_str(), record.outcome.c_str(),
+                m.value("actions", 0), m.value("grasps", 0), m.value("pushes", 0), relaxed_note.c_str(),
+                m.value("wall_time_s", 0.0));
+  }
+  std::printf("record: %s/episode.json%s\n", output.dir.c_str(), output.images ? " (images: contact_sheet.png)" : "");
+  // Why a backend or perception failure ended the episode (also in the record's metrics.error).
+  if (m.contains("error") && m["error"].is_string())
+    std::fprintf(stderr, "declutter run: %s: %s\n", record.outcome.c_str(), m["error"].get<std::string>().c_str());
+}
+
 int RunRun(const std::vector<std::string>& all_tokens) {
   std::vector<std::string> tokens = all_tokens;
   const std::vector<std::string> ros_args = TakeRosArguments(&tokens);
@@ -271,36 +362,9 @@ int RunRun(const std::vector<std::string>& all_tokens) {
 #ifdef DECLUTTER_WITH_ROS
   control::SetRosArguments(ros_args);  // remappings and __name for the node RosBackend starts
 #endif
-  if (backend == "sim" && args.Has("scene") == args.Has("random"))
-    throw BadInput("declutter run: give exactly one of --scene FILE and --random N (see 'declutter run --help')");
-  if (args.Has("too-wide") && !args.Has("random"))
-    throw BadInput("declutter run: --too-wide shapes a --random scene; give --random N with it");
-  if (args.Has("object-set") && !args.Has("random"))
-    throw BadInput("declutter run: --object-set chooses the objects of a --random scene; give --random N with it");
-  if (args.Has("generator-config") && !args.Has("random"))
-    throw BadInput("declutter run: --generator-config shapes a --random scene; give --random N with it");
-  if (backend == "ros" && (args.Has("scene") || args.Has("random") || args.Has("seed") || args.Has("noise") ||
-                           args.Has("kinect-config")))
-    throw BadInput("declutter run: --backend ros runs on the robot's table; --scene, --random, --seed, --noise and "
-                   "--kinect-config are for the simulator (give them to `declutter sim-bridge`)");
-  // --config: the executor's config with the simulator, the robot's RosBackend config with ros
-  // (issue 9's `declutter run --backend ros --config FILE`); --ros-config is its older name.
+  CheckRunOptions(args, backend);
   std::string ros_config, executor_config;
-  if (backend == "ros") {
-    if (args.Has("config") && args.Has("ros-config"))
-      throw BadInput("declutter run: --ros-config is another name for --config with --backend ros: give one of them");
-    if (!args.Has("config") && !args.Has("ros-config"))
-      throw BadInput("declutter run: --backend ros needs --config FILE, the RosBackend configuration "
-                     "(control/ros/wam_ros.json holds the defaults)");
-    ros_config = args.Has("config") ? args.Str("config", "") : args.Str("ros-config", "");
-    executor_config = args.Str("executor-config", "");
-  } else {
-    if (args.Has("ros-config")) throw BadInput("declutter run: --ros-config needs --backend ros");
-    if (args.Has("bag")) throw BadInput("declutter run: --bag records a robot's episode over ROS: it needs --backend ros");
-    if (args.Has("config") && args.Has("executor-config"))
-      throw BadInput("declutter run: with --backend sim --executor-config is another name for --config: give one of them");
-    executor_config = args.Has("config") ? args.Str("config", "") : args.Str("executor-config", "");
-  }
+  RunConfigPaths(args, backend, &ros_config, &executor_config);
   EpisodeSpec spec;
   spec.seed = args.Seed("seed", 0);
   if (args.Has("kinect-config")) {
@@ -309,32 +373,7 @@ int RunRun(const std::vector<std::string>& all_tokens) {
   }
   // --noise off wins over the Kinect config's noise.enabled; without it the config's value stands.
   spec.noise = args.Has("noise") ? args.Choice("noise", "on", {"on", "off"}) == "on" : spec.kinect.noise.enabled;
-  std::string name = "ros";
-  if (backend == "ros") {
-    // The real table: no scene file.
-  } else if (args.Has("scene")) {
-    spec.scene = sim::LoadScene(args.Str("scene", ""));
-    name = spec.scene.name.empty() ? "scene" : spec.scene.name;
-  } else {
-    const sim::ObjectSet set = sim::ObjectSetFromString(args.Str("object-set", "default"), "declutter run --object-set");
-    if (set == sim::ObjectSet::kThesis && args.Has("too-wide"))
-      throw BadInput("declutter run: --too-wide shapes the default object set; the thesis set has its own objects");
-    sim::GeneratorConfig gen = sim::GeneratorDefaults(set);
-    if (args.Has("generator-config")) {
-      const std::string path = args.Str("generator-config", "");
-      gen = sim::GeneratorConfig::FromJson(LoadJsonFile(path), path, gen);
-    }
-    gen.num_objects = static_cast<int>(args.IntInRange("random", 6, 1, 20));
-    gen.too_wide_fraction = args.Double("too-wide", gen.too_wide_fraction);
-    if (!(gen.too_wide_fraction >= 0 && gen.too_wide_fraction <= 1))
-      throw BadInput("declutter run: --too-wide must be in [0, 1] (got " + args.Str("too-wide", "") + ")");
-    const sim::GeneratorResult generated = sim::GenerateScene(gen, spec.seed, DefaultWorldSpec());
-    if (!generated.complete) std::fprintf(stderr, "declutter run: note: %s\n", generated.message.c_str());
-    spec.scene = generated.scene;
-    name = std::string(set == sim::ObjectSet::kThesis ? "thesis_" : "random_") + std::to_string(gen.num_objects) + "_seed_" +
-           std::to_string(spec.seed);
-    if (args.Has("too-wide")) name += "_too_wide_" + args.Str("too-wide", "");
-  }
+  const std::string name = RunScene(args, backend, &spec);
   // The episode starts from the scene exactly as its record stores it (text round trip), so that
   // `declutter replay` starts from bit-identical poses.
   if (backend == "sim") {
@@ -364,25 +403,7 @@ int RunRun(const std::vector<std::string>& all_tokens) {
   } else {
     outcome = RunEpisode(spec, output, command_line, &record, quiet);
   }
-  const auto& m = record.metrics;
-  const int relaxed = m.value("relaxed_actions", 0);
-  const std::string relaxed_note = relaxed > 0 ? ", " + std::to_string(relaxed) + " on a relaxed rung" : "";
-  if (m.contains("removed")) {
-    std::printf("%s: %s after %d actions (%d grasps, %d pushes%s); removed %d of %d objects (%d of %d removable); "
-                "%d disturbances; %.1f s\n",
-                output.dir.c_str(), record.outcome.c_str(), m.value("actions", 0), m.value("grasps", 0),
-                m.value("pushes", 0), relaxed_note.c_str(), m.value("removed", 0), m.value("objects_start", 0),
-                m.value("removed_removable", 0), m.value("removable_start", 0), m.value("disturbances", 0),
-                m.value("wall_time_s", 0.0));
-  } else {  // --backend ros: no ground truth
-    std::printf("%s: %s after %d actions (%d grasps, %d pushes%s); %.1f s\n", output.dir.c_str(), record.outcome.c_str(),
-                m.value("actions", 0), m.value("grasps", 0), m.value("pushes", 0), relaxed_note.c_str(),
-                m.value("wall_time_s", 0.0));
-  }
-  std::printf("record: %s/episode.json%s\n", output.dir.c_str(), output.images ? " (images: contact_sheet.png)" : "");
-  // Why a backend or perception failure ended the episode (also in the record's metrics.error).
-  if (m.contains("error") && m["error"].is_string())
-    std::fprintf(stderr, "declutter run: %s: %s\n", record.outcome.c_str(), m["error"].get<std::string>().c_str());
+  PrintRunResult(record, output);
   return ExitCodeFor(outcome);
 }
 
