@@ -324,6 +324,113 @@ void PrintTimes(const char* title, const StageSamples& s) {
   std::printf("  %-22s %8.2f %8.2f %8.2f   (wall clock on this machine, shared with other work)\n", "total, wall clock", w.median, w.p10, w.p90);
 }
 
+// What the benchmark counts over its scenes.
+struct PerceptionTally {
+  int true_objects = 0, matched = 0, found = 0, over = 0, extra = 0, under = 0, unmatched = 0, exact = 0, not_ok = 0,
+      incomplete = 0;
+  double iou_sum = 0;
+  StageSamples all, most;  // most: the scenes with the most objects
+  std::vector<double> render;
+  std::vector<double> length_err, width_err, abs_size_err, yaw_err, center_err;  // [mm], [deg]
+  std::vector<double> closing_err[kZones + 1];                                   // per zone, and all [mm]
+
+  // Adds one scene's run; `most_objects` is the top of the --objects range.
+  void Add(const sim::Scene& scene, const PerceptionRun& run, int most_objects) {
+    const auto& e = run.evaluation;
+    if (run.result.status != perception::PerceptionStatus::kOk) ++not_ok;
+    true_objects += e.true_objects;
+    matched += e.matched_objects;
+    found += e.found_objects;
+    over += e.over_segmented_objects;
+    extra += e.extra_segments;
+    under += e.under_segmented_segments;
+    unmatched += e.unmatched_segments;
+    exact += e.found_objects == e.true_objects && e.matched_objects == e.true_objects;
+    iou_sum += e.mean_iou * e.true_objects;
+    all.Add(run.result.times);
+    if (static_cast<int>(scene.objects.size()) == most_objects) most.Add(run.result.times);
+    render.push_back(run.render_ms);
+  }
+
+  // Adds the footprint errors of one scene's matched objects.
+  void AddFootprints(const sim::Scene& scene, const PerceptionRun& run, const planning::ObjectGeometryConfig& geometry) {
+    for (const perception::FootprintError& f : run.footprints) {
+      length_err.push_back(1e3 * f.length_error_m);
+      width_err.push_back(1e3 * f.width_error_m);
+      abs_size_err.push_back(1e3 * std::abs(f.length_error_m));
+      abs_size_err.push_back(1e3 * std::abs(f.width_error_m));
+      if (f.yaw_defined) yaw_err.push_back(f.yaw_error_rad * 180.0 / M_PI);
+      center_err.push_back(1e3 * f.center_error_m);
+      // The closing extent the grasp check sees against the true narrow side (objects standing on
+      // the table or on others alike).
+      const sim::SceneObject* truth = nullptr;
+      for (const sim::SceneObject& o : scene.objects)
+        if (o.id == f.true_id) truth = &o;
+      if (!truth || f.segment < 0 || f.segment >= static_cast<int>(run.result.scene.objects.size())) continue;
+      const planning::TableFrame table(run.result.scene.table);
+      const planning::ObjectFrame frame = planning::ComputeObjectFrame(run.result.scene.objects[f.segment], table, geometry);
+      const double err_mm = 1e3 * (frame.extents_m.minCoeff() - sim::NarrowHorizontalSideM(*truth));
+      closing_err[ZoneOf(*truth)].push_back(err_mm);
+      closing_err[kZones].push_back(err_mm);
+    }
+  }
+};
+
+// The accuracy table (with --failures, the flush-stack counts).
+void PrintAccuracy(const PerceptionTally& t, int count, const FailureCounts* failure_counts) {
+  std::printf("\naccuracy against the object-id image\n");
+  std::printf("  %-40s %-18s %s\n", "measure", "value", "target");
+  std::printf("  %-40s %5.1f%% (%d/%d)    >= 90%%\n", "objects matched with IoU >= 0.7",
+              t.true_objects ? 100.0 * t.matched / t.true_objects : 0.0, t.matched, t.true_objects);
+  std::printf("  %-40s %.3f\n", "mean IoU per object", t.true_objects ? t.iou_sum / t.true_objects : 0.0);
+  std::printf("  %-40s %d found / %d true\n", "objects", t.found, t.true_objects);
+  std::printf("  %-40s %d/%d\n", "scenes segmented exactly (all matched)", t.exact, count);
+  std::printf("  %-40s %d objects (%d extra segments)\n", "over-segmentation", t.over, t.extra);
+  std::printf("  %-40s %d segments\n", "under-segmentation (objects merged)", t.under);
+  std::printf("  %-40s %d\n", "unmatched segments (table, background)", t.unmatched);
+  std::printf("  %-40s %d\n", "frames with status other than ok", t.not_ok);
+  std::printf("  %-40s %d\n", "scenes the generator left incomplete", t.incomplete);
+  if (failure_counts) {
+    const int others = t.true_objects - failure_counts->objects_in_flush;
+    std::printf("  %-40s %d of %d (%d objects in flush stacks)\n", "unmatched objects in flush stacks",
+                failure_counts->unmatched_flush, failure_counts->unmatched, failure_counts->objects_in_flush);
+    std::printf("  %-40s %5.1f%% (%d/%d)\n", "matched, objects not in flush stacks",
+                others ? 100.0 * failure_counts->matched_outside_flush / others : 0.0, failure_counts->matched_outside_flush,
+                others);
+  }
+}
+
+// The footprint errors and the grasp-width calibration.
+void PrintFootprints(const PerceptionTally& t, const planning::ObjectGeometryConfig& geometry) {
+  std::printf("\nfootprints of the matched objects (oriented box on the table) against the true boxes\n");
+  std::printf("  %-40s %8s %8s %8s %8s   %s\n", "measure", "median", "p10", "p90", "count", "target");
+  const auto error_row = [](const char* name, const std::vector<double>& v, const char* target) {
+    if (v.empty()) return std::printf("  %-40s %8s\n", name, "-"), void();
+    const Summary m = Summarize(v);
+    std::printf("  %-40s %8.2f %8.2f %8.2f %8zu   %s\n", name, m.median, m.p10, m.p90, v.size(), target);
+  };
+  error_row("length error, estimated - true [mm]", t.length_err, "");
+  error_row("width error, estimated - true [mm]", t.width_err, "");
+  error_row("|size error|, both sides [mm]", t.abs_size_err, "median < 3 mm");
+  error_row("yaw error, elongated footprints [deg]", t.yaw_err, "");
+  error_row("centre error, horizontal [mm]", t.center_err, "");
+  const GripperDimensions gripper = DefaultGripperDimensions();
+  std::printf("\ngrasp-width calibration: closing extent measured by the grasp check - true narrow side [mm]\n");
+  std::printf("  %-40s %8s %8s %8s %8s %8s\n", "where", "median", "p95", "p99", "max", "count");
+  for (int z = 0; z <= kZones; ++z) {
+    std::vector<double> v = t.closing_err[z];
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    std::printf("  %-40s %8.2f %8.2f %8.2f %8.2f %8zu\n", z == kZones ? "all matched objects" : kZoneNames[z],
+                SortedQuantile(v, 0.5), SortedQuantile(v, 0.95), SortedQuantile(v, 0.99), v.back(), v.size());
+  }
+  std::printf("  grasp check: graspable when the closing extent <= opening %.1f mm - grasp_width_margin_m %.1f mm = %.1f mm;\n"
+              "  removable (ground truth): narrow side <= opening - fit clearance %.1f mm = %.1f mm\n",
+              1e3 * gripper.opening_width_m, 1e3 * geometry.grasp_width_margin_m,
+              1e3 * (gripper.opening_width_m - geometry.grasp_width_margin_m), 1e3 * gripper.grasp_fit_clearance_m,
+              1e3 * (gripper.opening_width_m - gripper.grasp_fit_clearance_m));
+}
+
 int RunBenchPerception(const std::vector<std::string>& tokens) {
   Args args(tokens, {{"count"}, {"objects"}, {"seed"}, {"config"}, {"kinect"}, {"no-noise", false}, {"failures", false}, {"object-set"}},
             "bench perception");
@@ -345,12 +452,7 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
   FailureCounts failure_counts;
 
   Rng rng(seed);
-  int true_objects = 0, matched = 0, found = 0, over = 0, extra = 0, under = 0, unmatched = 0, exact = 0, not_ok = 0, incomplete = 0;
-  double iou_sum = 0;
-  StageSamples all, most;
-  std::vector<double> render;
-  std::vector<double> length_err, width_err, abs_size_err, yaw_err, center_err;
-  std::vector<double> closing_err[kZones + 1];  // per zone, and all
+  PerceptionTally tally;
   const planning::ObjectGeometryConfig geometry;
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < count; ++i) {
@@ -358,43 +460,12 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
     const std::uint64_t scene_seed = rng.NextSeed();
     const std::uint64_t noise_seed = rng.NextSeed();
     const sim::GeneratorResult generated = GenerateBenchScene(n, scene_seed, object_set);
-    incomplete += !generated.complete;
+    tally.incomplete += !generated.complete;
     const sim::Scene& scene = generated.scene;
     const PerceptionRun run = RunPerception(scene, noise_seed, kinect, config);
-    const auto& e = run.evaluation;
-    if (run.result.status != perception::PerceptionStatus::kOk) ++not_ok;
-    true_objects += e.true_objects;
-    matched += e.matched_objects;
-    found += e.found_objects;
-    over += e.over_segmented_objects;
-    extra += e.extra_segments;
-    under += e.under_segmented_segments;
-    unmatched += e.unmatched_segments;
-    exact += e.found_objects == e.true_objects && e.matched_objects == e.true_objects;
-    iou_sum += e.mean_iou * e.true_objects;
-    all.Add(run.result.times);
-    if (static_cast<int>(scene.objects.size()) == hi) most.Add(run.result.times);
-    render.push_back(run.render_ms);
+    tally.Add(scene, run, static_cast<int>(hi));
     if (list_failures) PrintFailures(i, scene_seed, noise_seed, scene, run, &failure_counts);
-    for (const perception::FootprintError& f : run.footprints) {
-      length_err.push_back(1e3 * f.length_error_m);
-      width_err.push_back(1e3 * f.width_error_m);
-      abs_size_err.push_back(1e3 * std::abs(f.length_error_m));
-      abs_size_err.push_back(1e3 * std::abs(f.width_error_m));
-      if (f.yaw_defined) yaw_err.push_back(f.yaw_error_rad * 180.0 / M_PI);
-      center_err.push_back(1e3 * f.center_error_m);
-      // The closing extent the grasp check sees against the true narrow side (objects standing on
-      // the table or on others alike).
-      const sim::SceneObject* truth = nullptr;
-      for (const sim::SceneObject& o : scene.objects)
-        if (o.id == f.true_id) truth = &o;
-      if (!truth || f.segment < 0 || f.segment >= static_cast<int>(run.result.scene.objects.size())) continue;
-      const planning::TableFrame table(run.result.scene.table);
-      const planning::ObjectFrame frame = planning::ComputeObjectFrame(run.result.scene.objects[f.segment], table, geometry);
-      const double err_mm = 1e3 * (frame.extents_m.minCoeff() - sim::NarrowHorizontalSideM(*truth));
-      closing_err[ZoneOf(*truth)].push_back(err_mm);
-      closing_err[kZones].push_back(err_mm);
-    }
+    tally.AddFootprints(scene, run, geometry);
     PrintProgress("bench perception", i + 1, count,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
@@ -402,60 +473,14 @@ int RunBenchPerception(const std::vector<std::string>& tokens) {
   std::printf("perception benchmark: %d scenes of %lld..%lld objects, seed %llu, noise %s\n", count,
               static_cast<long long>(lo), static_cast<long long>(hi), static_cast<unsigned long long>(seed),
               kinect.noise.enabled ? "on" : "off");
-  std::printf("\naccuracy against the object-id image\n");
-  std::printf("  %-40s %-18s %s\n", "measure", "value", "target");
-  std::printf("  %-40s %5.1f%% (%d/%d)    >= 90%%\n", "objects matched with IoU >= 0.7",
-              true_objects ? 100.0 * matched / true_objects : 0.0, matched, true_objects);
-  std::printf("  %-40s %.3f\n", "mean IoU per object", true_objects ? iou_sum / true_objects : 0.0);
-  std::printf("  %-40s %d found / %d true\n", "objects", found, true_objects);
-  std::printf("  %-40s %d/%d\n", "scenes segmented exactly (all matched)", exact, count);
-  std::printf("  %-40s %d objects (%d extra segments)\n", "over-segmentation", over, extra);
-  std::printf("  %-40s %d segments\n", "under-segmentation (objects merged)", under);
-  std::printf("  %-40s %d\n", "unmatched segments (table, background)", unmatched);
-  std::printf("  %-40s %d\n", "frames with status other than ok", not_ok);
-  std::printf("  %-40s %d\n", "scenes the generator left incomplete", incomplete);
-  if (list_failures) {
-    const int others = true_objects - failure_counts.objects_in_flush;
-    std::printf("  %-40s %d of %d (%d objects in flush stacks)\n", "unmatched objects in flush stacks",
-                failure_counts.unmatched_flush, failure_counts.unmatched, failure_counts.objects_in_flush);
-    std::printf("  %-40s %5.1f%% (%d/%d)\n", "matched, objects not in flush stacks",
-                others ? 100.0 * failure_counts.matched_outside_flush / others : 0.0, failure_counts.matched_outside_flush, others);
-  }
-  std::printf("\nfootprints of the matched objects (oriented box on the table) against the true boxes\n");
-  std::printf("  %-40s %8s %8s %8s %8s   %s\n", "measure", "median", "p10", "p90", "count", "target");
-  const auto error_row = [](const char* name, const std::vector<double>& v, const char* target) {
-    if (v.empty()) return std::printf("  %-40s %8s\n", name, "-"), void();
-    const Summary m = Summarize(v);
-    std::printf("  %-40s %8.2f %8.2f %8.2f %8zu   %s\n", name, m.median, m.p10, m.p90, v.size(), target);
-  };
-  error_row("length error, estimated - true [mm]", length_err, "");
-  error_row("width error, estimated - true [mm]", width_err, "");
-  error_row("|size error|, both sides [mm]", abs_size_err, "median < 3 mm");
-  error_row("yaw error, elongated footprints [deg]", yaw_err, "");
-  error_row("centre error, horizontal [mm]", center_err, "");
-  {
-    const GripperDimensions gripper = DefaultGripperDimensions();
-    std::printf("\ngrasp-width calibration: closing extent measured by the grasp check - true narrow side [mm]\n");
-    std::printf("  %-40s %8s %8s %8s %8s %8s\n", "where", "median", "p95", "p99", "max", "count");
-    for (int z = 0; z <= kZones; ++z) {
-      std::vector<double> v = closing_err[z];
-      if (v.empty()) continue;
-      std::sort(v.begin(), v.end());
-      std::printf("  %-40s %8.2f %8.2f %8.2f %8.2f %8zu\n", z == kZones ? "all matched objects" : kZoneNames[z],
-                  SortedQuantile(v, 0.5), SortedQuantile(v, 0.95), SortedQuantile(v, 0.99), v.back(), v.size());
-    }
-    std::printf("  grasp check: graspable when the closing extent <= opening %.1f mm - grasp_width_margin_m %.1f mm = %.1f mm;\n"
-                "  removable (ground truth): narrow side <= opening - fit clearance %.1f mm = %.1f mm\n",
-                1e3 * gripper.opening_width_m, 1e3 * geometry.grasp_width_margin_m,
-                1e3 * (gripper.opening_width_m - geometry.grasp_width_margin_m), 1e3 * gripper.grasp_fit_clearance_m,
-                1e3 * (gripper.opening_width_m - gripper.grasp_fit_clearance_m));
-  }
-  PrintTimes("time per frame, all scenes", all);
-  if (!most.total.empty()) {
+  PrintAccuracy(tally, count, list_failures ? &failure_counts : nullptr);
+  PrintFootprints(tally, geometry);
+  PrintTimes("time per frame, all scenes", tally.all);
+  if (!tally.most.total.empty()) {
     const std::string title = "time per frame, " + std::to_string(hi) + "-object scenes (target: total <= 100 ms)";
-    PrintTimes(title.c_str(), most);
+    PrintTimes(title.c_str(), tally.most);
   }
-  const Summary r = Summarize(render);
+  const Summary r = Summarize(tally.render);
   std::printf("\n(world build + render + noise, not part of the pipeline: median %.1f ms)\n", r.median);
   return static_cast<int>(ExitCode::kOk);
 }

@@ -159,6 +159,24 @@ void PrintRow(const Row& r) {
               r.verdict.c_str());
 }
 
+// The verdicts of the rows with a target: (a) against the bare render, (b) and (c) against their
+// times in ms.
+void SetVerdicts(const Row& bare_row, Row* a, Row* b, Row* c) {
+  const double bare_median = Summarize(bare_row.ms).median;
+  const double ratio = Summarize(a->ms).median / bare_median - 1.0;
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%+.1f%% %s", 100 * ratio, ratio <= 0.10 ? "ok" : "MISSED");
+  a->verdict = buf;
+  // (b) and (c) are single-threaded CPU work: judged by the thread's CPU time, which other
+  // processes on a shared machine do not inflate (the wall-clock median is printed beside it).
+  auto judge = [](const Row& r, double target_ms) {
+    const double ms = Summarize(r.cpu_ms.empty() ? r.ms : r.cpu_ms).median;
+    return std::string(ms <= target_ms ? "ok" : "MISSED") + (r.cpu_ms.empty() ? " (wall)" : " (cpu)");
+  };
+  b->verdict = judge(*b, 10.0);
+  c->verdict = judge(*c, 5.0);
+}
+
 int RunBenchRender(const std::vector<std::string>& tokens) {
   Args args(tokens, {{"frames"}, {"seed"}}, "bench render");
   args.RequirePositional(0, "no positional arguments");
@@ -241,19 +259,7 @@ int RunBenchRender(const std::vector<std::string>& tokens) {
     capture.ms.push_back(Ms(t0, Clock::now()));
   }
 
-  const double bare_median = Summarize(bare_row.ms).median;
-  const double ratio = Summarize(a.ms).median / bare_median - 1.0;
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%+.1f%% %s", 100 * ratio, ratio <= 0.10 ? "ok" : "MISSED");
-  a.verdict = buf;
-  // (b) and (c) are single-threaded CPU work: judged by the thread's CPU time, which other
-  // processes on a shared machine do not inflate (the wall-clock median is printed beside it).
-  auto judge = [](const Row& r, double target_ms) {
-    const double ms = Summarize(r.cpu_ms.empty() ? r.ms : r.cpu_ms).median;
-    return std::string(ms <= target_ms ? "ok" : "MISSED") + (r.cpu_ms.empty() ? " (wall)" : " (cpu)");
-  };
-  b.verdict = judge(b, 10.0);
-  c.verdict = judge(c, 5.0);
+  SetVerdicts(bare_row, &a, &b, &c);
 
   std::size_t valid = 0;
   for (float z : noisy) valid += std::isfinite(z);

@@ -67,6 +67,45 @@ void PrintRow(const char* name, const char* unit, const std::vector<double>& v, 
   std::printf("%-22s %-5s %9.3f %9.3f %9.3f %6zu   %s\n", name, unit, s.median, s.p10, s.p90, v.size(), target.c_str());
 }
 
+// The moves' execution overheads and tracking errors, and how many reached their goal.
+struct MoveStats {
+  std::vector<double> overhead_ms, tracking_rad;
+  int reached = 0, attempted = 0;
+};
+
+// `moves` seeded random rest-to-rest moves from home (joints 1, 2, 4 within +-0.4 rad, within the
+// limits less 0.05 rad, peak 0.8 rad/s), each followed by home().
+MoveStats RunMoves(const control::RosBackendConfig& c, int moves, Rng* rng, control::RosBackend* backend) {
+  MoveStats m;
+  for (int k = 0; k < moves; ++k) {
+    control::JointVector target = c.home_q();
+    for (int j : {0, 1, 3}) target(j) += rng->Uniform(-0.4, 0.4);
+    for (int j = 0; j < control::kNumJoints; ++j)
+      target(j) = std::clamp(target(j), c.joint_lower_rad[j] + 0.05, c.joint_upper_rad[j] - 0.05);
+    const control::JointTrajectory t = control::MinimumJerkMove(backend->joints(), target, 0.8, 4.0);
+    const control::ExecutionReport r = backend->execute(t);
+    ++m.attempted;
+    if (r.reached) ++m.reached;
+    else std::fprintf(stderr, "bench ros: move %d: %s\n", k, r.message.c_str());
+    m.overhead_ms.push_back(1e3 * (r.duration_s - t.duration_s()));
+    m.tracking_rad.push_back(r.max_tracking_error_rad);
+    const control::ExecutionReport h = backend->home();
+    if (!h.reached) std::fprintf(stderr, "bench ros: home after move %d: %s\n", k, h.message.c_str());
+  }
+  return m;
+}
+
+// The wall time of `senses` sense() calls [ms].
+std::vector<double> SenseLatencies(int senses, control::RosBackend* backend) {
+  std::vector<double> sense_ms;
+  for (int k = 0; k < senses; ++k) {
+    const auto s0 = Clock::now();
+    backend->sense();
+    sense_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - s0).count());
+  }
+  return sense_ms;
+}
+
 int RunBenchRos(const std::vector<std::string>& tokens) {
   Args args(tokens, {{"scene"}, {"moves"}, {"senses"}, {"seed"}}, "bench ros");
   args.RequirePositional(0, "no positional arguments");
@@ -137,28 +176,8 @@ int RunBenchRos(const std::vector<std::string>& tokens) {
     std::lock_guard<std::mutex> lock(mu);
     recording = true;
   }
-  std::vector<double> overhead_ms, tracking_rad, sense_ms;
-  int reached = 0, attempted = 0;
-  for (int k = 0; k < moves; ++k) {
-    control::JointVector target = c.home_q();
-    for (int j : {0, 1, 3}) target(j) += rng.Uniform(-0.4, 0.4);
-    for (int j = 0; j < control::kNumJoints; ++j)
-      target(j) = std::clamp(target(j), c.joint_lower_rad[j] + 0.05, c.joint_upper_rad[j] - 0.05);
-    const control::JointTrajectory t = control::MinimumJerkMove(backend.joints(), target, 0.8, 4.0);
-    const control::ExecutionReport r = backend.execute(t);
-    ++attempted;
-    if (r.reached) ++reached;
-    else std::fprintf(stderr, "bench ros: move %d: %s\n", k, r.message.c_str());
-    overhead_ms.push_back(1e3 * (r.duration_s - t.duration_s()));
-    tracking_rad.push_back(r.max_tracking_error_rad);
-    const control::ExecutionReport h = backend.home();
-    if (!h.reached) std::fprintf(stderr, "bench ros: home after move %d: %s\n", k, h.message.c_str());
-  }
-  for (int k = 0; k < senses; ++k) {
-    const auto s0 = Clock::now();
-    backend.sense();
-    sense_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - s0).count());
-  }
+  const MoveStats m = RunMoves(c, moves, &rng, &backend);
+  const std::vector<double> sense_ms = SenseLatencies(senses, &backend);
   {
     std::lock_guard<std::mutex> lock(mu);
     recording = false;
@@ -177,12 +196,12 @@ int RunBenchRos(const std::vector<std::string>& tokens) {
   }
   PrintRow("joint-state interval", "ms", intervals, "2 ms (500 Hz)");
   PrintRow("joint-state age", "ms", ages, "<< " + std::to_string(static_cast<int>(1e3 * c.joint_state_timeout_s)) + " ms");
-  PrintRow("execute overhead", "ms", overhead_ms,
+  PrintRow("execute overhead", "ms", m.overhead_ms,
            "< " + std::to_string(static_cast<int>(1e3 * c.goal_time_tolerance_s)) + " ms");
-  PrintRow("tracking error", "rad", tracking_rad, "< " + std::to_string(c.path_tolerance_rad).substr(0, 4) + " rad");
+  PrintRow("tracking error", "rad", m.tracking_rad, "< " + std::to_string(c.path_tolerance_rad).substr(0, 4) + " rad");
   PrintRow("sense latency", "ms", sense_ms, "< " + std::to_string(static_cast<int>(1e3 * c.sense_timeout_s)) + " ms");
-  std::printf("moves reached: %d / %d\n", reached, attempted);
-  return reached == attempted ? static_cast<int>(ExitCode::kOk) : static_cast<int>(ExitCode::kBackendFailure);
+  std::printf("moves reached: %d / %d\n", m.reached, m.attempted);
+  return m.reached == m.attempted ? static_cast<int>(ExitCode::kOk) : static_cast<int>(ExitCode::kBackendFailure);
 }
 
 #else

@@ -58,6 +58,42 @@ void Time(int steps, std::vector<double>* cpu_rate, std::vector<double>* wall_ra
   wall_rate->push_back(steps / std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count());
 }
 
+// The controller's torques over `steps` steps from `start`, and how far the bare loop replaying them
+// ends from the controller's own run (arm joints [rad], object positions [m]).
+struct Replay {
+  std::vector<double> torques;  // steps x nu
+  double arm_diff = 0.0, object_diff = 0.0;
+};
+
+// The bare loop replays the controller's torques, step by step, so that it simulates exactly the
+// same motion: the held arm is an unstable equilibrium open loop, so constant torques (or even
+// mj_step, which differs from mj_step1 + mj_step2 in the last bit) would let it fall and change
+// the workload. mj_step1 + mj_step2 is MuJoCo's own split of mj_step (same stages, same cost).
+Replay RecordReplay(const mjData* start, int steps, sim::SimWorld* world) {
+  const mjModel* m = world->model();
+  mjData* d = world->data();
+  Replay r;
+  std::vector<double>& replay = r.torques;
+  replay.resize(static_cast<std::size_t>(steps) * m->nu);
+  mj_copyData(d, m, start);
+  for (int k = 0; k < steps; ++k) {
+    world->Step(1);
+    std::memcpy(replay.data() + static_cast<std::size_t>(k) * m->nu, d->ctrl, sizeof(double) * m->nu);
+  }
+  const Eigen::VectorXd arm_ours = world->ArmPositions();
+  std::vector<Eigen::Vector3d> p_ours;
+  for (int k = 0; k < world->num_objects(); ++k) p_ours.push_back(world->ObjectPose(k).translation());
+  mj_copyData(d, m, start);
+  for (int k = 0; k < steps; ++k) {
+    mj_step1(m, d);
+    std::memcpy(d->ctrl, replay.data() + static_cast<std::size_t>(k) * m->nu, sizeof(double) * m->nu);
+    mj_step2(m, d);
+  }
+  r.arm_diff = (world->ArmPositions() - arm_ours).cwiseAbs().maxCoeff();
+  for (int k = 0; k < world->num_objects(); ++k) r.object_diff = std::max(r.object_diff, (world->ObjectPose(k).translation() - p_ours[k]).norm());
+  return r;
+}
+
 int RunBenchSim(const std::vector<std::string>& tokens) {
   const Args args(tokens, {{"objects"}, {"seed"}, {"steps"}, {"trials"}}, "bench sim");
   args.RequirePositional(0, "no positional arguments");
@@ -84,28 +120,9 @@ int RunBenchSim(const std::vector<std::string>& tokens) {
   std::printf("world: WAM + gripper + %d settled objects (seed %llu), %d contacts at rest, nq %d, nv %d, timestep %.3f s\n",
               world.num_objects(), static_cast<unsigned long long>(seed), d->ncon, m->nq, m->nv, m->opt.timestep);
 
-  // The bare loop replays the controller's torques, step by step, so that it simulates exactly the
-  // same motion: the held arm is an unstable equilibrium open loop, so constant torques (or even
-  // mj_step, which differs from mj_step1 + mj_step2 in the last bit) would let it fall and change
-  // the workload. mj_step1 + mj_step2 is MuJoCo's own split of mj_step (same stages, same cost).
-  std::vector<double> replay(static_cast<std::size_t>(steps) * m->nu);
-  Restore();
-  for (int k = 0; k < steps; ++k) {
-    world.Step(1);
-    std::memcpy(replay.data() + static_cast<std::size_t>(k) * m->nu, d->ctrl, sizeof(double) * m->nu);
-  }
-  const Eigen::VectorXd arm_ours = world.ArmPositions();
-  std::vector<Eigen::Vector3d> p_ours;
-  for (int k = 0; k < world.num_objects(); ++k) p_ours.push_back(world.ObjectPose(k).translation());
-  Restore();
-  for (int k = 0; k < steps; ++k) {
-    mj_step1(m, d);
-    std::memcpy(d->ctrl, replay.data() + static_cast<std::size_t>(k) * m->nu, sizeof(double) * m->nu);
-    mj_step2(m, d);
-  }
-  const double arm_diff = (world.ArmPositions() - arm_ours).cwiseAbs().maxCoeff();
-  double object_diff = 0.0;
-  for (int k = 0; k < world.num_objects(); ++k) object_diff = std::max(object_diff, (world.ObjectPose(k).translation() - p_ours[k]).norm());
+  const Replay replay_run = RecordReplay(start.get(), steps, &world);
+  const std::vector<double>& replay = replay_run.torques;
+  const double arm_diff = replay_run.arm_diff, object_diff = replay_run.object_diff;
 
   std::vector<double> bare, ours, ours1, bare_wall, ours_wall, ours1_wall;
   double max_err = 0.0;
