@@ -220,26 +220,55 @@ struct SurfacePass {
 constexpr int kRingRows = 32;
 static_assert(kRingRows >= 2 * kMaxShift + 2 && (kRingRows & (kRingRows - 1)) == 0, "ring too small or not 2^k");
 
+/// ApplyKinectNoise's argument checks (throws with the sizes that do not match).
+void CheckNoiseInputs(const std::vector<float>& clean, const CameraIntrinsics& K, const KinectNoiseConfig& config,
+                      const ProjectorView* projector, const Rng* rng, const std::vector<float>* out) {
+  const int W = K.width, H = K.height;
+  const std::size_t n = static_cast<std::size_t>(W) * H;
+  DECLUTTER_THROW_UNLESS(clean.size() == n, "ApplyKinectNoise: depth size does not match the intrinsics", clean.size(), W, H);
+  DECLUTTER_THROW_UNLESS(out != nullptr && rng != nullptr, "ApplyKinectNoise: null output or rng");
+  if (config.enabled && config.projector_shadows && projector != nullptr) {
+    const CameraIntrinsics& P = projector->intrinsics;
+    DECLUTTER_THROW_UNLESS(P.width > 1 && P.height > 1 && projector->depth_m.size() == static_cast<std::size_t>(P.width) * P.height,
+                           "ApplyKinectNoise: projector depth size does not match its intrinsics", projector->depth_m.size(),
+                           P.width, P.height);
+  }
+}
+
+/// z' = f b / (k / steps) for the quantised disparity k / steps, tabulated for k < *table_size (z'
+/// above 0.1 m at the default focal length and baseline), NaN where z' is out of [zmin, zmax]. The
+/// table lives on per thread and is rebuilt only when its key (fb_steps, zmin, zmax) changes.
+const float* StepDepthTable(double fb_steps, double zmin, double zmax, std::size_t* table_size) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  thread_local std::vector<float> step_depth;
+  thread_local double table_key[3] = {0, 0, 0};
+  *table_size = std::min<std::size_t>(static_cast<std::size_t>(fb_steps / 0.1) + 2, 1 << 16);
+  if (table_key[0] != fb_steps || table_key[1] != zmin || table_key[2] != zmax || step_depth.size() != *table_size) {
+    step_depth.assign(*table_size, nan);
+    for (std::size_t k = 1; k < *table_size; ++k) {
+      const double z = fb_steps / static_cast<double>(k);
+      if (z >= zmin && z <= zmax) step_depth[k] = static_cast<float>(z);
+    }
+    table_key[0] = fb_steps;
+    table_key[1] = zmin;
+    table_key[2] = zmax;
+  }
+  return step_depth.data();
+}
+
 }  // namespace
 
 void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K, const KinectNoiseConfig& config,
                       const ProjectorView* projector, Rng* rng, std::vector<float>* out) {
   const int W = K.width, H = K.height;
   const std::size_t n = static_cast<std::size_t>(W) * H;
-  DECLUTTER_THROW_UNLESS(clean.size() == n, "ApplyKinectNoise: depth size does not match the intrinsics", clean.size(), W, H);
-  DECLUTTER_THROW_UNLESS(out != nullptr && rng != nullptr, "ApplyKinectNoise: null output or rng");
+  CheckNoiseInputs(clean, K, config, projector, rng, out);
   if (!config.enabled) {
     *out = clean;
     return;
   }
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const bool shadows = config.projector_shadows && projector != nullptr;
-  if (shadows) {
-    const CameraIntrinsics& P = projector->intrinsics;
-    DECLUTTER_THROW_UNLESS(P.width > 1 && P.height > 1 && projector->depth_m.size() == static_cast<std::size_t>(P.width) * P.height,
-                           "ApplyKinectNoise: projector depth size does not match its intrinsics", projector->depth_m.size(),
-                           P.width, P.height);
-  }
 
   // Scratch buffers live on (per thread): fresh allocations would cost page faults on every frame.
   thread_local std::vector<float> ring_src, ring_cos2;  // pass 1 rows, row r in slot r % kRingRows
@@ -263,22 +292,8 @@ void ApplyKinectNoise(const std::vector<float>& clean, const CameraIntrinsics& K
   const float min_cos2 = static_cast<float>(cos_max * cos_max);
   const double zmin = config.range_limits ? config.min_range_m() : 0.0;
   const double zmax = config.range_limits ? config.max_range_m() : std::numeric_limits<double>::infinity();
-  // z' = f b / (k / steps) for the quantised disparity k / steps, tabulated for k < kTable (z' above
-  // 0.1 m at the default focal length and baseline), NaN where z' is out of range.
-  thread_local std::vector<float> step_depth;
-  thread_local double table_key[3] = {0, 0, 0};
-  const std::size_t table_size = std::min<std::size_t>(static_cast<std::size_t>(fb_steps / 0.1) + 2, 1 << 16);
-  if (table_key[0] != fb_steps || table_key[1] != zmin || table_key[2] != zmax || step_depth.size() != table_size) {
-    step_depth.assign(table_size, nan);
-    for (std::size_t k = 1; k < table_size; ++k) {
-      const double z = fb_steps / static_cast<double>(k);
-      if (z >= zmin && z <= zmax) step_depth[k] = static_cast<float>(z);
-    }
-    table_key[0] = fb_steps;
-    table_key[1] = zmin;
-    table_key[2] = zmax;
-  }
-  const float* const steps_z = step_depth.data();
+  std::size_t table_size = 0;
+  const float* const steps_z = StepDepthTable(fb_steps, zmin, zmax, &table_size);
   float* const src_z = ring_src.data();
   float* const cos2 = ring_cos2.data();
   out->resize(n);
