@@ -391,6 +391,100 @@ void CheckHeader(const SExpr& root, const std::string& file, const char* kind, s
   *name = root.items[1].items[1].atom;
 }
 
+// A domain's :types section: each type's parent (object where none is given; a parent named only as a
+// parent is declared with parent object); a type declared twice or a cycle fails.
+void ParseTypes(const SExpr& s, Parser* p, PddlDomain* d) {
+  const auto entries = p->TypedList(s, 1, false);
+  for (const auto& e : entries) {
+    if (e.name == "object") continue;
+    if (d->TypeIndex(e.name) >= 0) p->Fail(e.loc, "type '" + e.name + "' declared twice");
+    d->types.push_back(e.name);
+    d->type_parent.push_back(0);
+  }
+  for (const auto& e : entries) {
+    if (e.name == "object") continue;
+    int parent = d->TypeIndex(e.type);
+    if (parent < 0) {  // a parent type that is only named as a parent
+      d->types.push_back(e.type);
+      d->type_parent.push_back(0);
+      parent = static_cast<int>(d->types.size()) - 1;
+    }
+    const int t = d->TypeIndex(e.name);
+    d->type_parent[t] = parent;
+    if (!d->IsSubtype(parent, 0) || d->IsSubtype(parent, t)) p->Fail(e.type_loc, "cyclic type hierarchy at '" + e.type + "'");
+  }
+}
+
+// A domain's :constants section.
+void ParseConstants(const SExpr& s, Parser* p, PddlDomain* d) {
+  for (const auto& e : p->TypedList(s, 1, false)) {
+    for (const auto& c : d->constants)
+      if (c.first == e.name) p->Fail(e.loc, "constant '" + e.name + "' declared twice");
+    d->constants.emplace_back(e.name, p->ResolveType(e.type, e.type_loc));
+  }
+}
+
+// A domain's :predicates (fn false) or :functions (fn true) section: the signatures ("- number" after a
+// function is allowed; total-cost takes no arguments and marks the domain as having action costs).
+void ParseSignatures(const SExpr& s, bool fn, Parser* p, PddlDomain* d) {
+  for (std::size_t k = 1; k < s.items.size(); ++k) {
+    const SExpr& e = s.items[k];
+    if (fn && !e.is_list && e.atom == "-") {  // "- number" after a function
+      if (k + 1 >= s.items.size() || s.items[k + 1].is_list || s.items[k + 1].atom != "number")
+        p->Fail(e.loc, "expected '- number' after a function declaration");
+      ++k;
+      continue;
+    }
+    p->ExpectList(e, fn ? "a function '(name ?x - type ...)'" : "a predicate '(name ?x - type ...)'");
+    if (e.items.empty() || e.items[0].is_list) p->Fail(e.loc, "expected a name");
+    PddlSignature sig;
+    sig.name = e.items[0].atom;
+    sig.loc = e.loc;
+    if ((fn ? d->FunctionIndex(sig.name) : d->PredicateIndex(sig.name)) >= 0)
+      p->Fail(e.items[0].loc, std::string(fn ? "function" : "predicate") + " '" + sig.name + "' declared twice");
+    for (const auto& a : p->TypedList(e, 1, true)) sig.arg_types.push_back(p->ResolveType(a.type, a.type_loc));
+    if (fn) {
+      if (sig.name == "total-cost") {
+        if (!sig.arg_types.empty()) p->Fail(e.loc, "'total-cost' takes no arguments");
+        d->has_total_cost = true;
+      }
+      d->functions.push_back(sig);
+    } else {
+      d->predicates.push_back(sig);
+    }
+  }
+}
+
+// One ':action' section: its parameters, precondition and effect (required).
+void ParseAction(const SExpr& s, Parser* p, PddlDomain* d) {
+  if (s.items.size() < 2 || s.items[1].is_list) p->Fail(s.loc, "expected an action name after ':action'");
+  PddlAction a;
+  a.name = s.items[1].atom;
+  a.loc = s.loc;
+  if (d->ActionIndex(a.name) >= 0) p->Fail(s.items[1].loc, "action '" + a.name + "' declared twice");
+  Scope scope;
+  bool have_effect = false;
+  for (std::size_t k = 2; k < s.items.size(); k += 2) {
+    const std::string& key = p->ExpectName(s.items[k], "':parameters', ':precondition' or ':effect'");
+    if (k + 1 >= s.items.size()) p->Fail(s.items[k].loc, "expected a value after '" + key + "'");
+    const SExpr& value = s.items[k + 1];
+    if (key == ":parameters") {
+      a.params = p->DeclareVariables(p->ExpectList(value, "a parameter list '(?x - type ...)'"), &scope);
+      scope.vars = a.params;
+    } else if (key == ":precondition") {
+      a.precondition = p->Formula(value, &scope);
+    } else if (key == ":effect") {
+      a.effect = p->Effect(value, &scope);
+      have_effect = true;
+    } else {
+      p->Fail(s.items[k].loc, "expected ':parameters', ':precondition' or ':effect', got '" + key + "'");
+    }
+  }
+  if (!have_effect) p->Fail(s.loc, "action '" + a.name + "' has no ':effect'");
+  a.num_slots = scope.max_slots;
+  d->actions.push_back(std::move(a));
+}
+
 }  // namespace
 
 int PddlDomain::TypeIndex(const std::string& n) const {
@@ -451,86 +545,13 @@ PddlDomain ParseDomain(const std::string& text, const std::string& file) {
           d.requirements.insert(r);
         }
       } else if (kw == ":types") {
-        const auto entries = p.TypedList(s, 1, false);
-        for (const auto& e : entries) {
-          if (e.name == "object") continue;
-          if (d.TypeIndex(e.name) >= 0) p.Fail(e.loc, "type '" + e.name + "' declared twice");
-          d.types.push_back(e.name);
-          d.type_parent.push_back(0);
-        }
-        for (const auto& e : entries) {
-          if (e.name == "object") continue;
-          int parent = d.TypeIndex(e.type);
-          if (parent < 0) {  // a parent type that is only named as a parent
-            d.types.push_back(e.type);
-            d.type_parent.push_back(0);
-            parent = static_cast<int>(d.types.size()) - 1;
-          }
-          const int t = d.TypeIndex(e.name);
-          d.type_parent[t] = parent;
-          if (!d.IsSubtype(parent, 0) || d.IsSubtype(parent, t)) p.Fail(e.type_loc, "cyclic type hierarchy at '" + e.type + "'");
-        }
+        ParseTypes(s, &p, &d);
       } else if (kw == ":constants") {
-        for (const auto& e : p.TypedList(s, 1, false)) {
-          for (const auto& c : d.constants)
-            if (c.first == e.name) p.Fail(e.loc, "constant '" + e.name + "' declared twice");
-          d.constants.emplace_back(e.name, p.ResolveType(e.type, e.type_loc));
-        }
+        ParseConstants(s, &p, &d);
       } else if (kw == ":predicates" || kw == ":functions") {
-        const bool fn = kw == ":functions";
-        for (std::size_t k = 1; k < s.items.size(); ++k) {
-          const SExpr& e = s.items[k];
-          if (fn && !e.is_list && e.atom == "-") {  // "- number" after a function
-            if (k + 1 >= s.items.size() || s.items[k + 1].is_list || s.items[k + 1].atom != "number")
-              p.Fail(e.loc, "expected '- number' after a function declaration");
-            ++k;
-            continue;
-          }
-          p.ExpectList(e, fn ? "a function '(name ?x - type ...)'" : "a predicate '(name ?x - type ...)'");
-          if (e.items.empty() || e.items[0].is_list) p.Fail(e.loc, "expected a name");
-          PddlSignature sig;
-          sig.name = e.items[0].atom;
-          sig.loc = e.loc;
-          if ((fn ? d.FunctionIndex(sig.name) : d.PredicateIndex(sig.name)) >= 0)
-            p.Fail(e.items[0].loc, std::string(fn ? "function" : "predicate") + " '" + sig.name + "' declared twice");
-          for (const auto& a : p.TypedList(e, 1, true)) sig.arg_types.push_back(p.ResolveType(a.type, a.type_loc));
-          if (fn) {
-            if (sig.name == "total-cost") {
-              if (!sig.arg_types.empty()) p.Fail(e.loc, "'total-cost' takes no arguments");
-              d.has_total_cost = true;
-            }
-            d.functions.push_back(sig);
-          } else {
-            d.predicates.push_back(sig);
-          }
-        }
+        ParseSignatures(s, kw == ":functions", &p, &d);
       } else if (kw == ":action") {
-        if (s.items.size() < 2 || s.items[1].is_list) p.Fail(s.loc, "expected an action name after ':action'");
-        PddlAction a;
-        a.name = s.items[1].atom;
-        a.loc = s.loc;
-        if (d.ActionIndex(a.name) >= 0) p.Fail(s.items[1].loc, "action '" + a.name + "' declared twice");
-        Scope scope;
-        bool have_effect = false;
-        for (std::size_t k = 2; k < s.items.size(); k += 2) {
-          const std::string& key = p.ExpectName(s.items[k], "':parameters', ':precondition' or ':effect'");
-          if (k + 1 >= s.items.size()) p.Fail(s.items[k].loc, "expected a value after '" + key + "'");
-          const SExpr& value = s.items[k + 1];
-          if (key == ":parameters") {
-            a.params = p.DeclareVariables(p.ExpectList(value, "a parameter list '(?x - type ...)'"), &scope);
-            scope.vars = a.params;
-          } else if (key == ":precondition") {
-            a.precondition = p.Formula(value, &scope);
-          } else if (key == ":effect") {
-            a.effect = p.Effect(value, &scope);
-            have_effect = true;
-          } else {
-            p.Fail(s.items[k].loc, "expected ':parameters', ':precondition' or ':effect', got '" + key + "'");
-          }
-        }
-        if (!have_effect) p.Fail(s.loc, "action '" + a.name + "' has no ':effect'");
-        a.num_slots = scope.max_slots;
-        d.actions.push_back(std::move(a));
+        ParseAction(s, &p, &d);
       } else {
         p.Fail(s.items[0].loc, "unsupported or unknown domain section '" + kw + "'");
       }
