@@ -32,15 +32,11 @@ bool MakeFace(const std::vector<Eigen::Vector3d>& p, int a, int b, int c, HullFa
   return true;
 }
 
-// Outcome of IncrementalHull.
-enum class HullOutcome { kOk, kDegenerate, kUnstable };
-
-// The hull of points that span 3-D (checked by the caller); kDegenerate when the initial simplex is
-// degenerate at tolerance `tol`; kUnstable when rounding breaks the horizon (the face count runs
-// away: seen on swept hulls of noisy segments, 37 million faces from 448 points).
-HullOutcome IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, perception::TriangleMesh* out) {
+// The initial simplex: the extreme point (least x, then y), the point farthest from it, the point
+// farthest from their line, the point farthest from their plane, each farther than `tol`; false when
+// the points are degenerate at that tolerance.
+bool InitialSimplex(const std::vector<Eigen::Vector3d>& p, double tol, int simplex[4]) {
   const int n = static_cast<int>(p.size());
-  // Initial simplex: extreme point, farthest point, farthest from the line, farthest from the plane.
   int i0 = 0;
   for (int i = 1; i < n; ++i)
     if (p[i].x() < p[i0].x() || (p[i].x() == p[i0].x() && p[i].y() < p[i0].y())) i0 = i;
@@ -50,7 +46,7 @@ HullOutcome IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, p
     const double d = (p[i] - p[i0]).norm();
     if (d > best) best = d, i1 = i;
   }
-  if (i1 < 0) return HullOutcome::kDegenerate;
+  if (i1 < 0) return false;
   const Eigen::Vector3d u = (p[i1] - p[i0]).normalized();
   int i2 = -1;
   best = tol;
@@ -59,7 +55,7 @@ HullOutcome IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, p
     const double d = (w - w.dot(u) * u).norm();
     if (d > best) best = d, i2 = i;
   }
-  if (i2 < 0) return HullOutcome::kDegenerate;
+  if (i2 < 0) return false;
   const Eigen::Vector3d pn = (p[i1] - p[i0]).cross(p[i2] - p[i0]).normalized();
   int i3 = -1;
   best = tol;
@@ -67,7 +63,61 @@ HullOutcome IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, p
     const double d = std::abs(pn.dot(p[i] - p[i0]));
     if (d > best) best = d, i3 = i;
   }
-  if (i3 < 0) return HullOutcome::kDegenerate;
+  if (i3 < 0) return false;
+  simplex[0] = i0, simplex[1] = i1, simplex[2] = i2, simplex[3] = i3;
+  return true;
+}
+
+// The points other than the simplex's, farthest from the bounding box's centre first (stable), so that
+// points on the final hull's faces and edges arrive after the corners that hide them (they would
+// otherwise stay as redundant coplanar vertices).
+std::vector<int> FarthestFirst(const std::vector<Eigen::Vector3d>& p, const int simplex[4]) {
+  const int n = static_cast<int>(p.size());
+  const int i0 = simplex[0], i1 = simplex[1], i2 = simplex[2], i3 = simplex[3];
+  std::vector<int> order;
+  order.reserve(n);
+  for (int i = 0; i < n; ++i)
+    if (i != i0 && i != i1 && i != i2 && i != i3) order.push_back(i);
+  std::vector<double> far(n);
+  Eigen::AlignedBox3d bounds;
+  for (const auto& q : p) bounds.extend(q);
+  for (int i = 0; i < n; ++i) far[i] = (p[i] - bounds.center()).squaredNorm();
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return far[a] > far[b]; });
+  return order;
+}
+
+// The mesh of the alive faces, with only their vertices (numbered in order of first use).
+void CompactHull(const std::vector<Eigen::Vector3d>& p, const std::vector<HullFace>& faces,
+                 perception::TriangleMesh* out) {
+  const int n = static_cast<int>(p.size());
+  std::vector<int> remap(n, -1);
+  out->vertices.clear();
+  out->triangles.clear();
+  for (const auto& f : faces) {
+    if (!f.alive) continue;
+    Eigen::Vector3i t;
+    for (int k = 0; k < 3; ++k) {
+      if (remap[f.v[k]] < 0) {
+        remap[f.v[k]] = static_cast<int>(out->vertices.size());
+        out->vertices.push_back(p[f.v[k]]);
+      }
+      t[k] = remap[f.v[k]];
+    }
+    out->triangles.push_back(t);
+  }
+}
+
+// Outcome of IncrementalHull.
+enum class HullOutcome { kOk, kDegenerate, kUnstable };
+
+// The hull of points that span 3-D (checked by the caller); kDegenerate when the initial simplex is
+// degenerate at tolerance `tol`; kUnstable when rounding breaks the horizon (the face count runs
+// away: seen on swept hulls of noisy segments, 37 million faces from 448 points).
+HullOutcome IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, perception::TriangleMesh* out) {
+  const int n = static_cast<int>(p.size());
+  int simplex[4];
+  if (!InitialSimplex(p, tol, simplex)) return HullOutcome::kDegenerate;
+  const int i0 = simplex[0], i1 = simplex[1], i2 = simplex[2], i3 = simplex[3];
 
   std::vector<HullFace> faces;
   faces.reserve(4 * n);
@@ -82,7 +132,6 @@ HullOutcome IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, p
     edge_face[EdgeKey(b, c, n)] = id;
     edge_face[EdgeKey(c, a, n)] = id;
   };
-  const int simplex[4] = {i0, i1, i2, i3};
   const int tri[4][3] = {{0, 1, 2}, {0, 3, 1}, {1, 3, 2}, {0, 2, 3}};
   for (const auto& t : tri) {
     int a = simplex[t[0]], b = simplex[t[1]], c = simplex[t[2]];
@@ -91,17 +140,7 @@ HullOutcome IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, p
     add_face(a, b, c);
   }
 
-  // Far points first, so that points on the final hull's faces and edges arrive after the corners
-  // that hide them (they would otherwise stay as redundant coplanar vertices).
-  std::vector<int> order;
-  order.reserve(n);
-  for (int i = 0; i < n; ++i)
-    if (i != i0 && i != i1 && i != i2 && i != i3) order.push_back(i);
-  std::vector<double> far(n);
-  Eigen::AlignedBox3d bounds;
-  for (const auto& q : p) bounds.extend(q);
-  for (int i = 0; i < n; ++i) far[i] = (p[i] - bounds.center()).squaredNorm();
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return far[a] > far[b]; });
+  const std::vector<int> order = FarthestFirst(p, simplex);
   std::vector<int> visible;
   for (int i : order) {
     visible.clear();
@@ -128,22 +167,7 @@ HullOutcome IncrementalHull(const std::vector<Eigen::Vector3d>& p, double tol, p
     if (faces.size() > 64 * static_cast<std::size_t>(n) + 1024) return HullOutcome::kUnstable;
   }
 
-  // Compact: keep the vertices of alive faces.
-  std::vector<int> remap(n, -1);
-  out->vertices.clear();
-  out->triangles.clear();
-  for (const auto& f : faces) {
-    if (!f.alive) continue;
-    Eigen::Vector3i t;
-    for (int k = 0; k < 3; ++k) {
-      if (remap[f.v[k]] < 0) {
-        remap[f.v[k]] = static_cast<int>(out->vertices.size());
-        out->vertices.push_back(p[f.v[k]]);
-      }
-      t[k] = remap[f.v[k]];
-    }
-    out->triangles.push_back(t);
-  }
+  CompactHull(p, faces, out);
   return out->triangles.size() >= 4 ? HullOutcome::kOk : HullOutcome::kDegenerate;
 }
 

@@ -127,6 +127,41 @@ TableFrame::TableFrame(const perception::TablePlane& plane) : normal_B(plane.nor
   e2_B = normal_B.cross(e1_B);
 }
 
+namespace {
+
+// 2-D PCA of the footprint: the second moments of the convex region the projected points cover
+// (uniform density), so that uneven sampling (visible side faces, distance to the camera) does not
+// tilt the axes. A footprint without area falls back to the points' moments.
+Eigen::Matrix2d FootprintCovariance(const std::vector<Eigen::Vector2d>& footprint, double footprint_area_m2,
+                                    const std::vector<Eigen::Vector3d>& src, const TableFrame& table) {
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  if (footprint.size() >= 3 && footprint_area_m2 > 0) {
+    const Eigen::Vector2d o = footprint[0];
+    Eigen::Vector2d first = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
+    for (std::size_t i = 1; i + 1 < footprint.size(); ++i) {
+      const Eigen::Vector2d p1 = footprint[i] - o, p2 = footprint[i + 1] - o;
+      const double area = 0.5 * (p1.x() * p2.y() - p1.y() * p2.x());
+      const Eigen::Vector2d sum = p1 + p2;  // the fan's apex is the origin
+      first += area * sum / 3.0;
+      second += area / 12.0 * (p1 * p1.transpose() + p2 * p2.transpose() + sum * sum.transpose());
+    }
+    const Eigen::Vector2d c = first / footprint_area_m2;
+    cov = second / footprint_area_m2 - c * c.transpose();
+  } else {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& p : src) mean += table.To2d(p);
+    mean /= static_cast<double>(src.size());
+    for (const auto& p : src) {
+      const Eigen::Vector2d d = table.To2d(p) - mean;
+      cov += d * d.transpose();
+    }
+  }
+  return cov;
+}
+
+}  // namespace
+
 ObjectFrame ComputeObjectFrame(const perception::TabletopObject& object, const TableFrame& table,
                                const ObjectGeometryConfig& config) {
   const auto& src = object.points_B.empty() ? object.hull.vertices : object.points_B;
@@ -154,32 +189,7 @@ ObjectFrame ComputeObjectFrame(const perception::TabletopObject& object, const T
   f.footprint_area_m2 = f.footprint.size() >= 3 ? perception::PolygonArea(f.footprint) : 0.0;
   if (f.footprint.empty()) f.footprint = {flat.front()};
 
-  // 2-D PCA of the footprint: the second moments of the convex region the projected points cover
-  // (uniform density), so that uneven sampling (visible side faces, distance to the camera) does not
-  // tilt the axes. A footprint without area falls back to the points' moments.
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  if (f.footprint.size() >= 3 && f.footprint_area_m2 > 0) {
-    const Eigen::Vector2d o = f.footprint[0];
-    Eigen::Vector2d first = Eigen::Vector2d::Zero();
-    Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
-    for (std::size_t i = 1; i + 1 < f.footprint.size(); ++i) {
-      const Eigen::Vector2d p1 = f.footprint[i] - o, p2 = f.footprint[i + 1] - o;
-      const double area = 0.5 * (p1.x() * p2.y() - p1.y() * p2.x());
-      const Eigen::Vector2d sum = p1 + p2;  // the fan's apex is the origin
-      first += area * sum / 3.0;
-      second += area / 12.0 * (p1 * p1.transpose() + p2 * p2.transpose() + sum * sum.transpose());
-    }
-    const Eigen::Vector2d c = first / f.footprint_area_m2;
-    cov = second / f.footprint_area_m2 - c * c.transpose();
-  } else {
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& p : src) mean += table.To2d(p);
-    mean /= static_cast<double>(src.size());
-    for (const auto& p : src) {
-      const Eigen::Vector2d d = table.To2d(p) - mean;
-      cov += d * d.transpose();
-    }
-  }
+  const Eigen::Matrix2d cov = FootprintCovariance(f.footprint, f.footprint_area_m2, src, table);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
   const double l1 = eig.eigenvalues()(1), l2 = eig.eigenvalues()(0);
   Eigen::Vector2d axis = Eigen::Vector2d::UnitX();

@@ -31,6 +31,37 @@ const SymbolicObject* SymbolicState::FindObject(const std::string& name) const {
   return nullptr;
 }
 
+namespace {
+
+// The on facts (object i on h), then per object j its block_grasp facts (j not graspable; i blocks
+// j's grasp, j resting on i or not) and, where it is graspable, its grasp note.
+void AddOnAndGraspFacts(const GripperModel& gripper, const PredicateConfig& config, const std::vector<std::string>& names,
+                        FrameGeometry* f, SymbolicState* st) {
+  const int n = static_cast<int>(f->objects.size());
+  for (int i = 0; i < n; ++i)
+    for (int h = 0; h < n; ++h) {
+      if (i == h) continue;
+      const Verdict v = OnPredicate(*f, i, h, config);
+      if (v.holds) st->facts.push_back({{"on", {names[i], names[h]}}, v.reason});
+    }
+  for (int j = 0; j < n; ++j) {
+    const auto& grasp = f->objects[j].grasp;
+    if (!grasp.graspable) {
+      st->facts.push_back({{"block_grasp", {names[j], names[j]}}, "not graspable: " + grasp.reason});
+    } else {
+      st->notes.push_back(names[j] + " grasp: " + grasp.reason);
+    }
+    for (int i = 0; i < n; ++i) {
+      if (i == j) continue;
+      const bool support = st->Holds({"on", {names[j], names[i]}});
+      const Verdict v = BlockGraspPredicate(f, gripper, i, j, support, config);
+      if (v.holds) st->facts.push_back({{"block_grasp", {names[i], names[j]}}, v.reason});
+    }
+  }
+}
+
+}  // namespace
+
 SymbolicState ComputeSymbolicState(const perception::TabletopScene& scene, const GripperModel& gripper,
                                    const PredicateConfig& config) {
   FrameGeometry f = BuildFrameGeometry(scene, gripper, config);
@@ -40,26 +71,7 @@ SymbolicState ComputeSymbolicState(const perception::TabletopScene& scene, const
   for (const auto& g : f.objects) names.push_back(ObjectName(g.id));
   const auto& dirs = DirectionNames();
 
-  for (int i = 0; i < n; ++i)
-    for (int h = 0; h < n; ++h) {
-      if (i == h) continue;
-      const Verdict v = OnPredicate(f, i, h, config);
-      if (v.holds) st.facts.push_back({{"on", {names[i], names[h]}}, v.reason});
-    }
-  for (int j = 0; j < n; ++j) {
-    const auto& grasp = f.objects[j].grasp;
-    if (!grasp.graspable) {
-      st.facts.push_back({{"block_grasp", {names[j], names[j]}}, "not graspable: " + grasp.reason});
-    } else {
-      st.notes.push_back(names[j] + " grasp: " + grasp.reason);
-    }
-    for (int i = 0; i < n; ++i) {
-      if (i == j) continue;
-      const bool support = st.Holds({"on", {names[j], names[i]}});
-      const Verdict v = BlockGraspPredicate(&f, gripper, i, j, support, config);
-      if (v.holds) st.facts.push_back({{"block_grasp", {names[i], names[j]}}, v.reason});
-    }
-  }
+  AddOnAndGraspFacts(gripper, config, names, &f, &st);
   // The block_dir facts of object j's pushes (j pushed), and their notes; the pushes' sweeps are
   // kept for the second pass below.
   std::vector<std::array<PushSweeps, 4>> sweeps(n);

@@ -391,6 +391,83 @@ MergeResult MergeBatchDirs(const std::vector<BatchDir>& dirs) {
   return r;
 }
 
+namespace {
+
+using TallyBySeed = std::map<std::uint64_t, EpisodeTally>;
+
+// The table of paired differences B - A per seed (objects removed, removable removed, actions,
+// disturbances per scene) with their bootstrap intervals (row k seeded kBootstrapSeed + k); returns
+// what each interval supports, one sentence per row.
+std::vector<std::string> AppendPairedDifferences(TallyBySeed& ta, TallyBySeed& tb, const std::vector<std::uint64_t>& paired,
+                                                 std::ostringstream* os) {
+  char buf[512];
+  struct Metric {
+    const char* name;
+    double (*get)(const EpisodeTally&);
+  };
+  const Metric metrics[] = {
+      {"objects removed per scene", [](const EpisodeTally& t) { return double(t.removed); }},
+      {"removable objects removed per scene", [](const EpisodeTally& t) { return double(t.removed_removable); }},
+      {"actions per scene", [](const EpisodeTally& t) { return double(t.actions); }},
+      {"disturbances per scene", [](const EpisodeTally& t) { return double(t.disturbances); }},
+  };
+  std::snprintf(buf, sizeof buf, "  %-38s %9s %9s %9s   %s\n", "per paired seed (mean)", "A", "B", "B - A",
+                "95% interval of B - A (bootstrap over paired seeds)");
+  *os << buf;
+  std::uint64_t offset = 0;
+  std::vector<std::string> verdicts;
+  for (const auto& m : metrics) {
+    std::vector<double> diffs_v;
+    double sa = 0, sb = 0;
+    for (const auto seed : paired) {
+      sa += m.get(ta[seed]);
+      sb += m.get(tb[seed]);
+      diffs_v.push_back(m.get(tb[seed]) - m.get(ta[seed]));
+    }
+    const double n = static_cast<double>(paired.size());
+    const Interval ci = BootstrapRatio(diffs_v, {}, kBootstrapResamples, kBootstrapSeed + offset++);
+    std::snprintf(buf, sizeof buf, "  %-38s %9.3f %9.3f %+9.3f   [%+.3f, %+.3f]\n", m.name, sa / n, sb / n, (sb - sa) / n,
+                  ci.lo, ci.hi);
+    *os << buf;
+    std::string verdict;
+    if (ci.valid && ci.lo > 0) {
+      verdict = std::string("B has more ") + m.name + " than A (the interval lies above 0)";
+    } else if (ci.valid && ci.hi < 0) {
+      verdict = std::string("B has fewer ") + m.name + " than A (the interval lies below 0)";
+    } else {
+      verdict = std::string(m.name) + ": no difference shown on these seeds (the interval includes 0)";
+    }
+    verdicts.push_back(verdict);
+  }
+  return verdicts;
+}
+
+// The arms' rates over the paired seeds, with their Wilson intervals.
+void AppendArmRates(const TallyBySeed& ta, const TallyBySeed& tb, const std::vector<std::uint64_t>& paired,
+                    std::ostringstream* os) {
+  char buf[512];
+  for (const auto* arm : {&ta, &tb}) {
+    double removed = 0, objects = 0, rr = 0, removable = 0;
+    for (const auto seed : paired) {
+      const EpisodeTally& t = arm->at(seed);
+      removed += t.removed;
+      objects += t.objects;
+      rr += t.removed_removable;
+      removable += t.removable;
+    }
+    const Interval w = WilsonInterval(removed, objects), wr = WilsonInterval(rr, removable);
+    std::snprintf(buf, sizeof buf,
+                  "  %s: removed %.1f %% of all objects [%.1f, %.1f] (%d of %d), %.1f %% of removable ones [%.1f, %.1f] "
+                  "(Wilson)\n",
+                  arm == &ta ? "A" : "B", objects > 0 ? 100 * removed / objects : 0.0, 100 * w.lo, 100 * w.hi,
+                  static_cast<int>(removed), static_cast<int>(objects), removable > 0 ? 100 * rr / removable : 0.0,
+                  100 * wr.lo, 100 * wr.hi);
+    *os << buf;
+  }
+}
+
+}  // namespace
+
 std::string FormatComparison(const BatchDir& a, const BatchDir& b) {
   std::map<std::uint64_t, EpisodeTally> ta, tb;
   std::map<std::uint64_t, std::string> scene_a, scene_b;
@@ -410,7 +487,6 @@ std::string FormatComparison(const BatchDir& a, const BatchDir& b) {
   for (const auto& [seed, t] : tb)
     if (!ta.count(seed)) only_b.push_back(std::to_string(seed));
   std::ostringstream os;
-  char buf[512];
   os << "paired comparison: A = " << a.dir << ", B = " << b.dir << "\n";
   const nlohmann::json ca = a.batch.is_object() ? a.batch.value("config", nlohmann::json()) : nlohmann::json();
   const nlohmann::json cb = b.batch.is_object() ? b.batch.value("config", nlohmann::json()) : nlohmann::json();
@@ -435,63 +511,8 @@ std::string FormatComparison(const BatchDir& a, const BatchDir& b) {
     os << "  no seed is in both arms: nothing to compare\n";
     return os.str();
   }
-  struct Metric {
-    const char* name;
-    double (*get)(const EpisodeTally&);
-  };
-  const Metric metrics[] = {
-      {"objects removed per scene", [](const EpisodeTally& t) { return double(t.removed); }},
-      {"removable objects removed per scene", [](const EpisodeTally& t) { return double(t.removed_removable); }},
-      {"actions per scene", [](const EpisodeTally& t) { return double(t.actions); }},
-      {"disturbances per scene", [](const EpisodeTally& t) { return double(t.disturbances); }},
-  };
-  std::snprintf(buf, sizeof buf, "  %-38s %9s %9s %9s   %s\n", "per paired seed (mean)", "A", "B", "B - A",
-                "95% interval of B - A (bootstrap over paired seeds)");
-  os << buf;
-  std::uint64_t offset = 0;
-  std::vector<std::string> verdicts;
-  for (const auto& m : metrics) {
-    std::vector<double> diffs_v;
-    double sa = 0, sb = 0;
-    for (const auto seed : paired) {
-      sa += m.get(ta[seed]);
-      sb += m.get(tb[seed]);
-      diffs_v.push_back(m.get(tb[seed]) - m.get(ta[seed]));
-    }
-    const double n = static_cast<double>(paired.size());
-    const Interval ci = BootstrapRatio(diffs_v, {}, kBootstrapResamples, kBootstrapSeed + offset++);
-    std::snprintf(buf, sizeof buf, "  %-38s %9.3f %9.3f %+9.3f   [%+.3f, %+.3f]\n", m.name, sa / n, sb / n, (sb - sa) / n,
-                  ci.lo, ci.hi);
-    os << buf;
-    std::string verdict;
-    if (ci.valid && ci.lo > 0) {
-      verdict = std::string("B has more ") + m.name + " than A (the interval lies above 0)";
-    } else if (ci.valid && ci.hi < 0) {
-      verdict = std::string("B has fewer ") + m.name + " than A (the interval lies below 0)";
-    } else {
-      verdict = std::string(m.name) + ": no difference shown on these seeds (the interval includes 0)";
-    }
-    verdicts.push_back(verdict);
-  }
-  // The arms' rates over the paired seeds, with their Wilson intervals.
-  for (const auto* arm : {&ta, &tb}) {
-    double removed = 0, objects = 0, rr = 0, removable = 0;
-    for (const auto seed : paired) {
-      const EpisodeTally& t = arm->at(seed);
-      removed += t.removed;
-      objects += t.objects;
-      rr += t.removed_removable;
-      removable += t.removable;
-    }
-    const Interval w = WilsonInterval(removed, objects), wr = WilsonInterval(rr, removable);
-    std::snprintf(buf, sizeof buf,
-                  "  %s: removed %.1f %% of all objects [%.1f, %.1f] (%d of %d), %.1f %% of removable ones [%.1f, %.1f] "
-                  "(Wilson)\n",
-                  arm == &ta ? "A" : "B", objects > 0 ? 100 * removed / objects : 0.0, 100 * w.lo, 100 * w.hi,
-                  static_cast<int>(removed), static_cast<int>(objects), removable > 0 ? 100 * rr / removable : 0.0,
-                  100 * wr.lo, 100 * wr.hi);
-    os << buf;
-  }
+  const std::vector<std::string> verdicts = AppendPairedDifferences(ta, tb, paired, &os);
+  AppendArmRates(ta, tb, paired, &os);
   os << "  what the intervals support:\n";
   for (const auto& v : verdicts) os << "    - " << v << "\n";
   os << "  (paired difference B - A per seed; percentile bootstrap over the paired seeds, " << kBootstrapResamples

@@ -223,6 +223,68 @@ void EpisodeWriter::RenderJob(const VideoJob& job, RgbImage* view) {
   video_render_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+namespace {
+
+// The tile header's verdict on a step, with its colour: execution failed, in the bin or not, pushed,
+// no plan; empty when there is nothing to say.
+std::pair<std::string, Color> StepOutcome(const nlohmann::json& sj, const control::StepArtifacts& a) {
+  const bool acted = sj.contains("action");
+  std::string outcome;
+  Color outcome_color = kGood;
+  if (acted) {
+    const auto exec = sj.value("execution", nlohmann::json::object());
+    if (!exec.value("completed", true)) {
+      outcome = "execution failed", outcome_color = kBad;
+    } else if (sj.contains("grasp_succeeded") && sj["grasp_succeeded"].is_boolean()) {
+      const bool ok = sj["grasp_succeeded"].get<bool>();
+      outcome = ok ? "in the bin" : "not in the bin", outcome_color = ok ? kGood : kBad;
+    } else if (a.chosen_action.rfind("(push", 0) == 0) {
+      outcome = "pushed";
+    }
+  } else if (sj.contains("no_plan")) {
+    outcome = "no plan for " + std::to_string(a.scene ? a.scene->objects.size() : 0) + " objects left";
+    outcome_color = kBad;
+  }
+  return {outcome, outcome_color};
+}
+
+// Beside the top view, from (cx, py), `cwidth` wide: what blocks what (as many lines as fit above the
+// plan), then the plan at the panel's foot.
+void DrawBlockedAndPlan(const nlohmann::json& sj, const control::StepArtifacts& a, double cx, double py, double cwidth,
+                        Canvas* canvas) {
+  using L = TileLayout;
+  Canvas& c = *canvas;
+  double cy = py;
+  const auto blocked = a.state ? planning::BlockedActions(*a.state) : std::vector<planning::BlockedAction>{};
+  c.Text(cx, cy, blocked.empty() ? "nothing blocked" : "blocked (by)", 13, kInk, TextAlign::kLeft, true);
+  cy += Canvas::LineHeight(13) + 2;
+  const double line = Canvas::LineHeight(12);
+  const double plan_space = 3 * line + 8;
+  std::size_t shown = 0;
+  for (const auto& b : blocked) {
+    if (cy + 2 * line > py + L::kPanelHeight - plan_space) break;
+    int id = -1;
+    if (b.object.size() > 1) id = std::atoi(b.object.c_str() + 1);
+    const Color swatch = IdColor(id);
+    c.Rect(cx, cy + 4, 9, 9, &swatch, nullptr);
+    const std::string what = b.action == "grasp" ? "grasp" : "push " + b.action.substr(3);
+    c.Text(cx + 13, cy, b.object + " " + what + ": " + Join(b.blockers, ", "), 12, kBad);
+    cy += line;
+    ++shown;
+  }
+  if (shown < blocked.size()) {
+    c.Text(cx, cy, "... and " + std::to_string(blocked.size() - shown) + " more", 12, kMuted);
+    cy += line;
+  }
+  if (sj.contains("plan") && sj["plan"].is_array() && !sj["plan"].empty()) {
+    std::vector<std::string> plan;
+    for (const auto& s : sj["plan"]) plan.push_back(s.get<std::string>());
+    c.WrappedText(cx, py + L::kPanelHeight - plan_space + 4, cwidth, "plan: " + Join(plan, " "), 11, kMuted);
+  }
+}
+
+}  // namespace
+
 void EpisodeWriter::DrawTile(const control::EpisodeRecord& record, const control::StepArtifacts& a, int index) {
   using L = TileLayout;
   static const planning::GripperModel gripper(DefaultGripperDimensions());
@@ -243,22 +305,7 @@ void EpisodeWriter::DrawTile(const control::EpisodeRecord& record, const control
     c.Text(hx, 10, rung, 12, kDisturbed, TextAlign::kLeft, true);
     hx += c.TextWidth(rung, 12, true) + 10;
   }
-  std::string outcome;
-  Color outcome_color = kGood;
-  if (acted) {
-    const auto exec = sj.value("execution", nlohmann::json::object());
-    if (!exec.value("completed", true)) {
-      outcome = "execution failed", outcome_color = kBad;
-    } else if (sj.contains("grasp_succeeded") && sj["grasp_succeeded"].is_boolean()) {
-      const bool ok = sj["grasp_succeeded"].get<bool>();
-      outcome = ok ? "in the bin" : "not in the bin", outcome_color = ok ? kGood : kBad;
-    } else if (a.chosen_action.rfind("(push", 0) == 0) {
-      outcome = "pushed";
-    }
-  } else if (sj.contains("no_plan")) {
-    outcome = "no plan for " + std::to_string(a.scene ? a.scene->objects.size() : 0) + " objects left";
-    outcome_color = kBad;
-  }
+  const auto [outcome, outcome_color] = StepOutcome(sj, a);
   const auto disturbed = a.scene ? DisturbedNames(record, *a.scene) : std::vector<std::pair<std::string, int>>{};
   disturbed_next_.clear();
   std::vector<std::string> names;
@@ -291,34 +338,8 @@ void EpisodeWriter::DrawTile(const control::EpisodeRecord& record, const control
   c.Rect(tx, py, L::kTopWidth, L::kPanelHeight, nullptr, &frame_edge, 1.0);
 
   // Beside the view: what blocks what, then the plan.
-  const double cx = tx + L::kTopWidth + 12, cwidth = L::kWidth - cx - 8;
-  double cy = py;
-  const auto blocked = a.state ? planning::BlockedActions(*a.state) : std::vector<planning::BlockedAction>{};
-  c.Text(cx, cy, blocked.empty() ? "nothing blocked" : "blocked (by)", 13, kInk, TextAlign::kLeft, true);
-  cy += Canvas::LineHeight(13) + 2;
-  const double line = Canvas::LineHeight(12);
-  const double plan_space = 3 * line + 8;
-  std::size_t shown = 0;
-  for (const auto& b : blocked) {
-    if (cy + 2 * line > py + L::kPanelHeight - plan_space) break;
-    int id = -1;
-    if (b.object.size() > 1) id = std::atoi(b.object.c_str() + 1);
-    const Color swatch = IdColor(id);
-    c.Rect(cx, cy + 4, 9, 9, &swatch, nullptr);
-    const std::string what = b.action == "grasp" ? "grasp" : "push " + b.action.substr(3);
-    c.Text(cx + 13, cy, b.object + " " + what + ": " + Join(b.blockers, ", "), 12, kBad);
-    cy += line;
-    ++shown;
-  }
-  if (shown < blocked.size()) {
-    c.Text(cx, cy, "... and " + std::to_string(blocked.size() - shown) + " more", 12, kMuted);
-    cy += line;
-  }
-  if (sj.contains("plan") && sj["plan"].is_array() && !sj["plan"].empty()) {
-    std::vector<std::string> plan;
-    for (const auto& s : sj["plan"]) plan.push_back(s.get<std::string>());
-    c.WrappedText(cx, py + L::kPanelHeight - plan_space + 4, cwidth, "plan: " + Join(plan, " "), 11, kMuted);
-  }
+  const double cx = tx + L::kTopWidth + 12;
+  DrawBlockedAndPlan(sj, a, cx, py, L::kWidth - cx - 8, &c);
   const RgbImage tile = c.ToRgbImage();
   const std::string name = options_.dir + "/" + StepName(index);
   WritePngRgb(name + "_tile.png", tile);

@@ -301,6 +301,22 @@ struct RosBackend::Impl {
       }
     }
   }
+
+  /// What sense() perceived, for a recorder: the camera info and the cloud as received (`cloud`), or
+  /// the depth frame's cloud where the frame came as an image (`cloud` null). Nothing is serialized
+  /// while nobody subscribes.
+  void PublishSensed(const perception::DepthFrame& frame, const std::string& frame_id, const ros::Time& stamp,
+                     const sensor_msgs::PointCloud2ConstPtr& cloud) {
+    if (sensed_pub.getNumSubscribers() == 0) return;
+    sensed_info_pub.publish(CameraInfoMsg(frame.intrinsics, frame_id, stamp));
+    if (cloud) {
+      sensed_pub.publish(cloud);
+    } else {
+      sensor_msgs::PointCloud2 c = CloudFromDepthFrame(frame, frame_id);
+      c.header.stamp = stamp;
+      sensed_pub.publish(c);
+    }
+  }
 };
 
 RosBackend::RosBackend(RosBackendConfig config) : impl_(std::make_unique<Impl>()) {
@@ -529,17 +545,7 @@ perception::DepthFrame RosBackend::sense() {
     throw SensorFailure("unusable frame from " + topic + ": " + e.what());
   }
   frame.metadata["camera_frame"] = frame_id;
-  // What was perceived, for a recorder (nothing is serialized while nobody subscribes).
-  if (m.sensed_pub.getNumSubscribers() > 0) {
-    m.sensed_info_pub.publish(CameraInfoMsg(frame.intrinsics, frame_id, stamp));
-    if (points) {
-      m.sensed_pub.publish(cloud);
-    } else {
-      sensor_msgs::PointCloud2 c = CloudFromDepthFrame(frame, frame_id);
-      c.header.stamp = stamp;
-      m.sensed_pub.publish(c);
-    }
-  }
+  m.PublishSensed(frame, frame_id, stamp, points ? cloud : nullptr);
   frame.metadata["camera_pose_source"] = m.c.camera_pose_source == RosCameraPoseSource::kTf ? "tf" : "config";
   frame.metadata["backend"] = "ros";
   return frame;
