@@ -50,7 +50,8 @@ if(DECLUTTER_WITH_ROS AND DECLUTTER_ROSMASTER)
 endif()
 
 # The repository stands on its own: no reference outside it, every docs/ file named exists, pddl/
-# includes only common/ (pytest; python3-pytest is installed by tools/setup.sh).
+# includes only common/, no function of the product is longer than 100 lines (pytest; python3-pytest
+# is installed by tools/setup.sh).
 find_package(Python3 COMPONENTS Interpreter)
 if(POLICY CMP0110)
   cmake_policy(SET CMP0110 NEW)  # test names with spaces, as Catch2's
@@ -67,10 +68,10 @@ foreach(_py "${Python3_EXECUTABLE}" /usr/bin/python3)
   endif()
 endforeach()
 if(DECLUTTER_PYTHON)
-  add_test(NAME "repository: references, docs and the planner's includes"
+  add_test(NAME "repository: references, docs, the planner's includes and function lengths"
            COMMAND ${CMAKE_COMMAND} -E env PYTHONDONTWRITEBYTECODE=1 DECLUTTER_SOURCE_DIR=${CMAKE_SOURCE_DIR}
                    ${DECLUTTER_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/repository/test_repository.py)
-  set_tests_properties("repository: references, docs and the planner's includes" PROPERTIES TIMEOUT 120)
+  set_tests_properties("repository: references, docs, the planner's includes and function lengths" PROPERTIES TIMEOUT 120)
 endif()
 
 # The Python module (python/, issue 18): pytest with the module from the build tree, the CLI beside it,

@@ -6,6 +6,10 @@
    docs/facts/*.md).
 2. Every docs/... file named anywhere exists.
 3. The general planner (pddl/) includes nothing of declutter but common/ and pddl/.
+4. No function body in the product's C++ sources is longer than 100 lines (docs/architecture.md,
+   "the rules of the house"): a brace counter that skips comments, string and char literals,
+   preprocessor lines and namespace braces finds each body and counts its lines, both braces' lines
+   included.
 
 Run: python3 -m pytest tests/repository (the repository root is found from this file, or given as
 DECLUTTER_SOURCE_DIR).
@@ -158,3 +162,224 @@ def test_the_ros_package_files_are_well_formed():
     assert displays["rviz/MarkerArray"]["Marker Topic"] == defaults["markers_topic"]
     assert displays["rviz/PointCloud2"]["Topic"] == "/declutter/sensed/points"
     assert rviz["Visualization Manager"]["Global Options"]["Fixed Frame"] == defaults["base_frame"]
+
+
+# ---------------------------------------------------------------------------------------------------
+# 4. Functions of at most 100 lines.
+# ---------------------------------------------------------------------------------------------------
+
+MAX_FUNCTION_LINES = 100
+PRODUCT_DIRS = ["common", "perception", "planning", "pddl", "control", "sim", "tools", "python"]
+
+def strip_code(text):
+    """`text` with comments, string and char literals and preprocessor lines blanked (newlines kept)."""
+    out = []
+    i, n = 0, len(text)
+    line_start = True
+    while i < n:
+        c = text[i]
+        if c == "\n":
+            out.append(c); i += 1; line_start = True; continue
+        if line_start and c == "#":
+            while i < n and text[i] != "\n":
+                if text[i] == "\\" and i + 1 < n and text[i + 1] == "\n":
+                    out.append("\n"); i += 2; continue
+                i += 1
+            continue
+        if not c.isspace():
+            line_start = False
+        if text.startswith("//", i):
+            while i < n and text[i] != "\n":
+                i += 1
+            continue
+        if text.startswith("/*", i):
+            end = text.find("*/", i + 2)
+            end = n if end < 0 else end + 2
+            out.append("\n" * text.count("\n", i, end)); i = end; continue
+        if c == '"':
+            m = re.search(r'(?:\b|(?<=[^A-Za-z0-9_]))(?:u8|u|U|L)?R$', text[max(0, i - 3):i])
+            if m and text[i - 1] == "R":
+                raw = re.match(r'"([^()\\\s]{0,16})\(', text[i:])
+                if raw:
+                    close = ")" + raw.group(1) + '"'
+                    end = text.find(close, i + len(raw.group(0)))
+                    end = n if end < 0 else end + len(close)
+                    out.append('""' + "\n" * text.count("\n", i, end)); i = end; continue
+            j = i + 1
+            while j < n and text[j] != '"' and text[j] != "\n":
+                j += 2 if text[j] == "\\" else 1
+            out.append('""'); i = j + 1; continue
+        if c == "'":
+            k = i - 1
+            while k >= 0 and (text[k].isalnum() or text[k] in "_.'"):
+                k -= 1
+            if k + 1 < i and text[k + 1].isdigit():  # a digit separator (1'000)
+                i += 1; continue
+            j = i + 1
+            while j < n and text[j] != "'" and text[j] != "\n":
+                j += 2 if text[j] == "\\" else 1
+            out.append("' '"); i = j + 1; continue
+        out.append(c); i += 1
+    return "".join(out)
+
+_QUALIFIERS = {"const", "noexcept", "override", "final", "mutable", "volatile", "&", "&&", ")", "}"}
+
+def _depth0(head):
+    """`head` with the insides of (), [] and <> blanked (one level kept as the brackets)."""
+    out, depth = [], 0
+    for ch in head:
+        if ch in "([":
+            if depth == 0:
+                out.append(ch)
+            depth += 1
+        elif ch in ")]":
+            depth = max(0, depth - 1)
+            if depth == 0:
+                out.append(ch)
+        elif depth == 0:
+            out.append(ch)
+    return "".join(out)
+
+def _classify(head):
+    """What a '{' at declaration scope opens: 'scope' (namespace, class), 'function' or 'other'."""
+    h = re.sub(r"\s+", " ", head).strip()
+    h = re.sub(r"^template ?<.*?> ?(?=[A-Za-z_])", "", h)  # a template head
+    if re.match(r"(inline )?namespace\b", h) or re.fullmatch(r'extern ""', h):
+        return "scope"
+    flat = _depth0(re.sub(r"\boperator ?(\(\)|[^\sA-Za-z_(]+)", "operator", h))
+    if re.search(r"\benum\b", flat):
+        return "other"
+    if "(" not in flat:
+        if re.match(r"(typedef )?(class|struct|union)\b", flat) and "=" not in flat:
+            return "scope"
+        return "other"
+    before_params, _, after = flat.partition("(")
+    if "=" in before_params:  # a variable: a namespace-scope lambda is a function, an initializer not
+        return "function" if "[" in before_params.split("=", 1)[1] and flat.rstrip().endswith((")", "mutable")) else "other"
+    last = re.findall(r"&&|[A-Za-z_0-9]+|\S", flat)[-1]
+    if last in _QUALIFIERS:
+        return "function"
+    if re.search(r"\)[^:]*->", flat) and not re.search(r"\)[^:]*(?<!:):(?!:)", flat):
+        return "function"  # a trailing return type
+    return "other"  # a member initializer or a variable's braces
+
+def _name(head):
+    h = re.sub(r"\s+", " ", head).strip()
+    flat = _depth0(h)
+    if "=" in flat.partition("(")[0]:
+        m = re.search(r"([A-Za-z_][A-Za-z_0-9:]*) ?=", flat)
+        return m.group(1) if m else "lambda"
+    m = re.search(r"((?:[A-Za-z_][A-Za-z_0-9]*(?:<[^()]*>)? ?:: ?)*~?(?:operator ?\S+?|[A-Za-z_][A-Za-z_0-9]*)) ?\(", h)
+    return m.group(1).replace(" ", "") if m else h[:40]
+
+def function_lengths(text):
+    """(name, first line, body lines) of every function body in C++ `text`: a '{' at namespace or class
+    scope whose head is a function's, to its matching '}', both brace lines counted"""
+    code = strip_code(text)
+    result = []
+    stack = []  # per open brace: 'scope', 'function', 'other'
+    head_start = 0
+    line = 1
+    i = 0
+    func_open = None
+    while i < len(code):
+        c = code[i]
+        if c == "\n":
+            line += 1
+        in_decl = all(s == "scope" for s in stack)
+        if in_decl:
+            if c == ";":
+                head_start = i + 1
+            elif c == "{":
+                kind = _classify(code[head_start:i])
+                if kind == "other":
+                    # skip the braces as part of the head
+                    depth, j = 0, i
+                    while j < len(code):
+                        if code[j] == "{":
+                            depth += 1
+                        elif code[j] == "}":
+                            depth -= 1
+                            if depth == 0:
+                                break
+                        j += 1
+                    line += code.count("\n", i, j)
+                    i = j + 1
+                    continue
+                stack.append(kind)
+                if kind == "function":
+                    func_open = (_name(code[head_start:i]), line)
+                head_start = i + 1
+            elif c == "}":
+                if stack:
+                    stack.pop()
+                head_start = i + 1
+        else:
+            if c == "{":
+                stack.append("block")
+            elif c == "}":
+                top = stack.pop()
+                if top == "function":
+                    name, first = func_open
+                    result.append((name, first, line - first + 1))
+                    head_start = i + 1
+        i += 1
+    return result
+
+
+def long_functions(root, limit=MAX_FUNCTION_LINES):
+    """'file:line: NAME has N lines' for every function body under the product's folders longer than
+    `limit` lines."""
+    root = Path(root)
+    out = []
+    for rel in repository_files(root):
+        if rel.split("/")[0] not in PRODUCT_DIRS or Path(rel).suffix not in (".cc", ".h"):
+            continue
+        for name, first, n in function_lengths((root / rel).read_text(encoding="utf-8")):
+            if n > limit:
+                out.append(f"{rel}:{first}: {name} has {n} lines (at most {limit}: split it into named stages)")
+    return out
+
+
+def test_no_function_is_longer_than_100_lines():
+    found = long_functions(ROOT)
+    assert not found, "\n".join(found)
+
+
+def test_the_function_counter_on_a_made_up_snippet(tmp_path):
+    body = "".join(f"  x += {i};\n" for i in range(97))
+    snippet = (
+        "#include <string>  // { not a brace\n"
+        "#define OPEN {\n"
+        "namespace a::b {\n"
+        "namespace {\n"
+        "const int kTable[] = {1, 2, 3};\n"
+        "enum class Kind { kA, kB };\n"
+        "/* a comment { with a brace\n"
+        "   over two lines } */\n"
+        "int Short(int x) { return x; }\n"
+        "struct Holder {\n"
+        "  Holder(int a) : a_{a}, s_(\"}\") {\n"
+        "    if (a > 0) { a_ = \'{\'; }\n"
+        "  }\n"
+        "  int Get() const { return a_; }\n"
+        "  int a_;\n"
+        "  std::string s_;\n"
+        "};\n"
+        "}  // namespace\n"
+        "int Hundred(int x) {\n" + body + "  return x;\n}\n"
+        "int HundredOne(int x) {\n" + body + "  auto f = [](int y) { return y; };\n  return f(x);\n}\n"
+        "std::string Raw() {\n  return R\"(}}})\";\n}\n"
+        "}  // namespace a::b\n"
+    )
+    found = function_lengths(snippet)
+    lengths = {name: n for name, _, n in found}
+    assert lengths == {"Short": 1, "Holder": 3, "Get": 1, "Hundred": 100, "HundredOne": 101, "Raw": 3}, found
+    lines = {name: first for name, first, _ in found}
+    assert lines["Short"] == 9 and lines["Holder"] == 11 and lines["Hundred"] == 19
+    (tmp_path / "tools").mkdir()
+    (tmp_path / "tests").mkdir()
+    (tmp_path / "tools" / "x.cc").write_text(snippet)
+    (tmp_path / "tests" / "x_test.cc").write_text(snippet)  # not a product folder
+    assert long_functions(tmp_path) == [
+        "tools/x.cc:119: HundredOne has 101 lines (at most 100: split it into named stages)"]
