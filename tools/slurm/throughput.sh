@@ -50,5 +50,16 @@ print(f"slurm, {tasks} tasks: {n} episodes in {slurm:.1f} s = {3600 * n / slurm:
       f"episode processes {bs:.0f} s, {100 * es:.0f} % of {cpus} CPUs")
 print(f"slurm overhead: {100 * (slurm - local) / local:+.1f} % in wall time; "
       f"{100 * (1 - es / el):+.1f} % in CPU use (load-independent: busy time / (CPUs x wall))")
+# The same seed's episode took this much longer through Slurm: not Slurm's doing (its daemons use a
+# fraction of a percent of a CPU) but the machine's other load changing between the two runs; where
+# it is far from 1, the wall-time figure measures that load and the CPU-use figure is the one to read.
+def times(path):
+    return {r["seed"]: r.get("process_wall_time_s", 0) for r in map(json.loads, filter(str.strip, open(path)))}
+tl, ts = times(f"{out}/local/results.jsonl"), times(f"{out}/slurm/merged/results.jsonl")
+ratios = sorted(ts[s] / tl[s] for s in tl if s in ts and tl[s] > 0)
+if ratios:
+    q = lambda f: ratios[min(len(ratios) - 1, int(f * len(ratios)))]
+    print(f"episode time through slurm / locally, same seed: median {q(0.5):.3f} (quartiles {q(0.25):.3f}, {q(0.75):.3f}; "
+          f"{len(ratios)} seeds)")
 PY
 "$declutter" merge --compare "$out/local" "$out/slurm/merged" | sed -n '1,4p'
