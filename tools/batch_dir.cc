@@ -270,6 +270,10 @@ BatchDir LoadBatchDir(const std::string& dir) {
       try {
         const nlohmann::json j = LoadJsonFile(record);
         if (j.contains("metrics") && j["metrics"].is_object()) line["metrics"] = j["metrics"];
+        // A batch of scene files has no object range: the record's scene says how many there were.
+        if (hi == 0 && j.contains("scene") && j["scene"].is_object() && j["scene"].contains("objects") &&
+            j["scene"]["objects"].is_array())
+          line["objects"] = j["scene"]["objects"].size();
         AddRecordFingerprints(j, &line);
       } catch (const BadInput&) {
         // An unreadable record: the batch's object count stands.

@@ -100,7 +100,7 @@ Batch LoadBatch(const std::string& dir) {
     e.name = b.name.empty() ? "episode" : b.name;
     e.dir = dir;
     LoadRecord(&e);
-    if (e.record.is_null()) throw BadInput(dir + "/episode.json: " + e.problem);
+    if (e.record.is_null()) throw BadInput(e.problem);  // names the file (and the line and column)
     e.line = {{"outcome", e.record.value("outcome", std::string("unknown"))},
               {"metrics", e.record.value("metrics", nlohmann::json::object())},
               {"dir", dir}};

@@ -200,6 +200,17 @@ TEST_CASE("batch --scenes: scene files the loader refuses, among good ones, are 
                                                    "ground-truth --out " + out);
   CHECK(again.exit_code == 2);
   CHECK(Results(out).size() == 4);
+  // An episode interrupted with its batch (its record written, no results line): counted with its
+  // scene's objects, which the batch of scene files knows from the record only.
+  std::string kept;
+  for (const nlohmann::json& line : Results(out))
+    if (line.at("seed") != 10) kept += line.dump() + "\n";
+  WriteTextFile(out + "/results.jsonl", kept);
+  REQUIRE(testing::Declutter("merge " + out + " --out " + out + "_merged").exit_code != 2);
+  const auto merged = BySeed(Results(out + "_merged"));
+  REQUIRE(merged.count(10));
+  CHECK(merged.at(10).at("outcome") == "interrupted");
+  CHECK(merged.at(10).at("objects") == LoadJsonFile(DataPath("scenes/stack.json")).at("objects").size());
   // --objects makes random scenes: refused with --scenes; a folder without scenes is refused.
   CHECK(testing::Declutter("batch --scenes " + scenes + " --objects 2..3 --out " + out + "_x").exit_code == 2);
   std::filesystem::create_directories(out + "_empty");

@@ -132,4 +132,11 @@ TEST_CASE("every command exits 2 on bad input and names it", "[tools][exit]") {
     CHECK(r.exit_code == 2);
     CHECK(r.output.find(c.named) != std::string::npos);
   }
+  // A malformed record is named once, with its line and column.
+  auto r = Declutter("report " + garbage_episode);
+  INFO(r.output);
+  CHECK(r.output.find(garbage_episode + "/episode.json:1:") != std::string::npos);
+  int times = 0;
+  for (std::size_t at = r.output.find(garbage_episode); at != std::string::npos; at = r.output.find(garbage_episode, at + 1)) ++times;
+  CHECK(times == 1);
 }
