@@ -39,10 +39,11 @@ python3 - "$count" "$t0" "$t1" "$t2" "$t3" "$jobs" "$tasks" "$out" "$(nproc)" <<
 import json, sys
 n, t0, t1, t2, t3 = int(sys.argv[1]), *map(float, sys.argv[2:6])
 jobs, tasks, out, cpus = sys.argv[6], sys.argv[7], sys.argv[8], int(sys.argv[9])
-def busy(path):  # summed wall time of the episodes' processes
-    return sum(json.loads(l).get("process_wall_time_s", 0) for l in open(path) if l.strip())
+def times(path):  # seed -> wall time of its episode's process
+    return {r["seed"]: r.get("process_wall_time_s", 0) for r in map(json.loads, filter(str.strip, open(path)))}
+tl, ts = times(f"{out}/local/results.jsonl"), times(f"{out}/slurm/merged/results.jsonl")
 local, slurm = t1 - t0, t3 - t2
-bl, bs = busy(f"{out}/local/results.jsonl"), busy(f"{out}/slurm/merged/results.jsonl")
+bl, bs = sum(tl.values()), sum(ts.values())  # the episodes' summed busy time
 el, es = bl / (cpus * local), bs / (cpus * slurm)
 print(f"local --jobs {jobs}: {n} episodes in {local:.1f} s = {3600 * n / local:.1f} episodes/hour; "
       f"episode processes {bl:.0f} s, {100 * el:.0f} % of {cpus} CPUs")
@@ -51,11 +52,9 @@ print(f"slurm, {tasks} tasks: {n} episodes in {slurm:.1f} s = {3600 * n / slurm:
 print(f"slurm overhead: {100 * (slurm - local) / local:+.1f} % in wall time; "
       f"{100 * (1 - es / el):+.1f} % in CPU use (load-independent: busy time / (CPUs x wall))")
 # The same seed's episode took this much longer through Slurm: not Slurm's doing (its daemons use a
-# fraction of a percent of a CPU) but the machine's other load changing between the two runs; where
-# it is far from 1, the wall-time figure measures that load and the CPU-use figure is the one to read.
-def times(path):
-    return {r["seed"]: r.get("process_wall_time_s", 0) for r in map(json.loads, filter(str.strip, open(path)))}
-tl, ts = times(f"{out}/local/results.jsonl"), times(f"{out}/slurm/merged/results.jsonl")
+# fraction of a percent of a CPU) but the episodes' spread from one run to the next (the machine's
+# other load, among others); where it is far from 1, the wall-time figure measures that spread and the
+# CPU-use figure is the one to read.
 ratios = sorted(ts[s] / tl[s] for s in tl if s in ts and tl[s] > 0)
 if ratios:
     q = lambda f: ratios[min(len(ratios) - 1, int(f * len(ratios)))]
